@@ -1,0 +1,52 @@
+// InteractionController: telemetry + reference -> setpoint. The paper's
+// contact controller (force observer, admittance filter, PD) or any other.
+// The host runs its three loops at the rates it declares, in this order
+// within a tick: updateEstimator, updateReference, computeSetpoint.
+#pragma once
+
+#include "aerondt/core/types.hpp"
+#include "aerondt/interfaces/component.hpp"
+#include "aerondt/trajectory/reference.hpp"
+
+namespace aerondt {
+
+struct ControllerRates {
+  double control_hz = 200.0;    ///< computeSetpoint
+  double estimator_hz = 100.0;  ///< updateEstimator
+  double reference_hz = 50.0;   ///< updateReference (trajectory + admittance)
+};
+
+/// What the controller is doing, for logs and for mission steps.
+struct ControllerState {
+  ReferenceState nominal;          ///< p_d from the trajectory
+  ReferenceState reference;        ///< p_r after admittance
+  Eigen::Vector3d force_estimate_world = Eigen::Vector3d::Zero();  ///< bias removed
+  Eigen::Vector3d force_bias_world = Eigen::Vector3d::Zero();
+  bool admittance_enabled = false;
+  bool trajectory_finished = true;
+};
+
+class InteractionController : public Component {
+ public:
+  [[nodiscard]] virtual ControllerRates rates() const = 0;
+  /// Vehicle constants (mass, c_f, rotor axes) before the first update.
+  virtual void setVehicle(const VehicleInfo& info) = 0;
+
+  /// Follow `traj`, starting at time t0_s. Replaces any current trajectory.
+  virtual void setTrajectory(const SampledTrajectory& traj, double t0_s) = 0;
+  /// Hold the given state (e.g. on abort). Keeps admittance as it is.
+  virtual void hold(const ReferenceState& state) = 0;
+  virtual void enableAdmittance(bool on) = 0;
+  /// Start averaging the force estimate; finish stores it as bias.
+  virtual void beginBiasEstimation() = 0;
+  virtual void endBiasEstimation() = 0;
+
+  /// Loops. Each <= 20 us, no allocation, never throws.
+  virtual void updateEstimator(const Telemetry& tel) = 0;
+  virtual void updateReference(double t_s) = 0;
+  [[nodiscard]] virtual Setpoint computeSetpoint(const Telemetry& tel) = 0;
+
+  [[nodiscard]] virtual const ControllerState& state() const = 0;
+};
+
+}  // namespace aerondt

@@ -1,0 +1,27 @@
+// MapSource: a point cloud or map file -> cleaned cloud + OctoMap.
+#pragma once
+
+#include "aerondt/core/deadline.hpp"
+#include "aerondt/interfaces/component.hpp"
+#include "aerondt/map/world_map.hpp"
+
+#include <memory>
+#include <string>
+
+namespace aerondt {
+
+struct MapLoadResult {
+  bool ok = false;
+  std::string reason;               ///< names file and cause when !ok
+  std::shared_ptr<WorldMap> map;
+};
+
+class MapSource : public Component {
+ public:
+  /// Reads `path` (format from its extension), cleans, builds the OctoMap.
+  /// Bad input is a result with a reason, never a crash. May take seconds.
+  [[nodiscard]] virtual MapLoadResult load(const std::string& path, const Deadline& deadline,
+                                           const ProgressFn& progress) = 0;
+};
+
+}  // namespace aerondt

@@ -1,0 +1,43 @@
+// Platform: the vehicle. Telemetry out, setpoints in, payload commands such as
+// couplant, raw NDT readings from its payload. A simulated and a real vehicle
+// look the same through it; info().simulated and groundTruth() are the only way
+// to tell.
+#pragma once
+
+#include "aerondt/core/types.hpp"
+#include "aerondt/interfaces/component.hpp"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace aerondt {
+
+/// A raw reading of an NDT payload, e.g. one ultrasonic A-scan.
+struct RawNdtReading {
+  double t_s = 0.0;
+  std::string kind = "a-scan";
+  double sample_rate_hz = 100e6;
+  std::vector<float> samples;  ///< amplitude, arbitrary units, t=0 at excitation
+};
+
+class Platform : public Component {
+ public:
+  [[nodiscard]] virtual VehicleInfo info() const = 0;
+  /// Rate at which update() must be called (a simulator: its physics rate).
+  [[nodiscard]] virtual double update_rate_hz() const = 0;
+  /// Advance to time t_s: poll drivers, or integrate physics. <= 200 us, no alloc.
+  virtual void update(double t_s) = 0;
+  /// Newest telemetry. Cheap, never throws.
+  [[nodiscard]] virtual const Telemetry& telemetry() const = 0;
+  /// New setpoint; takes effect subject to the vehicle's own latency.
+  virtual void command(const Setpoint& sp) = 0;
+  /// Payload: dispense couplant. Returns false with reason if not available.
+  virtual bool dispenseCouplant(double volume_ml, std::string* reason) = 0;
+  /// Newest raw NDT reading since the last call, if any. May allocate.
+  [[nodiscard]] virtual std::optional<RawNdtReading> takeNdtReading() = 0;
+  /// Simulators only: truth for evaluation. Never passed to controllers.
+  [[nodiscard]] virtual std::optional<GroundTruth> groundTruth() const { return std::nullopt; }
+};
+
+}  // namespace aerondt

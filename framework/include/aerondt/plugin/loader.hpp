@@ -1,0 +1,56 @@
+// Finds and loads plugin libraries. Search path: AERONDT_PLUGIN_PATH (colon
+// separated), then the build tree, then the install tree. Libraries are opened
+// with RTLD_LOCAL; every failure is recorded with the library and its cause
+// and loading goes on with the next one.
+#pragma once
+
+#include "aerondt/plugin/abi.hpp"
+#include "aerondt/plugin/registry.hpp"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace aerondt::plugin {
+
+struct LoadedPlugin {
+  std::string name;
+  std::string version;
+  std::string sdk_version;
+  std::string library;     ///< absolute path
+  std::string kinds;
+};
+
+struct RejectedLibrary {
+  std::string library;
+  std::string reason;
+};
+
+class Loader {
+ public:
+  explicit Loader(Registry& registry);
+  ~Loader();  ///< keeps libraries open until destroyed (after components die)
+  Loader(const Loader&) = delete;
+  Loader& operator=(const Loader&) = delete;
+
+  /// Default directories: $AERONDT_PLUGIN_PATH, build tree, install tree.
+  [[nodiscard]] static std::vector<std::string> defaultSearchPath();
+  /// Loads every `libaerondt_plugin_*.so` in the directories.
+  void loadAll(const std::vector<std::string>& dirs);
+  /// Loads one library. Returns false (and records why) on any failure.
+  bool loadLibrary(const std::string& path);
+  /// Registers a statically linked plugin (tests, embedded hosts).
+  bool loadStatic(const aerondt_plugin_descriptor* d, const std::string& origin = "<static>");
+
+  [[nodiscard]] const std::vector<LoadedPlugin>& loaded() const { return loaded_; }
+  [[nodiscard]] const std::vector<RejectedLibrary>& rejected() const { return rejected_; }
+
+ private:
+  bool accept(const aerondt_plugin_descriptor* d, const std::string& library, void* handle);
+  Registry& registry_;
+  std::vector<LoadedPlugin> loaded_;
+  std::vector<RejectedLibrary> rejected_;
+  std::vector<void*> handles_;
+};
+
+}  // namespace aerondt::plugin
