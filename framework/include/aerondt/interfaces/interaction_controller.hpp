@@ -47,6 +47,10 @@ class InteractionController : public Component {
   [[nodiscard]] virtual Setpoint computeSetpoint(const Telemetry& tel) = 0;
 
   [[nodiscard]] virtual const ControllerState& state() const = 0;
+  /// Effective stiffness (N/m) of the closed loop against a wall along the
+  /// unit world direction: n^T K n for the admittance filter. Mission steps
+  /// use it to place the Move Forward goal depth = F_desired / stiffness.
+  [[nodiscard]] virtual double stiffnessAlong(const Eigen::Vector3d& dir_world) const = 0;
 };
 
 }  // namespace aerondt

@@ -1,0 +1,94 @@
+// VehicleRuntime: the host side of a flight. Owns the clock, the multi-rate
+// executor, the platform, the controller, the NDT sensor, the planner and the
+// logs, and runs one MissionStep at a time to completion under a timeout and
+// the mission's guards. The mission language (Sequence, ForEachTarget, ...)
+// sits on top of it; a step only ever sees the MissionContext it implements.
+//
+// Tick order (base rate = platform update rate, e.g. 1 kHz):
+//   platform.update -> controller.updateEstimator (100 Hz)
+//   -> controller.updateReference (50 Hz) -> step.tick + guards (50 Hz)
+//   -> controller.computeSetpoint + platform.command (200 Hz) -> flight log row
+#pragma once
+
+#include "aerondt/core/types.hpp"
+#include "aerondt/interfaces/approach_planner.hpp"
+#include "aerondt/interfaces/interaction_controller.hpp"
+#include "aerondt/interfaces/mission_step.hpp"
+#include "aerondt/interfaces/ndt_sensor.hpp"
+#include "aerondt/interfaces/platform.hpp"
+#include "aerondt/map/world_map.hpp"
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace aerondt::mission {
+
+struct RuntimeConfig {
+  std::string out_dir;        ///< logs go here; empty = no files
+  bool realtime = false;      ///< pace with the wall clock (hardware)
+  unsigned seed = 1;
+  double log_rate_hz = 200.0; ///< flight log rows per second
+};
+
+/// Per-target figures the runtime gathers while steps run (report row).
+struct TargetSummary {
+  bool measured = false;
+  double thickness_mm = 0.0;
+  double quality = 0.0;
+  double force_mean_n = 0.0;        ///< |f_est| along the normal during Measure
+  double force_std_n = 0.0;
+  double max_force_n = 0.0;
+  double contact_yz_error_m = 0.0;  ///< probe tip vs target, tangent plane, odometry
+  double good_stable_fraction = 0.0;
+  double thickness_truth_mm = 0.0;  ///< simulation only, NaN otherwise
+  double start_s = 0.0, end_s = 0.0;
+};
+
+/// A guard returns a reason when breached (geofence, clearance, force, budget).
+using Guard = std::function<std::optional<std::string>(const MissionContext&)>;
+
+class VehicleRuntime : public MissionContext {
+ public:
+  VehicleRuntime(RuntimeConfig cfg, std::unique_ptr<Platform> platform,
+                 std::unique_ptr<InteractionController> controller,
+                 std::unique_ptr<NdtSensor> ndt, std::unique_ptr<ApproachPlanner> planner,
+                 std::shared_ptr<const WorldMap> map);
+  ~VehicleRuntime() override;
+
+  /// Runs `step` until it succeeds, fails, times out (timeout_s) or a guard
+  /// or `stop` fires; on timeout/guard/stop the step is halted.
+  StepResult run(MissionStep& step, double timeout_s, const std::function<bool()>& stop = {});
+  /// Lets time pass holding the current reference (hover).
+  void idle(double duration_s);
+
+  void addGuard(std::string name, Guard g);
+  void setCurrentTarget(const Target* t);   ///< null between targets
+  [[nodiscard]] TargetSummary takeTargetSummary();  ///< and reset for the next target
+
+  /// Back off from any contact and hover: used on abort and Ctrl-C.
+  void safeStop();
+  void flushLogs();
+
+  // MissionContext
+  [[nodiscard]] double now_s() const override;
+  [[nodiscard]] const Telemetry& telemetry() const override;
+  [[nodiscard]] const VehicleInfo& vehicle() const override;
+  Platform& platform() override;
+  InteractionController& controller() override;
+  NdtSensor* ndtSensor() override;
+  ApproachPlanner* planner() override;
+  [[nodiscard]] std::shared_ptr<const WorldMap> map() const override;
+  [[nodiscard]] const Target* currentTarget() const override;
+  std::map<std::string, ParamValue>& blackboard() override;
+  void reportMeasurement(const NdtMeasurement& m) override;
+  void event(const std::string& kind, const std::string& message) override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace aerondt::mission
