@@ -58,5 +58,8 @@ write_basic_package_version_file(${CMAKE_BINARY_DIR}/aerondtConfigVersion.cmake
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_BINARY_DIR}/aerondtConfig.cmake ${CMAKE_BINARY_DIR}/aerondtConfigVersion.cmake
   cmake/AerondtPlugin.cmake cmake/AerondtWarnings.cmake
-  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/aerondt)
-install(EXPORT aerondtTargets NAMESPACE aerondt:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/aerondt)
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/aerondt COMPONENT sdk)
+# Component "sdk" = framework library, headers, CMake package, `aerondt`
+# command (what tests/downstream installs); plugins are the default component.
+install(EXPORT aerondtTargets NAMESPACE aerondt:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/aerondt
+  COMPONENT sdk)

@@ -1,4 +1,5 @@
-# aerondt_add_plugin(<name> ENTRY <file-with-AERONDT_PLUGIN> [SOURCES ...] [LIBS ...])
+# aerondt_add_plugin(<name> ENTRY <file-with-AERONDT_PLUGIN> [SOURCES ...] [LIBS ...]
+#                    [NO_INSTALL])
 #
 # Builds lib/aerondt/plugins/libaerondt_plugin_<name>.so (a MODULE, loaded by
 # the host with dlopen) and, for tests, the static library
@@ -6,7 +7,7 @@
 # aerondt_plugin_descriptor_<ident>() (no exported entry point).
 # Works in-tree and from an installed SDK (find_package(aerondt)).
 function(aerondt_add_plugin name)
-  cmake_parse_arguments(P "" "ENTRY" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(P "NO_INSTALL" "ENTRY" "SOURCES;LIBS" ${ARGN})
   if(NOT P_ENTRY)
     message(FATAL_ERROR "aerondt_add_plugin(${name}): ENTRY is required")
   endif()

@@ -1,6 +1,7 @@
 # The SDK (public headers) and host runtime. Sources are globbed so that each
 # area (plugin/, runtime/, log/, mission/, trajectory/, planning/) can grow
 # without edits here.
+find_package(fcl REQUIRED)  # CollisionChecker (src/map/collision_checker.cpp)
 file(GLOB_RECURSE AERONDT_FRAMEWORK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(aerondt_framework SHARED ${AERONDT_FRAMEWORK_SOURCES})
 add_library(aerondt::framework ALIAS aerondt_framework)
@@ -16,11 +17,11 @@ target_compile_definitions(aerondt_framework PUBLIC
   AERONDT_SDK_VERSION_STRING="${PROJECT_VERSION}")
 target_link_libraries(aerondt_framework
   PUBLIC Eigen3::Eigen
-  PRIVATE tinyxml2::tinyxml2 nlohmann_json::nlohmann_json fmt::fmt ${OCTOMAP_LIBRARIES}
+  PRIVATE tinyxml2::tinyxml2 nlohmann_json::nlohmann_json fmt::fmt ${OCTOMAP_LIBRARIES} fcl
           ${CMAKE_DL_LIBS} Threads::Threads)
 aerondt_warnings(aerondt_framework)
 
 install(TARGETS aerondt_framework EXPORT aerondtTargets
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/aerondt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT sdk
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT sdk)
+install(DIRECTORY include/aerondt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT sdk)

@@ -7,6 +7,8 @@
 
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace aerondt {
 
@@ -14,6 +16,9 @@ struct MapLoadResult {
   bool ok = false;
   std::string reason;               ///< names file and cause when !ok
   std::shared_ptr<WorldMap> map;
+  /// Named figures of the load, in order (points_in, dropped_nonfinite,
+  /// occupied_voxels, ...), for summaries; may be empty. Filled also on failure.
+  std::vector<std::pair<std::string, double>> stats;
 };
 
 class MapSource : public Component {

@@ -47,16 +47,34 @@ struct TargetSummary {
   double start_s = 0.0, end_s = 0.0;
 };
 
+/// State numbers logged in flight.csv (column `state`), after the paper's
+/// Section "Inspection algorithm": 1 Idle, 2 Approach, 3 Prepare Contact,
+/// 4 Move Forward, 5 Perform Measurement, 6 Detach; beyond the paper:
+/// 7 Hover/Wait, 8 ReturnHome, 9 Land, 10 SafeStop (back-off).
+enum class InspectionState : int {
+  Idle = 1, Approach = 2, PrepareContact = 3, MoveForward = 4, Measure = 5, Detach = 6,
+  Hover = 7, ReturnHome = 8, Land = 9, SafeStop = 10
+};
+/// Maps a step name sent as event("state", name) to its number; Idle if unknown.
+[[nodiscard]] InspectionState inspectionStateFromName(const std::string& name);
+
 /// A guard returns a reason when breached (geofence, clearance, force, budget).
 using Guard = std::function<std::optional<std::string>(const MissionContext&)>;
 
 class VehicleRuntime : public MissionContext {
  public:
+  /// Activates the components (in order platform, controller, NDT sensor,
+  /// planner; deactivated in reverse by the destructor), gives the controller
+  /// the vehicle, holds the current pose and opens the logs in cfg.out_dir:
+  /// flight.csv, truth.csv (only if platform.groundTruth() exists) and
+  /// events.jsonl. Throws if a log cannot be opened.
   VehicleRuntime(RuntimeConfig cfg, std::unique_ptr<Platform> platform,
                  std::unique_ptr<InteractionController> controller,
                  std::unique_ptr<NdtSensor> ndt, std::unique_ptr<ApproachPlanner> planner,
                  std::shared_ptr<const WorldMap> map);
   ~VehicleRuntime() override;
+  VehicleRuntime(const VehicleRuntime&) = delete;
+  VehicleRuntime& operator=(const VehicleRuntime&) = delete;
 
   /// Runs `step` until it succeeds, fails, times out (timeout_s) or a guard
   /// or `stop` fires; on timeout/guard/stop the step is halted.
@@ -71,6 +89,16 @@ class VehicleRuntime : public MissionContext {
   /// Back off from any contact and hover: used on abort and Ctrl-C.
   void safeStop();
   void flushLogs();
+
+  // Additions for tests, the runner and the metrics (not part of MissionContext).
+  [[nodiscard]] const RuntimeConfig& config() const;
+  /// Pose at construction: where ReturnHome goes.
+  [[nodiscard]] const Pose& homePose() const;
+  /// Inspection state number as in the paper (see stateId()), logged per row.
+  [[nodiscard]] int stateId() const;
+  /// Newest setpoint sent to the platform.
+  [[nodiscard]] const Setpoint& lastSetpoint() const;
+  [[nodiscard]] std::optional<GroundTruth> groundTruth() const;
 
   // MissionContext
   [[nodiscard]] double now_s() const override;
@@ -87,6 +115,9 @@ class VehicleRuntime : public MissionContext {
   void event(const std::string& kind, const std::string& message) override;
 
  private:
+  void stepTick();
+  void logRow(double t_s);
+  void resetHome();
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

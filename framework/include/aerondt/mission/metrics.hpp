@@ -1,0 +1,71 @@
+// Experiment metrics from a run's output directory (flight.csv, truth.csv,
+// events.jsonl written by VehicleRuntime): the figures of the paper's
+// evaluation (RMSE of p_r - p over the procedure, yz contact error, contact
+// force mean/std, good-and-stable share, thickness vs truth, detach
+// re-convergence) per target and overall, written as metrics.json.
+//
+//   auto m = aerondt::mission::writeMetrics(out_dir);   // after the run
+//   if (!m.ok) std::cerr << m.reason;
+#pragma once
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+namespace aerondt::mission {
+
+struct MetricsOptions {
+  double reconverge_threshold_m = 0.05;  ///< issue 4: "tracking error back under 5 cm"
+};
+
+/// One inspected target. NaN where a figure does not apply (no contact, no truth).
+struct TargetMetrics {
+  int index = -1;
+  std::string id;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitX();
+  std::string outcome;          ///< "measured" or a failure code (no_contact, stuck, ...)
+  std::string outcome_detail;   ///< full failure reason
+  double measure_duration_s = 0.0;
+  double contact_yz_error_m = 0.0;      ///< mean tangent-plane error of the probe tip (odometry)
+  double contact_yz_error_max_m = 0.0;
+  double measure_force_mean_n = 0.0;    ///< force estimate along the normal, Measure state
+  double measure_force_std_n = 0.0;
+  double measure_force_p2p_n = 0.0;     ///< peak to peak: oscillation indicator
+  double measure_force_truth_mean_n = 0.0;
+  double good_stable_fraction = 0.0;    ///< share of the Measure state with a good+stable reading
+  double thickness_mm = 0.0;
+  double thickness_truth_mm = 0.0;
+  double detach_reconverge_s = 0.0;     ///< magnet release (truth) -> |p_r - p| < threshold
+  double max_force_n = 0.0;             ///< max |f_est| while this target was active
+  double max_force_truth_n = 0.0;
+};
+
+struct ExperimentMetrics {
+  bool ok = false;
+  std::string reason;                   ///< why the metrics could not be computed
+  Eigen::Vector3d rmse_m = Eigen::Vector3d::Zero();  ///< p_r - p over states 2..6
+  double procedure_duration_s = 0.0;
+  // Overall figures: the single target's, or means over measured targets.
+  double contact_yz_error_m = 0.0;
+  double measure_force_mean_n = 0.0;
+  double measure_force_std_n = 0.0;
+  double measure_force_p2p_n = 0.0;
+  double good_stable_fraction = 0.0;
+  double thickness_mm = 0.0;
+  double thickness_truth_mm = 0.0;
+  double detach_reconverge_s = 0.0;
+  double max_force_n = 0.0;
+  double max_force_truth_n = 0.0;
+  std::string outcome;                  ///< "success" or the first failure code
+  std::vector<TargetMetrics> targets;
+};
+
+[[nodiscard]] ExperimentMetrics computeMetrics(const std::string& out_dir,
+                                               const MetricsOptions& options = {});
+[[nodiscard]] std::string metricsToJson(const ExperimentMetrics& m);
+/// computeMetrics + out_dir/metrics.json. Never throws; see ok/reason.
+ExperimentMetrics writeMetrics(const std::string& out_dir, const MetricsOptions& options = {});
+
+}  // namespace aerondt::mission

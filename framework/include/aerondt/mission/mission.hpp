@@ -1,0 +1,98 @@
+// The parsed mission: which components fly it (validated parameters), where
+// its targets come from, its guards, its named procedures and the behaviour
+// tree to execute. Produced by loadMission() (mission/parser.hpp) only after
+// every element and attribute was checked, so the runner can rely on it.
+#pragma once
+
+#include "aerondt/core/params.hpp"
+#include "aerondt/core/types.hpp"
+#include "aerondt/plugin/registry.hpp"
+
+#include <Eigen/Core>
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace aerondt::mission {
+
+/// Where an element was written (file as the user named it, 1-based line).
+struct SourceLoc {
+  std::string file;
+  int line = 0;
+};
+
+/// A plugin component the mission names, with its parameters completed with
+/// the declared defaults and file paths resolved against the mission folder.
+struct ComponentDecl {
+  plugin::Kind kind = plugin::Kind::Platform;
+  std::string element;    ///< XML element that declared it, e.g. "Platform"
+  std::string component;  ///< name in the Registry
+  ParamSet params;
+  std::string file;       ///< Map only: the map file to load (resolved)
+  SourceLoc loc;
+};
+
+enum class TargetOrder { AsListed, Nearest, Optimized };
+enum class FailurePolicy { Skip, Abort, Retry };
+/// What happens after a guard fires: back off and go on with the next
+/// target, or back off, return home and end the mission.
+enum class BreachAction { BackOff, ReturnHome };
+
+[[nodiscard]] const char* toString(TargetOrder o);
+[[nodiscard]] const char* toString(FailurePolicy p);
+[[nodiscard]] const char* toString(BreachAction a);
+
+struct GuardDecl {
+  enum class Type { Geofence, MinClearance, MaxForce, Battery, TimeBudget };
+  Type type = Type::Geofence;
+  std::string element;
+  Eigen::Vector3d min = Eigen::Vector3d::Zero();  ///< Geofence only
+  Eigen::Vector3d max = Eigen::Vector3d::Zero();
+  /// MinClearance: distance_m; MaxForce: force_n; Battery: min_fraction;
+  /// TimeBudget: max_s.
+  double value = 0.0;
+  BreachAction action = BreachAction::BackOff;
+  std::vector<std::string> exempt_steps;  ///< steps during which it is not checked
+  SourceLoc loc;
+};
+
+struct TargetsDecl {
+  /// Inline targets and targets files, in the order written.
+  std::vector<Target> listed;
+  std::vector<SourceLoc> listed_locs;     ///< parallel to `listed`
+  std::optional<ComponentDecl> extractor;  ///< run on the map at mission start
+  double max_inclination_deg = 30.0;       ///< probe reach: |normal elevation|
+  SourceLoc loc;
+};
+
+/// One node of the behaviour tree.
+struct Node {
+  enum class Type { Sequence, Fallback, Retry, Timeout, ForEachTarget, Call, Step };
+  Type type = Type::Sequence;
+  std::string element;  ///< XML element name (for steps: the MissionStep name)
+  SourceLoc loc;
+  ParamSet params;      ///< Step only: validated attributes (defaults not added)
+  std::vector<Node> children;
+  int attempts = 1;          ///< Retry; ForEachTarget with on_failure=retry
+  double seconds = 0.0;      ///< Timeout
+  TargetOrder order = TargetOrder::AsListed;
+  FailurePolicy on_failure = FailurePolicy::Skip;
+  std::string procedure;     ///< Call
+};
+
+struct Mission {
+  std::string name;
+  std::string file;    ///< as given by the user
+  std::string folder;  ///< its folder (includes may not leave it)
+  double step_timeout_s = 120.0;
+  double stop_hover_s = 2.0;
+  std::optional<ComponentDecl> platform, controller, ndt_sensor, map, planner;
+  TargetsDecl targets;
+  std::vector<GuardDecl> guards;
+  std::map<std::string, Node> procedures;  ///< name -> body (a Sequence)
+  Node root;                               ///< Sequence of the top-level tree
+};
+
+}  // namespace aerondt::mission

@@ -1,0 +1,92 @@
+// Flight log: CSV rows formatted into one reserved buffer (no allocation per
+// row once it has grown to its working size) and written out in large
+// chunks; flush() and the destructor push everything to the OS.
+#include "aerondt/log/flight_log.hpp"
+
+#include <fmt/format.h>
+
+#include <cerrno>
+#include <cstring>
+#include <iterator>
+#include <set>
+#include <stdexcept>
+
+namespace aerondt {
+
+namespace {
+constexpr std::size_t kFlushBytes = 64 * 1024;
+
+std::string csvField(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + '"';
+}
+}  // namespace
+
+FlightLog::FlightLog(const std::string& path, std::vector<std::string> columns)
+    : columns_(std::move(columns)) {
+  std::set<std::string> seen{"t_s"};
+  for (const auto& c : columns_) {
+    if (c.empty()) throw std::invalid_argument("flight log " + path + ": empty column name");
+    if (!seen.insert(c).second) {
+      throw std::invalid_argument("flight log " + path + ": duplicate column '" + c + "'");
+    }
+  }
+  file_ = std::fopen(path.c_str(), "w");
+  if (file_ == nullptr) {
+    throw std::runtime_error("cannot open flight log '" + path + "': " + std::strerror(errno));
+  }
+  // Room for a full chunk plus one worst-case row (25 chars per number).
+  buffer_.reserve(kFlushBytes + 32 * (columns_.size() + 1) + 64);
+  buffer_ += "t_s";
+  for (const auto& c : columns_) {
+    buffer_ += ',';
+    buffer_ += csvField(c);
+  }
+  buffer_ += '\n';
+  flush();
+}
+
+FlightLog::~FlightLog() {
+  try {
+    flush();
+  } catch (...) {
+    // Nothing sensible to do in a destructor; the file is closed anyway.
+  }
+  std::fclose(file_);
+}
+
+void FlightLog::row(double t_s, const std::vector<double>& values) {
+  if (values.size() != columns_.size()) {
+    throw std::invalid_argument(fmt::format("flight log row has {} values, expected {} columns",
+                                            values.size(), columns_.size()));
+  }
+  // Shortest representation that reads back to the same double.
+  auto out = std::back_inserter(buffer_);
+  fmt::format_to(out, "{}", t_s);
+  for (double v : values) fmt::format_to(out, ",{}", v);
+  buffer_ += '\n';
+  ++rows_;
+  if (buffer_.size() >= kFlushBytes) flush();
+}
+
+void FlightLog::flush() {
+  if (file_ == nullptr) return;
+  if (!buffer_.empty()) {
+    const std::size_t n = std::fwrite(buffer_.data(), 1, buffer_.size(), file_);
+    if (n != buffer_.size()) {
+      buffer_.erase(0, n);  // keep what did not make it, so a retry can write it
+      throw std::runtime_error(std::string("flight log write failed: ") + std::strerror(errno));
+    }
+    buffer_.clear();  // keeps capacity
+  }
+  if (std::fflush(file_) != 0) {
+    throw std::runtime_error(std::string("flight log flush failed: ") + std::strerror(errno));
+  }
+}
+
+}  // namespace aerondt

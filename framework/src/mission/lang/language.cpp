@@ -1,0 +1,192 @@
+// Declarations of the mission language's own elements. The validator checks
+// attributes against these, and the reference is generated from them.
+#include "aerondt/mission/language.hpp"
+
+namespace aerondt::mission {
+namespace {
+
+ParamDecl required(ParamDecl d) {
+  d.required = true;
+  return d;
+}
+
+ParamDecl actionDecl(const char* def) {
+  return ParamDecl::text("action", def,
+                         "on breach: back_off (safe stop, the target fails, the survey goes "
+                         "on) or return_home (safe stop, return home, end the mission)",
+                         {"back_off", "return_home"});
+}
+
+std::vector<ElementDecl> makeElements() {
+  std::vector<ElementDecl> e;
+  // --- Mission structure
+  e.push_back({"Mission", "Mission",
+               "Root element of a mission file. Children: component declarations, <Targets>, "
+               "<Guards>, <Procedure>s, <Include>s and the tree (executed in order as a Sequence).",
+               "Platform, Controller, NdtSensor, Map, Planner, Targets, Guards, Procedure, "
+               "Include, and tree elements",
+               {ParamDecl::text("name", "", "mission name, shown in the report"),
+                ParamDecl::text("version", "1", "mission language version", {"1"}),
+                ParamDecl::real("step_timeout_s", 120.0, "s",
+                                "timeout of every step that declares none of its own", 0.1,
+                                86400.0),
+                ParamDecl::real("stop_hover_s", 2.0, "s",
+                                "hover time after a safe stop (Ctrl-C) before the run ends", 0.0,
+                                600.0)}});
+  e.push_back({"MissionPart", "Mission",
+               "Root element of a file included with <Include>; its children replace the "
+               "<Include> element.",
+               "whatever is allowed where the <Include> stands", {}});
+  e.push_back({"Include", "Mission",
+               "Inserts the children of another file's <MissionPart> here. The path is relative "
+               "to the including file and may not leave the mission's folder (checked after "
+               "resolving '..' and symbolic links).",
+               "none",
+               {required(ParamDecl::text("file", "", "file to include, relative path"))}});
+  e.push_back({"param", "Mission",
+               "A parameter of the enclosing component or step, as an alternative to an "
+               "attribute (for names that clash with reserved attributes).",
+               "none",
+               {required(ParamDecl::text("name", "", "declared parameter name")),
+                required(ParamDecl::text("value", "", "value, parsed per the declaration"))}});
+  // --- Components
+  const char* comp_help = "component name in the Registry (see `aerondt plugins`)";
+  e.push_back({"Platform", "Components",
+               "The vehicle (Platform component). Other attributes: the component's parameters.",
+               "param", {required(ParamDecl::text(kComponentAttribute, "", comp_help))}});
+  e.push_back({"Controller", "Components",
+               "The interaction controller (InteractionController component). Other attributes: "
+               "the component's parameters.",
+               "param", {required(ParamDecl::text(kComponentAttribute, "", comp_help))}});
+  e.push_back({"NdtSensor", "Components",
+               "The NDT measurement processing (NdtSensor component). Other attributes: the "
+               "component's parameters.",
+               "param", {required(ParamDecl::text(kComponentAttribute, "", comp_help))}});
+  e.push_back({"Map", "Components",
+               "The map source (MapSource component) and the file it loads at mission start. "
+               "Other attributes: the component's parameters.",
+               "param",
+               {required(ParamDecl::text(kComponentAttribute, "", comp_help)),
+                required(ParamDecl::text("file", "", "map file, relative to the mission file"))}});
+  e.push_back({"Planner", "Components",
+               "The approach planner (ApproachPlanner component) used between targets and by "
+               "the clearance guard. Other attributes: the component's parameters.",
+               "param", {required(ParamDecl::text(kComponentAttribute, "", comp_help))}});
+  // --- Targets
+  e.push_back({"Targets", "Targets",
+               "Where the targets come from: inline <Target>s, <TargetsFile>s (written by "
+               "`aerondt targets`) and/or an <Extractor> run on the map at mission start.",
+               "Target, TargetsFile, Extractor",
+               {ParamDecl::real("max_inclination_deg", 30.0, "deg",
+                                "probe reach: largest elevation of a target's normal above or "
+                                "below the horizontal plane (the probe points along body x)",
+                                0.0, 90.0)}});
+  e.push_back({"Target", "Targets", "One inline inspection target.", "none",
+               {required(ParamDecl::text("id", "", "unique target id")),
+                required(ParamDecl::vec3("position", Eigen::Vector3d::Zero(), "m",
+                                         "point on the surface, world frame")),
+                required(ParamDecl::vec3("normal", Eigen::Vector3d::UnitX(), "",
+                                         "outward surface normal (normalised on load)")),
+                ParamDecl::text("surface", "unknown", "surface type",
+                                {"unknown", "plane", "cylinder"}),
+                ParamDecl::real("radius_m", 0.0, "m", "cylinder radius", 0.0, 100.0),
+                ParamDecl::vec3("axis", Eigen::Vector3d::Zero(), "", "cylinder axis")}});
+  e.push_back({"TargetsFile", "Targets", "Targets read from a targets file.", "none",
+               {required(ParamDecl::text("file", "", "targets file, relative to the mission"))}});
+  e.push_back({"Extractor", "Targets",
+               "A TargetExtractor component run on the <Map> at mission start. Other "
+               "attributes: the component's parameters.",
+               "param", {required(ParamDecl::text(kComponentAttribute, "", comp_help))}});
+  // --- Guards
+  e.push_back({"Guards", "Guards",
+               "Limits checked while every step runs; a breach ends the step with a reason and "
+               "the vehicle backs off (or returns home, per `action`).",
+               "Geofence, MinClearance, MaxForce, Battery, TimeBudget", {}});
+  e.push_back({"Geofence", "Guards",
+               "The vehicle must stay inside an axis-aligned box; targets outside it are "
+               "reported before flight and not flown.",
+               "none",
+               {required(ParamDecl::vec3("min", Eigen::Vector3d::Zero(), "m", "box minimum corner")),
+                required(ParamDecl::vec3("max", Eigen::Vector3d::Zero(), "m", "box maximum corner")),
+                actionDecl("return_home")}});
+  e.push_back({"MinClearance", "Guards",
+               "Distance from the vehicle to the nearest occupied or unknown voxel (the "
+               "planner's clearance()); needs a <Planner>.",
+               "none",
+               {ParamDecl::real("distance_m", 0.3, "m", "minimum clearance", 0.0, 10.0),
+                ParamDecl::text("exempt_steps", "PrepareContact,MoveForward,Contact,Measure,Detach",
+                                "comma separated steps during which the guard is off (contact "
+                                "steps touch the wall by design)"),
+                actionDecl("back_off")}});
+  e.push_back({"MaxForce", "Guards",
+               "Magnitude of the controller's external force estimate.", "none",
+               {ParamDecl::real("force_n", 8.0, "N", "maximum contact force", 0.01, 1000.0),
+                actionDecl("back_off")}});
+  e.push_back({"Battery", "Guards", "Battery budget.", "none",
+               {ParamDecl::real("min_fraction", 0.2, "", "minimum battery fraction", 0.0, 1.0),
+                actionDecl("return_home")}});
+  e.push_back({"TimeBudget", "Guards", "Mission time budget (from mission start).", "none",
+               {required(ParamDecl::real("max_s", 600.0, "s", "maximum mission time", 0.01, 1e7)),
+                actionDecl("return_home")}});
+  // --- Control flow
+  e.push_back({"Sequence", "Control flow",
+               "Runs its children in order; fails at the first that fails.",
+               "tree elements (at least one)", {}});
+  e.push_back({"Fallback", "Control flow",
+               "Runs its children in order until one succeeds; fails if all fail.",
+               "tree elements (at least one)", {}});
+  e.push_back({"Retry", "Control flow",
+               "Runs its children (as a Sequence) until they succeed, at most `attempts` times.",
+               "tree elements (at least one)",
+               {ParamDecl::integer("attempts", 3, "maximum number of attempts", 1, 100)}});
+  e.push_back({"Timeout", "Control flow",
+               "Fails its children (as a Sequence) when they take longer than `seconds` of "
+               "mission time; the running step is halted and the vehicle left safe.",
+               "tree elements (at least one)",
+               {required(ParamDecl::real("seconds", 60.0, "s", "time limit", 0.001, 1e6))}});
+  e.push_back({"ForEachTarget", "Control flow",
+               "Runs its children (as a Sequence) once per target, with the target current; "
+               "writes one report row per target.",
+               "tree elements (at least one); no nested ForEachTarget",
+               {ParamDecl::text("order", "as_listed",
+                                "visiting order: as listed, greedy nearest neighbour from the "
+                                "vehicle, or an optimized tour",
+                                {"as_listed", "nearest", "optimized"}),
+                ParamDecl::text("on_failure", "skip",
+                                "when a target fails: record it and go on, end the survey, or "
+                                "retry it (up to `attempts`) and then go on",
+                                {"skip", "abort", "retry"}),
+                ParamDecl::integer("attempts", 2, "attempts per target with on_failure=retry", 1,
+                                   20)}});
+  e.push_back({"Procedure", "Control flow",
+               "A named subtree (as a Sequence), defined once at top level and run by <Call>.",
+               "tree elements (at least one)",
+               {required(ParamDecl::text("name", "", "procedure name, unique"))}});
+  e.push_back({"Call", "Control flow", "Runs a <Procedure>; recursion is an error.", "none",
+               {required(ParamDecl::text("procedure", "", "name of a <Procedure>"))}});
+  return e;
+}
+
+}  // namespace
+
+const std::vector<ElementDecl>& languageElements() {
+  static const std::vector<ElementDecl> all = makeElements();
+  return all;
+}
+
+const ElementDecl* findLanguageElement(const std::string& name) {
+  for (const auto& e : languageElements())
+    if (e.name == name) return &e;
+  return nullptr;
+}
+
+bool isPathParam(const std::string& name) {
+  static const char* kNames[] = {"file", "world", "vehicle", "path"};
+  for (const char* n : kNames)
+    if (name == n) return true;
+  const std::string suffix = "_file";
+  return name.size() > suffix.size() &&
+         name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+}  // namespace aerondt::mission

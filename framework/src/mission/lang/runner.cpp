@@ -1,0 +1,463 @@
+// Behaviour-tree execution of a validated mission on a StepRuntime. Steps run
+// one at a time to completion (the runtime ticks them); control flow, time
+// limits, guards, per-target report rows and resume live here.
+#include "aerondt/mission/runner.hpp"
+
+#include "aerondt/interfaces/interaction_controller.hpp"
+#include "aerondt/mission/parser.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <limits>
+#include <map>
+#include <memory>
+
+namespace aerondt::mission {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct NodeResult {
+  bool ok = true;
+  std::string reason;
+  std::string failed_step;  ///< element of the step that failed, "" if none
+  static NodeResult success() { return {}; }
+  static NodeResult failure(std::string why, std::string step = {}) {
+    return {false, std::move(why), std::move(step)};
+  }
+};
+
+struct ExecCtx {
+  double deadline_s = kInf;    ///< from enclosing Timeouts, mission time
+  double deadline_limit_s = 0;  ///< `seconds` of the Timeout that set it
+};
+
+/// What guards see and record; shared with the lambdas the runtime stores.
+struct GuardState {
+  bool enabled = true;
+  std::string step;  ///< running step element
+  std::optional<std::string> breach;
+  BreachAction action = BreachAction::BackOff;
+  double mission_start_s = 0.0;
+};
+
+bool isUnreachableFailure(const NodeResult& r) {
+  if (r.failed_step == "Approach") return true;
+  for (const char* w : {"unreachable", "no path", "NoSolution", "InvalidGoal", "GoalOutsideMap"})
+    if (r.reason.find(w) != std::string::npos) return true;
+  return false;
+}
+
+}  // namespace
+
+struct MissionRunner::Impl {
+  const Mission& m;
+  const plugin::Registry& reg;
+  StepRuntime& rt;
+  std::vector<Target> targets;
+  RunOptions opt;
+
+  std::shared_ptr<GuardState> gs = std::make_shared<GuardState>();
+  bool stop = false;
+  bool abort = false;
+  bool return_home = false;
+  std::string abort_reason;
+  std::map<std::string, ReportRow> rows;  ///< by target id
+  std::map<std::string, ReportRow> previous;
+  bool foreach_complete = false;
+  bool saw_foreach = false;
+  RunProgress progress;
+
+  Impl(const Mission& mission, const plugin::Registry& r, StepRuntime& runtime,
+       std::vector<Target> t, RunOptions o)
+      : m(mission), reg(r), rt(runtime), targets(std::move(t)), opt(std::move(o)) {
+    for (const auto& row : opt.previous_rows) previous[row.target_id] = row;
+  }
+
+  double now() { return rt.context().now_s(); }
+
+  void emitProgress() {
+    if (opt.progress) {
+      progress.t_s = now();
+      opt.progress(progress);
+    }
+  }
+
+  bool pollStop() {
+    if (!stop && opt.stop && opt.stop()) {
+      stop = true;
+      rt.context().event("stop", "stop requested by the user");
+    }
+    emitProgress();
+    return stop || abort;
+  }
+
+  // ---------- guards
+  void installGuards() {
+    gs->mission_start_s = now();
+    MissionContext* ctx = &rt.context();
+    for (const auto& g : m.guards) {
+      std::shared_ptr<GuardState> st = gs;
+      const GuardDecl decl = g;
+      auto record = [st, decl](std::string why) -> std::optional<std::string> {
+        if (!st->breach) {
+          st->breach = fmt::format("guard <{}>: {}", decl.element, why);
+          st->action = decl.action;
+        }
+        return st->breach;
+      };
+      Guard fn;
+      switch (g.type) {
+        case GuardDecl::Type::Geofence:
+          fn = [st, decl, record](const MissionContext& c) -> std::optional<std::string> {
+            if (!st->enabled) return std::nullopt;
+            const Eigen::Vector3d p = c.telemetry().pose.position;
+            if ((p.array() < decl.min.array()).any() || (p.array() > decl.max.array()).any()) {
+              return record(fmt::format("vehicle at ({:.2f} {:.2f} {:.2f}) left the geofence",
+                                        p.x(), p.y(), p.z()));
+            }
+            return std::nullopt;
+          };
+          break;
+        case GuardDecl::Type::MinClearance:
+          fn = [st, decl, record, ctx](const MissionContext& c) -> std::optional<std::string> {
+            if (!st->enabled) return std::nullopt;
+            for (const auto& s : decl.exempt_steps)
+              if (s == st->step) return std::nullopt;
+            ApproachPlanner* planner = ctx->planner();
+            if (planner == nullptr) return std::nullopt;
+            const double d = planner->clearance(c.telemetry().pose.position, 2.0 * decl.value + 0.1);
+            if (d < decl.value) {
+              return record(fmt::format("clearance {:.2f} m is below {:.2f} m during <{}>", d,
+                                        decl.value, st->step));
+            }
+            return std::nullopt;
+          };
+          break;
+        case GuardDecl::Type::MaxForce:
+          fn = [st, decl, record, ctx](const MissionContext&) -> std::optional<std::string> {
+            if (!st->enabled) return std::nullopt;
+            const double f = ctx->controller().state().force_estimate_world.norm();
+            if (f > decl.value) {
+              return record(fmt::format("contact force {:.2f} N exceeds {:.2f} N during <{}>", f,
+                                        decl.value, st->step));
+            }
+            return std::nullopt;
+          };
+          break;
+        case GuardDecl::Type::Battery:
+          fn = [st, decl, record](const MissionContext& c) -> std::optional<std::string> {
+            if (!st->enabled) return std::nullopt;
+            const double b = c.telemetry().battery_fraction;
+            if (b < decl.value) {
+              return record(fmt::format("battery {:.0f}% is below {:.0f}%", 100 * b,
+                                        100 * decl.value));
+            }
+            return std::nullopt;
+          };
+          break;
+        case GuardDecl::Type::TimeBudget:
+          fn = [st, decl, record](const MissionContext& c) -> std::optional<std::string> {
+            if (!st->enabled) return std::nullopt;
+            const double t = c.now_s() - st->mission_start_s;
+            if (t > decl.value) {
+              return record(fmt::format("mission time {:.1f} s exceeds the budget of {:.1f} s",
+                                        t, decl.value));
+            }
+            return std::nullopt;
+          };
+          break;
+      }
+      rt.addGuard(g.element, std::move(fn));
+    }
+  }
+
+  // ---------- nodes
+  NodeResult exec(const Node& n, const ExecCtx& c) {
+    if (stop) return NodeResult::failure("stopped by the user");
+    if (abort) return NodeResult::failure(abort_reason);
+    switch (n.type) {
+      case Node::Type::Sequence: return execSequence(n, c);
+      case Node::Type::Fallback: {
+        std::string reasons;
+        for (const auto& child : n.children) {
+          NodeResult r = exec(child, c);
+          if (r.ok) return r;
+          if (stop || abort) return r;
+          reasons += (reasons.empty() ? "" : "; ") + r.reason;
+        }
+        return NodeResult::failure(fmt::format("every alternative of <Fallback> (line {}) "
+                                               "failed: {}", n.loc.line, reasons));
+      }
+      case Node::Type::Retry: {
+        NodeResult r;
+        for (int a = 1; a <= n.attempts; ++a) {
+          r = execSequence(n, c);
+          if (r.ok || stop || abort) return r;
+          rt.context().event("retry", fmt::format("attempt {} of {} failed: {}", a, n.attempts,
+                                                  r.reason));
+        }
+        r.reason = fmt::format("failed {} attempts; last: {}", n.attempts, r.reason);
+        return r;
+      }
+      case Node::Type::Timeout: {
+        ExecCtx inner = c;
+        const double d = now() + n.seconds;
+        if (d < inner.deadline_s) {
+          inner.deadline_s = d;
+          inner.deadline_limit_s = n.seconds;
+        }
+        return execSequence(n, inner);
+      }
+      case Node::Type::Call: {
+        auto p = m.procedures.find(n.procedure);
+        if (p == m.procedures.end()) return NodeResult::failure("unknown procedure " + n.procedure);
+        return execSequence(p->second, c);
+      }
+      case Node::Type::ForEachTarget: return execForEach(n, c);
+      case Node::Type::Step: return execStep(n, c);
+    }
+    return NodeResult::failure("unknown node");
+  }
+
+  NodeResult execSequence(const Node& n, const ExecCtx& c) {
+    for (const auto& child : n.children) {
+      NodeResult r = exec(child, c);
+      if (!r.ok) return r;
+    }
+    return NodeResult::success();
+  }
+
+  NodeResult execStep(const Node& n, const ExecCtx& c) {
+    const plugin::ComponentInfo* info = reg.find<MissionStep>(n.element);
+    std::unique_ptr<MissionStep> step;
+    try {
+      step = reg.create<MissionStep>(n.element, n.params);
+    } catch (const std::exception& ex) {
+      return NodeResult::failure(fmt::format("<{}> could not be created: {}", n.element, ex.what()),
+                                 n.element);
+    }
+    if (!step) return NodeResult::failure(fmt::format("<{}> factory returned nothing", n.element), n.element);
+    double timeout_s = m.step_timeout_s;
+    if (info != nullptr) {
+      for (const auto& d : info->params) {
+        if (d.name != "timeout_s") continue;
+        const double own = n.params.has("timeout_s") ? n.params.real("timeout_s")
+                                                     : std::get<double>(d.default_value);
+        timeout_s = own + 0.5;  // let the step report its own timeout reason first
+      }
+    }
+    bool clipped = false;
+    if (std::isfinite(c.deadline_s)) {
+      const double remaining = c.deadline_s - now();
+      if (remaining <= 0.0) {
+        return NodeResult::failure(
+            fmt::format("<Timeout seconds=\"{:g}\"> expired before <{}>", c.deadline_limit_s, n.element),
+            n.element);
+      }
+      if (remaining < timeout_s) {
+        timeout_s = remaining;
+        clipped = true;
+      }
+    }
+    gs->step = n.element;
+    gs->breach.reset();
+    progress.step = n.element;
+    emitProgress();
+    const StepResult r = rt.run(*step, timeout_s, [this] { return pollStop(); });
+    gs->step.clear();
+    if (r.status == StepStatus::Success) return NodeResult::success();
+    std::string reason;
+    if (gs->breach) {
+      reason = *gs->breach;
+      rt.context().event("guard", reason);
+      rt.safeStop();
+      if (gs->action == BreachAction::ReturnHome) {
+        abort = true;
+        return_home = true;
+        abort_reason = reason + " (returning home)";
+      }
+    } else if (stop) {
+      reason = fmt::format("stopped by the user during <{}>", n.element);
+    } else if (clipped && now() >= c.deadline_s - 1e-6) {
+      reason = fmt::format("<Timeout seconds=\"{:g}\"> expired during <{}>", c.deadline_limit_s,
+                           n.element);
+    } else {
+      reason = fmt::format("<{}>: {}", n.element, r.reason.empty() ? "failed" : r.reason);
+    }
+    return NodeResult::failure(reason, n.element);
+  }
+
+  // ---------- targets
+  ReportRow rowFor(const Target& t) {
+    ReportRow w;
+    w.target_id = t.id;
+    w.position = t.position;
+    w.normal = t.normal;
+    return w;
+  }
+
+  NodeResult execForEach(const Node& n, const ExecCtx& c) {
+    saw_foreach = true;
+    const auto order = orderTargets(targets, n.order, rt.context().telemetry().pose.position);
+    progress.target_count = static_cast<int>(targets.size());
+    int k = 0;
+    for (std::size_t idx : order) {
+      const Target& t = targets[idx];
+      progress.target_index = ++k;
+      progress.target_id = t.id;
+      auto prev = previous.find(t.id);
+      if (prev != previous.end() && prev->second.status == TargetStatus::Measured) {
+        rows[t.id] = prev->second;  // resume: measured already, not flown again
+        continue;
+      }
+      ReportRow w = rowFor(t);
+      if (auto why = uninspectableReason(m, t)) {
+        w.status = TargetStatus::Unreachable;
+        w.reason = *why;
+        finishRow(std::move(w));
+        continue;
+      }
+      if (stop || abort) continue;  // rows for the rest are added at the end
+      rt.setCurrentTarget(&t);
+      rt.context().blackboard().clear();
+      rt.context().event("target", fmt::format("target {} of {}: {}", k, targets.size(), t.id));
+      emitProgress();
+      w.start_s = now();
+      NodeResult r;
+      for (int a = 1; a <= n.attempts; ++a) {
+        w.attempts = a;
+        r = execSequence(n, c);
+        if (r.ok || stop || abort) break;
+        if (a < n.attempts) {
+          rt.context().event("retry", fmt::format("target {} attempt {} failed: {}", t.id, a, r.reason));
+        }
+      }
+      const TargetSummary s = rt.takeTargetSummary();
+      rt.setCurrentTarget(nullptr);
+      w.end_s = now();
+      w.thickness_truth_mm = rt.simulated() ? s.thickness_truth_mm : ReportRow::kNaN;
+      w.max_force_n = s.max_force_n;
+      if (s.measured) {
+        w.thickness_mm = s.thickness_mm;
+        w.quality = s.quality;
+        w.force_mean_n = s.force_mean_n;
+        w.force_std_n = s.force_std_n;
+        w.contact_yz_error_m = s.contact_yz_error_m;
+        w.good_stable_fraction = s.good_stable_fraction;
+      }
+      if (r.ok && s.measured) {
+        w.status = TargetStatus::Measured;
+      } else if (r.ok) {
+        w.status = TargetStatus::Failed;
+        w.reason = "the procedure succeeded without a measurement";
+      } else {
+        w.status = !stop && isUnreachableFailure(r) ? TargetStatus::Unreachable : TargetStatus::Failed;
+        w.reason = r.reason;
+        if (n.on_failure == FailurePolicy::Abort && !stop && !abort) {
+          abort = true;
+          abort_reason = fmt::format("survey aborted after target {} failed "
+                                     "(on_failure=\"abort\"): {}", t.id, r.reason);
+        }
+      }
+      rt.context().event("target_done", fmt::format("{}: {}{}", t.id, toString(w.status),
+                                                    w.reason.empty() ? "" : " (" + w.reason + ")"));
+      finishRow(std::move(w));
+    }
+    progress.target_index = 0;
+    progress.target_id.clear();
+    if (stop) return NodeResult::failure("stopped by the user");
+    if (abort) return NodeResult::failure(abort_reason);
+    foreach_complete = true;
+    return NodeResult::success();
+  }
+
+  void finishRow(ReportRow w) {
+    const std::string id = w.target_id;
+    rows[id] = std::move(w);
+    rt.flushLogs();
+    publish(false);
+  }
+
+  SurveyReport buildReport(bool final_report) {
+    SurveyReport r;
+    r.mission = m.name;
+    r.simulated = rt.simulated();
+    for (const auto& t : targets) {
+      auto it = rows.find(t.id);
+      if (it != rows.end()) {
+        r.rows.push_back(it->second);
+      } else if (final_report) {
+        ReportRow w = rowFor(t);
+        w.status = TargetStatus::Skipped;
+        w.reason = stop ? "not flown: stopped by the user"
+                   : abort ? "not flown: " + abort_reason
+                   : saw_foreach ? "not flown" : "not flown: the mission has no <ForEachTarget>";
+        r.rows.push_back(std::move(w));
+      }
+    }
+    r.complete = final_report && foreach_complete;
+    return r;
+  }
+
+  void publish(bool final_report) {
+    if (opt.on_report) opt.on_report(buildReport(final_report));
+  }
+
+  void runSafetyStep(const char* name) {
+    if (reg.find<MissionStep>(name) == nullptr) return;
+    try {
+      auto step = reg.create<MissionStep>(name, ParamSet());
+      if (!step) return;
+      gs->step = name;
+      // Not stoppable: this is what makes the vehicle safe after an abort.
+      const StepResult r = rt.run(*step, m.step_timeout_s, [this] {
+        emitProgress();
+        return false;
+      });
+      if (r.status != StepStatus::Success) {
+        rt.context().event("warning", fmt::format("<{}> after abort failed: {}", name, r.reason));
+      }
+    } catch (const std::exception& ex) {
+      rt.context().event("warning", fmt::format("<{}> after abort: {}", name, ex.what()));
+    }
+  }
+
+  RunOutcome run() {
+    installGuards();
+    rt.context().event("mission", fmt::format("mission '{}' starts: {} targets", m.name, targets.size()));
+    const NodeResult r = exec(m.root, ExecCtx{});
+    RunOutcome out;
+    out.stopped_by_user = stop;
+    out.aborted = abort;
+    out.completed = !stop && !abort;
+    out.success = r.ok;
+    out.reason = r.reason;
+    if (stop) {
+      rt.safeStop();
+      rt.idle(m.stop_hover_s);
+    } else if (return_home) {
+      gs->enabled = false;  // a breached budget must not stop the way home
+      progress.step = "ReturnHome";
+      runSafetyStep("ReturnHome");
+      runSafetyStep("Land");
+    }
+    rt.context().event("mission", fmt::format("mission '{}' ends: {}", m.name,
+                                              r.ok ? "success" : r.reason));
+    rt.flushLogs();
+    out.report = buildReport(true);
+    publish(true);
+    return out;
+  }
+};
+
+MissionRunner::MissionRunner(const Mission& mission, const plugin::Registry& registry,
+                             StepRuntime& runtime, std::vector<Target> targets, RunOptions options)
+    : impl_(std::make_unique<Impl>(mission, registry, runtime, std::move(targets),
+                                   std::move(options))) {}
+MissionRunner::~MissionRunner() = default;
+
+RunOutcome MissionRunner::run() { return impl_->run(); }
+
+}  // namespace aerondt::mission

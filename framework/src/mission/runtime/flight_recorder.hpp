@@ -1,0 +1,53 @@
+// The runtime's CSV logs: flight.csv (what the vehicle and the controller
+// knew: odometry, p_d, p_r, force estimate and bias, setpoint, rotor speeds,
+// state, NDT flags) and truth.csv (simulator ground truth, a separate file,
+// never read by control). Column names are the contract with metrics.cpp and
+// tools/plot_experiment.py.
+#pragma once
+
+#include "aerondt/core/types.hpp"
+#include "aerondt/interfaces/interaction_controller.hpp"
+#include "aerondt/log/flight_log.hpp"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace aerondt::mission::detail {
+
+/// Everything one flight.csv row is made of.
+struct FlightSample {
+  int state = 1;
+  int target_index = -1;
+  const Telemetry* tel = nullptr;
+  const ControllerState* ctrl = nullptr;
+  const Setpoint* setpoint = nullptr;
+  Eigen::Vector3d tip_world = Eigen::Vector3d::Zero();
+  double force_normal_n = 0.0;  ///< NaN without a target
+  bool ndt_valid = false;
+  bool ndt_good_stable = false;
+  double ndt_thickness_mm = 0.0;
+};
+
+class FlightRecorder {
+ public:
+  /// Opens dir/flight.csv and, if `with_truth`, dir/truth.csv.
+  FlightRecorder(const std::string& dir, bool with_truth);
+  void flight(double t_s, const FlightSample& s);
+  void truth(double t_s, int state, const GroundTruth& gt);
+  void flush();
+
+  [[nodiscard]] static std::vector<std::string> flightColumns();
+  [[nodiscard]] static std::vector<std::string> truthColumns();
+
+ private:
+  std::unique_ptr<FlightLog> flight_;
+  std::unique_ptr<FlightLog> truth_;
+  std::vector<double> row_;
+  std::vector<double> truth_row_;
+};
+
+/// Roll, pitch, yaw (ZYX) of a rotation.
+[[nodiscard]] Eigen::Vector3d rollPitchYaw(const Eigen::Quaterniond& q);
+
+}  // namespace aerondt::mission::detail

@@ -1,0 +1,167 @@
+#include "maneuvers.hpp"
+
+#include "aerondt/interfaces/interaction_controller.hpp"
+#include "aerondt/trajectory/min_snap.hpp"
+
+#include <cmath>
+#include <vector>
+
+namespace aerondt::mission::detail {
+
+namespace {
+
+Eigen::Matrix3d yawRotation(double yaw_rad) {
+  return Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
+
+/// Goal yaw unwrapped to the nearest equivalent of `from`, so min-snap turns the short way.
+double unwrapNear(double from, double to) { return from + std::remainder(to - from, 2.0 * M_PI); }
+
+std::optional<std::string> fly(MissionContext& ctx, std::vector<trajectory::Waypoint> wps,
+                               const MoveLimits& limits) {
+  trajectory::MinSnapOptions opt;
+  opt.max_vel_mps = limits.max_vel_mps;
+  opt.max_acc_mps2 = limits.max_acc_mps2;
+  const trajectory::MinSnapResult r = trajectory::generateMinSnap(wps, opt);
+  if (!r.ok || r.trajectory.empty()) {
+    return "trajectory_failed: " + (r.reason.empty() ? std::string("empty trajectory") : r.reason);
+  }
+  ctx.controller().setTrajectory(r.trajectory, ctx.now_s());
+  return std::nullopt;
+}
+
+trajectory::Waypoint startWaypoint(MissionContext& ctx) {
+  const ReferenceState& nom = ctx.controller().state().nominal;
+  trajectory::Waypoint w;
+  w.position = nom.position;
+  w.yaw_rad = nom.yaw_rad;
+  // A move that starts while the previous one still runs keeps its velocity,
+  // so the nominal stays continuous (no step in p_d fed to the admittance).
+  if (!ctx.controller().state().trajectory_finished && nom.velocity.norm() > 1e-3) {
+    w.velocity = nom.velocity;
+  }
+  return w;
+}
+
+}  // namespace
+
+double facingYaw(const Eigen::Vector3d& normal, double fallback_yaw_rad) {
+  const Eigen::Vector2d h(-normal.x(), -normal.y());
+  if (h.norm() < 0.2) return fallback_yaw_rad;  // within ~78 deg of vertical: cannot face it
+  return std::atan2(h.y(), h.x());
+}
+
+Eigen::Vector3d bodyForTip(const Eigen::Vector3d& tip_world, double yaw_rad, const VehicleInfo& v) {
+  return tip_world - yawRotation(yaw_rad) * v.probe_tip_body;
+}
+
+Eigen::Vector3d tipFromPose(const Pose& pose, const VehicleInfo& v) {
+  return pose.transform(v.probe_tip_body);
+}
+
+Pose standoffPose(const Target& t, double standoff_m, const VehicleInfo& v,
+                  double fallback_yaw_rad) {
+  const double yaw = facingYaw(t.normal, fallback_yaw_rad);
+  const Eigen::Vector3d tip = t.position + standoff_m * t.normal.normalized();
+  return Pose::fromYaw(bodyForTip(tip, yaw, v), yaw);
+}
+
+double tipDistance(const Target& t, const Eigen::Vector3d& tip_world) {
+  return t.normal.normalized().dot(tip_world - t.position);
+}
+
+double tangentError(const Target& t, const Eigen::Vector3d& tip_world) {
+  const Eigen::Vector3d n = t.normal.normalized();
+  const Eigen::Vector3d d = tip_world - t.position;
+  return (d - n.dot(d) * n).norm();
+}
+
+Eigen::Vector3d sideDirection(const Eigen::Vector3d& normal) {
+  Eigen::Vector3d s = Eigen::Vector3d::UnitZ().cross(-normal);  // left of the facing direction
+  if (s.norm() < 1e-6) return Eigen::Vector3d::UnitY();
+  return s.normalized();
+}
+
+double forceAlongNormal(MissionContext& ctx, const Target& t) {
+  return ctx.controller().state().force_estimate_world.dot(t.normal.normalized());
+}
+
+std::optional<std::string> flyTo(MissionContext& ctx, const Eigen::Vector3d& goal,
+                                 double goal_yaw_rad, const MoveLimits& limits) {
+  trajectory::Waypoint a = startWaypoint(ctx);
+  trajectory::Waypoint b;
+  b.position = goal;
+  b.yaw_rad = unwrapNear(a.yaw_rad, goal_yaw_rad);
+  if ((b.position - a.position).norm() < 1e-4 && std::abs(b.yaw_rad - a.yaw_rad) < 1e-4) {
+    holdHere(ctx);
+    return std::nullopt;
+  }
+  return fly(ctx, {a, b}, limits);
+}
+
+std::optional<std::string> flyVia(MissionContext& ctx, const Eigen::Vector3d& via,
+                                  double via_yaw_rad, const Eigen::Vector3d& goal,
+                                  double goal_yaw_rad, const MoveLimits& limits) {
+  trajectory::Waypoint a = startWaypoint(ctx);
+  trajectory::Waypoint m;
+  m.position = via;
+  m.yaw_rad = unwrapNear(a.yaw_rad, via_yaw_rad);
+  trajectory::Waypoint b;
+  b.position = goal;
+  b.yaw_rad = unwrapNear(m.yaw_rad, goal_yaw_rad);
+  return fly(ctx, {a, m, b}, limits);
+}
+
+void holdHere(MissionContext& ctx) {
+  const ReferenceState& nom = ctx.controller().state().nominal;
+  ReferenceState h;
+  h.position = nom.position;
+  h.yaw_rad = nom.yaw_rad;
+  const Pose& odom = ctx.telemetry().pose;
+  if ((odom.position - nom.position).norm() > 0.3) {  // nominal meaningless: hold where we are
+    h.position = odom.position;
+    h.yaw_rad = odom.yaw_rad();
+  }
+  ctx.controller().hold(h);
+}
+
+std::optional<std::string> flyDetach(MissionContext& ctx, const Target& t,
+                                     const DetachShape& shape, const MoveLimits& limits) {
+  const Eigen::Vector3d n = t.normal.normalized();
+  const ReferenceState& nom = ctx.controller().state().nominal;
+  const Eigen::Vector3d via = nom.position + shape.back_m * n + shape.side_m * sideDirection(n);
+  const double via_yaw = nom.yaw_rad + deg2rad(shape.yaw_deg);
+  const Pose goal = standoffPose(t, shape.standoff_m, ctx.vehicle(), nom.yaw_rad);
+  return flyVia(ctx, via, via_yaw, goal.position, goal.yaw_rad(), limits);
+}
+
+std::optional<std::string> flyBackoff(MissionContext& ctx, const Target& t, double standoff_m,
+                                      bool twist) {
+  const MoveLimits limits{};
+  if (twist) {
+    DetachShape shape;
+    shape.standoff_m = standoff_m;
+    return flyDetach(ctx, t, shape, limits);
+  }
+  const ReferenceState& nom = ctx.controller().state().nominal;
+  const Eigen::Vector3d tip = tipFromPose(Pose::fromYaw(nom.position, nom.yaw_rad), ctx.vehicle());
+  const double dist = tipDistance(t, tip);
+  if (dist >= standoff_m) {
+    holdHere(ctx);
+    return std::nullopt;
+  }
+  const Eigen::Vector3d goal = nom.position + (standoff_m - dist) * t.normal.normalized();
+  return flyTo(ctx, goal, nom.yaw_rad, limits);
+}
+
+bool arrived(MissionContext& ctx, double tol_m, double speed_mps) {
+  const ControllerState& s = ctx.controller().state();
+  if (!s.trajectory_finished) return false;
+  const Telemetry& tel = ctx.telemetry();
+  // Against the nominal p_d, not p_r: a probe still held by the magnet keeps
+  // p_r (and the vehicle) near the wall while p_d has left.
+  return (tel.pose.position - s.nominal.position).norm() < tol_m &&
+         tel.twist.linear_world.norm() < speed_mps;
+}
+
+}  // namespace aerondt::mission::detail

@@ -1,0 +1,86 @@
+// Geometry and trajectories shared by the inspection steps and the runtime's
+// safe stop: where the vehicle must be to face a target at a standoff, the
+// straight minimum-snap moves between poses, the detach twist and the back-off
+// to the standoff. Everything is a pure function of its inputs.
+#pragma once
+
+#include "aerondt/core/types.hpp"
+#include "aerondt/interfaces/mission_step.hpp"
+#include "aerondt/trajectory/reference.hpp"
+
+#include <optional>
+#include <string>
+
+namespace aerondt::mission::detail {
+
+/// Yaw that points body +x against the horizontal part of the outward
+/// normal; `fallback_yaw_rad` when the normal is (nearly) vertical.
+[[nodiscard]] double facingYaw(const Eigen::Vector3d& normal, double fallback_yaw_rad);
+
+/// Body position that puts the probe tip at `tip_world` with the given yaw.
+[[nodiscard]] Eigen::Vector3d bodyForTip(const Eigen::Vector3d& tip_world, double yaw_rad,
+                                         const VehicleInfo& v);
+
+/// Probe tip in the world from the odometry pose.
+[[nodiscard]] Eigen::Vector3d tipFromPose(const Pose& pose, const VehicleInfo& v);
+
+/// Pose of the body with the probe tip `standoff_m` off the target along its
+/// normal, facing it.
+[[nodiscard]] Pose standoffPose(const Target& t, double standoff_m, const VehicleInfo& v,
+                                double fallback_yaw_rad);
+
+/// Signed distance of the probe tip in front of the target's surface plane.
+[[nodiscard]] double tipDistance(const Target& t, const Eigen::Vector3d& tip_world);
+
+/// Error of the probe tip from the target in the surface tangent plane.
+[[nodiscard]] double tangentError(const Target& t, const Eigen::Vector3d& tip_world);
+
+/// Unit horizontal tangent of the surface, "to the left" when facing it.
+[[nodiscard]] Eigen::Vector3d sideDirection(const Eigen::Vector3d& normal);
+
+/// Estimated external force along the target normal (positive: the wall
+/// pushes the vehicle away, i.e. the probe presses on it).
+[[nodiscard]] double forceAlongNormal(MissionContext& ctx, const Target& t);
+
+struct MoveLimits {
+  double max_vel_mps = 0.5;   ///< Table I
+  double max_acc_mps2 = 0.25; ///< Table I
+};
+
+/// Straight rest-to-rest minimum-snap move from the current nominal state to
+/// `goal` (position and yaw), handed to the controller. Returns a reason on failure.
+[[nodiscard]] std::optional<std::string> flyTo(MissionContext& ctx, const Eigen::Vector3d& goal,
+                                               double goal_yaw_rad, const MoveLimits& limits);
+/// Same through an intermediate waypoint.
+[[nodiscard]] std::optional<std::string> flyVia(MissionContext& ctx, const Eigen::Vector3d& via,
+                                                double via_yaw_rad, const Eigen::Vector3d& goal,
+                                                double goal_yaw_rad, const MoveLimits& limits);
+
+/// Holds the current nominal position (or the odometry if the nominal is far off).
+void holdHere(MissionContext& ctx);
+
+/// The detach twist (paper, Section "Inspection algorithm"): yaw by
+/// `yaw_deg` while moving `back_m` away along the normal and `side_m`
+/// sideways, then to the standoff facing the target again.
+struct DetachShape {
+  double yaw_deg = 60.0;
+  double back_m = 0.25;
+  double side_m = -0.15;  // against the yaw: the tip stays near the contact point
+  double standoff_m = 0.5;
+};
+[[nodiscard]] std::optional<std::string> flyDetach(MissionContext& ctx, const Target& t,
+                                                   const DetachShape& shape,
+                                                   const MoveLimits& limits);
+
+/// Safe back-off to the standoff along the normal: with the detach twist if
+/// the probe may still be attached (`twist`), straight otherwise.
+[[nodiscard]] std::optional<std::string> flyBackoff(MissionContext& ctx, const Target& t,
+                                                    double standoff_m, bool twist);
+
+/// True when the nominal trajectory is finished and the odometry is within
+/// `tol_m` of the nominal p_d end point and slower than `speed_mps`.
+[[nodiscard]] bool arrived(MissionContext& ctx, double tol_m, double speed_mps);
+
+[[nodiscard]] constexpr double deg2rad(double d) { return d * 3.14159265358979323846 / 180.0; }
+
+}  // namespace aerondt::mission::detail

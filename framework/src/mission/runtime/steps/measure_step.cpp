@@ -1,0 +1,137 @@
+// Perform Measurement (paper state 5): dispense couplant, feed every raw
+// reading of the payload to the NdtSensor, and succeed once the readings have
+// been "good and stable" without a break for hold_s; the recorded thickness is
+// the median of that stable run. While measuring, the contact is watched: a
+// force along the normal below lost_threshold_n for lost_debounce_s is
+// contact_lost, above max_force_n is force_limit.
+#include "step_base.hpp"
+#include "steps.hpp"
+
+#include "aerondt/interfaces/ndt_sensor.hpp"
+#include "aerondt/interfaces/platform.hpp"
+#include "aerondt/mission/builtin_steps.hpp"
+
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+namespace aerondt::mission::detail {
+
+namespace {
+
+class Measure final : public StepBase {
+ public:
+  explicit Measure(const ParamSet& p) : StepBase("Measure", p, true) { run_.reserve(512); }
+
+ private:
+  std::optional<std::string> onStart(MissionContext& ctx) override {
+    if (!target()) return "no_target: Measure needs a current target";
+    if (!ctx.ndtSensor()) return "no_ndt_sensor: the mission declares no NDT sensor";
+    ctx.ndtSensor()->reset();
+    (void)ctx.platform().takeNdtReading();  // drop a reading taken before this contact
+    stable_since_.reset();
+    low_since_.reset();
+    run_.clear();
+    last_reason_ = "no reading";
+    readings_ = 0;
+    const double ml = params().real("couplant_ml");
+    if (ml > 0.0) {
+      std::string why;
+      if (ctx.platform().dispenseCouplant(ml, &why)) {
+        ctx.event("couplant", "dispensed " + std::to_string(ml) + " ml");
+      } else {
+        ctx.event("warning", "couplant_failed: " + why);
+      }
+    }
+    return std::nullopt;
+  }
+
+  StepResult onTick(MissionContext& ctx) override {
+    const Target& t = *target();
+    const double f = forceAlongNormal(ctx, t);
+    if (f > params().real("max_force_n")) {
+      return fail(ctx, "force_limit: " + std::to_string(f) + " N along the normal", true);
+    }
+    if (f < params().real("lost_threshold_n")) {
+      if (!low_since_) low_since_ = ctx.now_s();
+      if (ctx.now_s() - *low_since_ >= params().real("lost_debounce_s")) {
+        return fail(ctx, "contact_lost: force " + std::to_string(f) + " N along the normal", false);
+      }
+    } else {
+      low_since_.reset();
+    }
+    if (auto raw = ctx.platform().takeNdtReading()) {
+      const NdtMeasurement m = ctx.ndtSensor()->process(*raw);
+      publish(ctx, m);
+      if (m.good_and_stable) {
+        if (!stable_since_) stable_since_ = ctx.now_s();
+        run_.push_back(m);
+      } else {
+        stable_since_.reset();
+        run_.clear();
+        last_reason_ = m.reason.empty() ? "not stable" : m.reason;
+      }
+    }
+    if (stable_since_ && ctx.now_s() - *stable_since_ >= params().real("hold_s") && !run_.empty()) {
+      ctx.reportMeasurement(summarize());
+      return StepResult::success();
+    }
+    return StepResult::running();
+  }
+
+  [[nodiscard]] std::string timeoutReason() const override {
+    return "unstable_measurement: no good and stable run of the required length (" +
+           last_reason_ + ", " + std::to_string(readings_) + " readings)";
+  }
+
+  void publish(MissionContext& ctx, const NdtMeasurement& m) {
+    ++readings_;
+    auto& b = ctx.blackboard();
+    b[bb::kNdtSeq] = static_cast<std::int64_t>(readings_);
+    b[bb::kNdtValid] = m.valid;
+    b[bb::kNdtGoodStable] = m.good_and_stable;
+    b[bb::kNdtThicknessMm] = m.thickness_mm;
+  }
+
+  /// Median thickness and mean quality of the stable run.
+  [[nodiscard]] NdtMeasurement summarize() {
+    NdtMeasurement out = run_.back();
+    std::vector<double> th;
+    th.reserve(run_.size());
+    double q = 0.0;
+    for (const auto& m : run_) {
+      th.push_back(m.thickness_mm);
+      q += m.quality;
+    }
+    std::nth_element(th.begin(), th.begin() + static_cast<std::ptrdiff_t>(th.size() / 2), th.end());
+    out.thickness_mm = th[th.size() / 2];
+    out.quality = q / static_cast<double>(run_.size());
+    out.good_and_stable = true;
+    out.valid = true;
+    return out;
+  }
+
+  std::optional<double> stable_since_;
+  std::optional<double> low_since_;
+  std::vector<NdtMeasurement> run_;
+  std::string last_reason_;
+  long readings_ = 0;
+};
+
+}  // namespace
+
+std::vector<ParamDecl> measureParams() {
+  return {
+      ParamDecl::real("hold_s", 3.0, "s", "good and stable without a break for this long", 0.1, 60.0),
+      ParamDecl::real("couplant_ml", 0.5, "ml", "couplant dispensed at the start (0: none)", 0.0, 10.0),
+      ParamDecl::real("max_force_n", 8.0, "N", "force_limit above this force along the normal", 0.5, 50.0),
+      ParamDecl::real("lost_threshold_n", 0.5, "N", "contact_lost below this force along the normal", 0.0, 20.0),
+      ParamDecl::real("lost_debounce_s", 0.3, "s", "... for this long", 0.0, 5.0),
+      ParamDecl::real("standoff_m", 0.5, "m", "back-off distance on failure", 0.1, 5.0),
+      ParamDecl::real("timeout_s", 20.0, "s", "fails with unstable_measurement after this", 1.0, 600.0),
+  };
+}
+
+std::unique_ptr<MissionStep> makeMeasure(const ParamSet& p) { return std::make_unique<Measure>(p); }
+
+}  // namespace aerondt::mission::detail

@@ -1,0 +1,138 @@
+// Move Forward / Contact (paper state 4): a slow minimum-snap move along the
+// inward normal to a goal depth beyond the surface of force_n / K_n, K_n the
+// admittance stiffness along the normal, so that the steady-state contact
+// force is the desired one (paper, "System Evaluation"). Contact is detected
+// when the estimated force along the normal exceeds threshold_n for
+// debounce_s; the step succeeds once in contact the move has ended and the
+// force had settle_s to settle, so Measure starts at the regulated force.
+#include "step_base.hpp"
+#include "steps.hpp"
+
+#include "aerondt/mission/builtin_steps.hpp"
+
+namespace aerondt::mission::detail {
+
+namespace {
+
+class MoveForward final : public StepBase {
+ public:
+  explicit MoveForward(const ParamSet& p) : StepBase("MoveForward", p, true) {}
+
+ private:
+  std::optional<std::string> onStart(MissionContext& ctx) override {
+    const Target* t = target();
+    if (!t) return "no_target: MoveForward needs a current target";
+    above_since_.reset();
+    finished_since_.reset();
+    contact_ = false;
+    const Eigen::Vector3d n = t->normal.normalized();
+    const double k = ctx.controller().stiffnessAlong(n);
+    const double force = params().real("force_n");
+    // Without a stiffness (a controller that cannot say) aim at the surface
+    // plus rigid_depth_m: the probe mount's stroke takes it up.
+    const double depth = k > 1e-6 ? force / k : params().real("rigid_depth_m");
+    yaw_ = ctx.controller().state().nominal.yaw_rad;
+    goal_ = bodyForTip(t->position - depth * n, yaw_, ctx.vehicle());
+    start_tip_dist_ = tipDistance(*t, tipFromPose(ctx.telemetry().pose, ctx.vehicle()));
+    ctx.event("contact_goal", "depth " + std::to_string(depth) + " m beyond the surface (K_n " +
+                                  std::to_string(k) + " N/m)");
+    // Two moves: briskly to slow_distance_m off the surface, then at
+    // contact speed through the surface to the goal depth, so the probe
+    // touches slowly (the impact is what excites the mount and the magnet).
+    const double slow = params().real("slow_distance_m");
+    const Eigen::Vector3d nominal_tip =
+        tipFromPose(Pose::fromYaw(ctx.controller().state().nominal.position, yaw_), ctx.vehicle());
+    if (tipDistance(*t, nominal_tip) > slow + 0.02) {
+      phase_ = Phase::Brisk;
+      return flyTo(ctx, bodyForTip(t->position + slow * n, yaw_, ctx.vehicle()), yaw_,
+                   {params().real("approach_speed_mps"), params().real("max_acc_mps2")});
+    }
+    phase_ = Phase::Slow;
+    return flyTo(ctx, goal_, yaw_, {params().real("speed_mps"), params().real("max_acc_mps2")});
+  }
+
+  StepResult onTick(MissionContext& ctx) override {
+    const Target& t = *target();
+    const double f = forceAlongNormal(ctx, t);
+    if (f > params().real("max_force_n")) {
+      return fail(ctx, "force_limit: " + std::to_string(f) + " N along the normal", true);
+    }
+    const bool finished = ctx.controller().state().trajectory_finished;
+    if (phase_ == Phase::Brisk && finished) {
+      phase_ = Phase::Slow;
+      if (auto err = flyTo(ctx, goal_, yaw_, {params().real("speed_mps"), params().real("max_acc_mps2")})) {
+        return fail(ctx, *err, false);
+      }
+      return StepResult::running();
+    }
+    if (!contact_) {
+      if (f > params().real("threshold_n")) {
+        if (!above_since_) above_since_ = ctx.now_s();
+        if (ctx.now_s() - *above_since_ >= params().real("debounce_s")) {
+          contact_ = true;
+          const Eigen::Vector3d tip = tipFromPose(ctx.telemetry().pose, ctx.vehicle());
+          ctx.blackboard()[bb::kContactPoint] = tip;
+          ctx.event("contact", "contact at " + std::to_string(f) + " N, tip " +
+                                   std::to_string(tipDistance(t, tip)) + " m from the target plane");
+        }
+      } else {
+        above_since_.reset();
+      }
+    }
+    const double travel =
+        start_tip_dist_ - tipDistance(t, tipFromPose(ctx.telemetry().pose, ctx.vehicle()));
+    if (!contact_ && travel > params().real("max_travel_m")) {
+      return fail(ctx, "no_contact: no contact within " + std::to_string(travel) + " m travel",
+                  false);
+    }
+    if (phase_ == Phase::Slow && finished) {
+      if (!finished_since_) finished_since_ = ctx.now_s();
+      const double waited = ctx.now_s() - *finished_since_;
+      // In contact: done once the goal depth is reached and the force had
+      // settle_s to settle, so Measure starts at the regulated force.
+      if (contact_ && waited >= params().real("settle_s")) return StepResult::success();
+      if (!contact_ && waited > params().real("no_contact_wait_s")) {
+        return fail(ctx, "no_contact: reached the goal depth without contact", false);
+      }
+    }
+    return StepResult::running();
+  }
+
+  [[nodiscard]] std::string timeoutReason() const override { return "no_contact: timeout"; }
+
+  enum class Phase { Brisk, Slow };
+  Phase phase_ = Phase::Brisk;
+  bool contact_ = false;
+  Eigen::Vector3d goal_ = Eigen::Vector3d::Zero();
+  double yaw_ = 0.0;
+  double start_tip_dist_ = 0.0;
+  std::optional<double> above_since_;
+  std::optional<double> finished_since_;
+};
+
+}  // namespace
+
+std::vector<ParamDecl> moveForwardParams() {
+  return {
+      ParamDecl::real("force_n", 2.0, "N", "desired contact force (paper: 2 N); depth = force_n / K_n", 0.1, 20.0),
+      ParamDecl::real("threshold_n", 1.0, "N", "contact when the force along the normal exceeds this", 0.1, 20.0),
+      ParamDecl::real("debounce_s", 0.1, "s", "... for this long", 0.0, 2.0),
+      ParamDecl::real("approach_speed_mps", 0.25, "m/s", "speed limit down to slow_distance_m", 0.02, 0.5),
+      ParamDecl::real("slow_distance_m", 0.05, "m", "probe distance from the surface where the slow move starts", 0.0, 1.0),
+      ParamDecl::real("speed_mps", 0.03, "m/s", "speed limit of the slow move through contact", 0.005, 0.5),
+      ParamDecl::real("max_acc_mps2", 0.1, "m/s^2", "acceleration limit of the move", 0.01, 1.0),
+      ParamDecl::real("max_travel_m", 0.8, "m", "no_contact when the probe travels further than this", 0.05, 5.0),
+      ParamDecl::real("max_force_n", 8.0, "N", "force_limit above this force along the normal", 0.5, 50.0),
+      ParamDecl::real("settle_s", 1.0, "s", "in contact: force settling time after the move ended", 0.0, 10.0),
+      ParamDecl::real("no_contact_wait_s", 1.5, "s", "no_contact this long after the move ended", 0.0, 10.0),
+      ParamDecl::real("rigid_depth_m", 0.02, "m", "goal depth when the controller has no admittance", 0.0, 0.2),
+      ParamDecl::real("standoff_m", 0.5, "m", "back-off distance on failure", 0.1, 5.0),
+      ParamDecl::real("timeout_s", 40.0, "s", "fails with no_contact after this", 1.0, 600.0),
+  };
+}
+
+std::unique_ptr<MissionStep> makeMoveForward(const ParamSet& p) {
+  return std::make_unique<MoveForward>(p);
+}
+
+}  // namespace aerondt::mission::detail

@@ -1,0 +1,147 @@
+// Hover (hold the current nominal position for duration_s), Wait (let time
+// pass, the controller keeps whatever it follows), ReturnHome (to the pose at
+// start) and Land (descend to ground_z_m).
+#include "step_base.hpp"
+#include "steps.hpp"
+
+#include "aerondt/interfaces/approach_planner.hpp"
+#include "aerondt/mission/builtin_steps.hpp"
+
+#include <cmath>
+
+namespace aerondt::mission::detail {
+
+namespace {
+
+class Hover final : public StepBase {
+ public:
+  Hover(const ParamSet& p, bool hold) : StepBase(hold ? "Hover" : "Wait", p, false), hold_(hold) {}
+
+ private:
+  std::optional<std::string> onStart(MissionContext& ctx) override {
+    if (hold_) holdHere(ctx);
+    return std::nullopt;
+  }
+  StepResult onTick(MissionContext& ctx) override {
+    return elapsed_s(ctx) >= params().real("duration_s") ? StepResult::success()
+                                                          : StepResult::running();
+  }
+  bool hold_;
+};
+
+class ReturnHome final : public StepBase {
+ public:
+  explicit ReturnHome(const ParamSet& p) : StepBase("ReturnHome", p, false) {}
+
+ private:
+  std::optional<std::string> onStart(MissionContext& ctx) override {
+    auto& b = ctx.blackboard();
+    auto pit = b.find(bb::kHomePosition);
+    if (pit == b.end() || !std::holds_alternative<Eigen::Vector3d>(pit->second)) {
+      return std::string("no_home: the runtime recorded no home pose");
+    }
+    home_ = std::get<Eigen::Vector3d>(pit->second);
+    auto yit = b.find(bb::kHomeYawRad);
+    home_yaw_ = (yit != b.end() && std::holds_alternative<double>(yit->second))
+                    ? std::get<double>(yit->second)
+                    : ctx.controller().state().nominal.yaw_rad;
+    ctx.controller().enableAdmittance(false);
+    const MoveLimits lim{params().real("max_vel_mps"), params().real("max_acc_mps2")};
+    if (ApproachPlanner* planner = ctx.planner(); planner && params().flag("use_planner")) {
+      const PlanResult r = planner->plan(ctx.telemetry().pose, Pose::fromYaw(home_, home_yaw_),
+                                         Deadline::in(params().real("planning_time_s")));
+      if (r.ok() && !r.trajectory.empty()) {
+        ctx.controller().setTrajectory(r.trajectory, ctx.now_s());
+        return std::nullopt;
+      }
+      ctx.event("warning", std::string("ReturnHome: planner ") + toString(r.status) +
+                               ", flying straight");
+    }
+    return flyTo(ctx, home_, home_yaw_, lim);
+  }
+  StepResult onTick(MissionContext& ctx) override {
+    const double err = (ctx.telemetry().pose.position - home_).norm();
+    return arrived(ctx, params().real("position_tol_m"), 0.1) && err < params().real("position_tol_m")
+               ? StepResult::success()
+               : StepResult::running();
+  }
+  [[nodiscard]] std::string timeoutReason() const override { return "home_timeout"; }
+  Eigen::Vector3d home_ = Eigen::Vector3d::Zero();
+  double home_yaw_ = 0.0;
+};
+
+class Land final : public StepBase {
+ public:
+  explicit Land(const ParamSet& p) : StepBase("Land", p, false) {}
+
+ private:
+  std::optional<std::string> onStart(MissionContext& ctx) override {
+    ctx.controller().enableAdmittance(false);
+    const ReferenceState& nom = ctx.controller().state().nominal;
+    // The cage bottom touches the ground when the body is one cage radius above it.
+    goal_ = nom.position;
+    goal_.z() = params().real("ground_z_m") + ctx.vehicle().cage_radius_m;
+    slow_since_.reset();
+    return flyTo(ctx, goal_, nom.yaw_rad, {params().real("descent_mps"), 0.25});
+  }
+  StepResult onTick(MissionContext& ctx) override {
+    const Telemetry& tel = ctx.telemetry();
+    if (arrived(ctx, 0.05, 0.05)) return done(ctx);
+    // Touched down on something above the expected ground: stopped while the
+    // nominal is still below the vehicle.
+    const bool below = ctx.controller().state().nominal.position.z() < tel.pose.position.z() - 0.05;
+    if (below && std::abs(tel.twist.linear_world.z()) < 0.02) {
+      if (!slow_since_) slow_since_ = ctx.now_s();
+      if (ctx.now_s() - *slow_since_ > 1.0) return done(ctx);
+    } else {
+      slow_since_.reset();
+    }
+    return StepResult::running();
+  }
+  StepResult done(MissionContext& ctx) {
+    ReferenceState h;
+    h.position = ctx.telemetry().pose.position;
+    h.yaw_rad = ctx.telemetry().pose.yaw_rad();
+    ctx.controller().hold(h);  // do not keep pushing into the ground
+    return StepResult::success();
+  }
+  [[nodiscard]] std::string timeoutReason() const override { return "land_timeout"; }
+  Eigen::Vector3d goal_ = Eigen::Vector3d::Zero();
+  std::optional<double> slow_since_;
+};
+
+}  // namespace
+
+std::vector<ParamDecl> hoverParams() {
+  return {
+      ParamDecl::real("duration_s", 2.0, "s", "how long", 0.0, 3600.0),
+      ParamDecl::real("timeout_s", 3600.0, "s", "upper bound", 1.0, 36000.0),
+  };
+}
+std::unique_ptr<MissionStep> makeHover(const ParamSet& p) { return std::make_unique<Hover>(p, true); }
+std::unique_ptr<MissionStep> makeWait(const ParamSet& p) { return std::make_unique<Hover>(p, false); }
+
+std::vector<ParamDecl> returnHomeParams() {
+  return {
+      ParamDecl::real("max_vel_mps", 0.5, "m/s", "trajectory speed limit (Table I)", 0.05, 3.0),
+      ParamDecl::real("max_acc_mps2", 0.25, "m/s^2", "trajectory acceleration limit (Table I)", 0.05, 5.0),
+      ParamDecl::real("position_tol_m", 0.1, "m", "arrival tolerance", 0.01, 2.0),
+      ParamDecl::flag("use_planner", true, "plan through the mission's ApproachPlanner if it has one"),
+      ParamDecl::real("planning_time_s", 5.0, "s", "planner compute-time limit", 0.1, 120.0),
+      ParamDecl::real("timeout_s", 300.0, "s", "fails with home_timeout after this", 1.0, 36000.0),
+  };
+}
+std::unique_ptr<MissionStep> makeReturnHome(const ParamSet& p) {
+  return std::make_unique<ReturnHome>(p);
+}
+
+std::vector<ParamDecl> landParams() {
+  return {
+      ParamDecl::real("ground_z_m", 0.0, "m", "height of the ground below the vehicle", -100.0, 100.0),
+      ParamDecl::real("descent_mps", 0.3, "m/s", "descent speed limit", 0.05, 2.0),
+      ParamDecl::real("timeout_s", 120.0, "s", "fails with land_timeout after this", 1.0, 3600.0),
+  };
+}
+std::unique_ptr<MissionStep> makeLand(const ParamSet& p) { return std::make_unique<Land>(p); }
+
+}  // namespace aerondt::mission::detail

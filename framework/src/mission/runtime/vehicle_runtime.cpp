@@ -1,0 +1,440 @@
+// VehicleRuntime: wires platform, controller, steps and logs on the executor.
+// Module order within a base tick (documented in vehicle_runtime.hpp):
+//   platform (base rate) -> estimator -> reference -> step + guards (50 Hz)
+//   -> control (setpoint to the platform) -> log.
+#include "aerondt/mission/vehicle_runtime.hpp"
+
+#include "aerondt/core/clock.hpp"
+#include "aerondt/core/error.hpp"
+#include "aerondt/log/flight_log.hpp"
+#include "aerondt/mission/builtin_steps.hpp"
+#include "aerondt/runtime/executor.hpp"
+
+#include "flight_recorder.hpp"
+#include "maneuvers.hpp"
+#include "target_stats.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <exception>
+#include <filesystem>
+#include <limits>
+#include <utility>
+
+namespace aerondt::mission {
+
+InspectionState inspectionStateFromName(const std::string& name) {
+  static const std::map<std::string, InspectionState> k{
+      {"Idle", InspectionState::Idle},
+      {"Approach", InspectionState::Approach},
+      {"PrepareContact", InspectionState::PrepareContact},
+      {"MoveForward", InspectionState::MoveForward},
+      {"Contact", InspectionState::MoveForward},
+      {"Measure", InspectionState::Measure},
+      {"Detach", InspectionState::Detach},
+      {"Hover", InspectionState::Hover},
+      {"Wait", InspectionState::Hover},
+      {"ReturnHome", InspectionState::ReturnHome},
+      {"Land", InspectionState::Land},
+      {"SafeStop", InspectionState::SafeStop},
+  };
+  auto it = k.find(name);
+  return it == k.end() ? InspectionState::Idle : it->second;
+}
+
+namespace {
+constexpr double kStepRate_hz = 50.0;
+/// Bound on flying out a halted step's back-off (see step_base.cpp).
+constexpr double kFlyOut_s = 20.0;
+
+/// Rate on the base grid closest to `want_hz` (the executor needs exact dividers).
+double onGrid(double base_hz, double want_hz) {
+  const double div = std::max(1.0, std::round(base_hz / std::max(want_hz, 1e-9)));
+  return base_hz / div;
+}
+
+bool flagOf(const std::map<std::string, ParamValue>& b, const char* key) {
+  auto it = b.find(key);
+  return it != b.end() && std::holds_alternative<bool>(it->second) && std::get<bool>(it->second);
+}
+double realOf(const std::map<std::string, ParamValue>& b, const char* key, double def) {
+  auto it = b.find(key);
+  return it != b.end() && std::holds_alternative<double>(it->second) ? std::get<double>(it->second)
+                                                                      : def;
+}
+std::int64_t intOf(const std::map<std::string, ParamValue>& b, const char* key) {
+  auto it = b.find(key);
+  return it != b.end() && std::holds_alternative<std::int64_t>(it->second)
+             ? std::get<std::int64_t>(it->second)
+             : 0;
+}
+}  // namespace
+
+struct VehicleRuntime::Impl {
+  RuntimeConfig cfg;
+  std::unique_ptr<Platform> platform;
+  std::unique_ptr<InteractionController> controller;
+  std::unique_ptr<NdtSensor> ndt;
+  std::unique_ptr<ApproachPlanner> planner;
+  std::shared_ptr<const WorldMap> map;
+
+  std::unique_ptr<SimClock> sim_clock;
+  std::unique_ptr<WallClock> wall_clock;
+  std::unique_ptr<Executor> exec;
+  std::unique_ptr<EventLog> events;
+  std::unique_ptr<detail::FlightRecorder> recorder;
+
+  VehicleInfo info;
+  Pose home;
+  Setpoint setpoint;
+  std::map<std::string, ParamValue> blackboard;
+  std::optional<Target> target;
+  int target_index = -1;
+  detail::TargetStats stats;
+  std::int64_t ndt_seq_seen = 0;
+
+  InspectionState state = InspectionState::Idle;
+  std::string state_name = "Idle";
+  MissionStep* active = nullptr;
+  StepResult result;
+  bool halt_needed = false;
+  std::vector<std::pair<std::string, Guard>> guards;
+
+  [[nodiscard]] double now() const {
+    return sim_clock ? sim_clock->now_s() : wall_clock->now_s();
+  }
+};
+
+VehicleRuntime::VehicleRuntime(RuntimeConfig cfg, std::unique_ptr<Platform> platform,
+                               std::unique_ptr<InteractionController> controller,
+                               std::unique_ptr<NdtSensor> ndt,
+                               std::unique_ptr<ApproachPlanner> planner,
+                               std::shared_ptr<const WorldMap> map)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& I = *impl_;
+  AERONDT_THROW_UNLESS(platform != nullptr, "VehicleRuntime needs a platform");
+  AERONDT_THROW_UNLESS(controller != nullptr, "VehicleRuntime needs a controller");
+  I.cfg = std::move(cfg);
+  I.platform = std::move(platform);
+  I.controller = std::move(controller);
+  I.ndt = std::move(ndt);
+  I.planner = std::move(planner);
+  I.map = std::move(map);
+
+  const double base_hz = I.platform->update_rate_hz();
+  AERONDT_THROW_UNLESS(std::isfinite(base_hz) && base_hz > 0.0, "platform update rate", base_hz);
+  const Clock* clock = nullptr;
+  if (I.cfg.realtime) {
+    I.wall_clock = std::make_unique<WallClock>();
+    I.exec = std::make_unique<Executor>(base_hz, *I.wall_clock);
+    clock = I.wall_clock.get();
+  } else {
+    I.sim_clock = std::make_unique<SimClock>(0.0);
+    I.exec = std::make_unique<Executor>(base_hz, *I.sim_clock);
+    clock = I.sim_clock.get();
+  }
+
+  if (!I.cfg.out_dir.empty()) {
+    std::filesystem::create_directories(I.cfg.out_dir);
+    I.events = std::make_unique<EventLog>(I.cfg.out_dir + "/events.jsonl");
+  }
+
+  const ComponentContext cctx{clock, I.events.get(), I.cfg.seed};
+  I.platform->activate(cctx);
+  I.controller->activate(cctx);
+  if (I.ndt) I.ndt->activate(cctx);
+  if (I.planner) I.planner->activate(cctx);
+  if (I.planner && I.map) I.planner->setMap(I.map);
+
+  I.info = I.platform->info();
+  I.controller->setVehicle(I.info);
+  I.platform->update(I.now());
+  I.home = I.platform->telemetry().pose;
+  ReferenceState hold;
+  hold.position = I.home.position;
+  hold.yaw_rad = I.home.yaw_rad();
+  I.controller->hold(hold);
+
+  if (!I.cfg.out_dir.empty()) {
+    I.recorder = std::make_unique<detail::FlightRecorder>(I.cfg.out_dir,
+                                                          I.platform->groundTruth().has_value());
+  }
+
+  // --- the tick order -------------------------------------------------------
+  Impl* ip = impl_.get();
+  I.exec->add("platform", base_hz, [ip](double t) { ip->platform->update(t); });
+  const ControllerRates rates = I.controller->rates();
+  I.exec->add("estimator", onGrid(base_hz, rates.estimator_hz),
+              [ip](double) { ip->controller->updateEstimator(ip->platform->telemetry()); });
+  I.exec->add("reference", onGrid(base_hz, rates.reference_hz),
+              [ip](double t) { ip->controller->updateReference(t); });
+  I.exec->add("step", onGrid(base_hz, kStepRate_hz), [this](double) { stepTick(); });
+  I.exec->add("control", onGrid(base_hz, rates.control_hz), [ip](double t) {
+    ip->setpoint = ip->controller->computeSetpoint(ip->platform->telemetry());
+    ip->setpoint.t_s = t;
+    ip->platform->command(ip->setpoint);
+  });
+  if (I.recorder) {
+    I.exec->add("log", onGrid(base_hz, I.cfg.log_rate_hz), [this](double t) { logRow(t); });
+  }
+
+  nlohmann::json start{{"seed", I.cfg.seed},
+                       {"realtime", I.cfg.realtime},
+                       {"platform_rate_hz", base_hz},
+                       {"vehicle", I.info.name},
+                       {"simulated", I.info.simulated},
+                       {"order", I.exec->order()}};
+  if (I.events) I.events->writeJson(I.now(), "start", "runtime started", start.dump());
+  resetHome();
+}
+
+VehicleRuntime::~VehicleRuntime() {
+  Impl& I = *impl_;
+  try {
+    flushLogs();
+  } catch (...) {
+  }
+  if (I.planner) I.planner->deactivate();
+  if (I.ndt) I.ndt->deactivate();
+  I.controller->deactivate();
+  I.platform->deactivate();
+}
+
+void VehicleRuntime::resetHome() {
+  Impl& I = *impl_;
+  I.blackboard[bb::kHomePosition] = I.home.position;
+  I.blackboard[bb::kHomeYawRad] = I.home.yaw_rad();
+}
+
+void VehicleRuntime::stepTick() {
+  Impl& I = *impl_;
+  if (I.target) {
+    const Telemetry& tel = I.platform->telemetry();
+    const Eigen::Vector3d tip = detail::tipFromPose(tel.pose, I.info);
+    const Eigen::Vector3d f = I.controller->state().force_estimate_world;
+    const auto gt = I.platform->groundTruth();
+    I.stats.sample(I.state == InspectionState::Measure, f.dot(I.target->normal.normalized()),
+                   f.norm(), detail::tangentError(*I.target, tip), gt ? &*gt : nullptr);
+  }
+  if (!I.active || I.result.status != StepStatus::Running) return;
+  try {
+    I.result = I.active->tick(*this);
+  } catch (const std::exception& e) {
+    I.result = StepResult::failure(std::string("exception: ") + e.what());
+    I.halt_needed = true;
+  }
+  // NDT readings the step published this tick count for the report row.
+  const std::int64_t seq = intOf(I.blackboard, bb::kNdtSeq);
+  if (seq != I.ndt_seq_seen) {
+    I.ndt_seq_seen = seq;
+    if (I.state == InspectionState::Measure) I.stats.ndtReading(flagOf(I.blackboard, bb::kNdtGoodStable));
+  }
+  if (I.result.status != StepStatus::Running) return;
+  for (const auto& [name, guard] : I.guards) {
+    std::optional<std::string> why;
+    try {
+      why = guard(*this);
+    } catch (const std::exception& e) {
+      why = std::string("guard threw: ") + e.what();
+    }
+    if (why) {
+      I.result = StepResult::failure("guard " + name + ": " + *why);
+      I.halt_needed = true;
+      break;
+    }
+  }
+}
+
+void VehicleRuntime::logRow(double t) {
+  Impl& I = *impl_;
+  const Telemetry& tel = I.platform->telemetry();
+  detail::FlightSample s;
+  s.state = static_cast<int>(I.state);
+  s.target_index = I.target ? I.target_index : -1;
+  s.tel = &tel;
+  s.ctrl = &I.controller->state();
+  s.setpoint = &I.setpoint;
+  s.tip_world = detail::tipFromPose(tel.pose, I.info);
+  s.force_normal_n = I.target ? s.ctrl->force_estimate_world.dot(I.target->normal.normalized())
+                              : std::numeric_limits<double>::quiet_NaN();
+  s.ndt_valid = flagOf(I.blackboard, bb::kNdtValid);
+  s.ndt_good_stable = flagOf(I.blackboard, bb::kNdtGoodStable);
+  s.ndt_thickness_mm = realOf(I.blackboard, bb::kNdtThicknessMm, 0.0);
+  I.recorder->flight(t, s);
+  if (auto gt = I.platform->groundTruth()) I.recorder->truth(t, s.state, *gt);
+}
+
+StepResult VehicleRuntime::run(MissionStep& step, double timeout_s,
+                               const std::function<bool()>& stop) {
+  Impl& I = *impl_;
+  if (I.blackboard.count(bb::kHomePosition) == 0) resetHome();
+  I.active = &step;
+  I.result = StepResult::running();
+  I.halt_needed = false;
+  const double t_start = I.now();
+  try {
+    step.start(*this);
+  } catch (const std::exception& e) {
+    I.result = StepResult::failure(std::string("exception in start: ") + e.what());
+  }
+  const std::string name = I.state_name;
+  const double t_end = timeout_s > 0.0 ? t_start + timeout_s : std::numeric_limits<double>::infinity();
+  while (I.result.status == StepStatus::Running) {
+    if (stop && stop()) {
+      I.result = StepResult::failure("stopped");
+      I.halt_needed = true;
+      break;
+    }
+    if (I.now() >= t_end) {
+      I.result = StepResult::failure("timeout: " + name + " exceeded " + std::to_string(timeout_s) + " s");
+      I.halt_needed = true;
+      break;
+    }
+    I.exec->step();
+  }
+  I.active = nullptr;
+  StepResult out = I.result;
+  if (I.halt_needed) {
+    step.halt(*this);
+    event("state", "SafeStop");
+    const double t0 = I.now();
+    while (I.now() - t0 < kFlyOut_s && !detail::arrived(*this, 0.1, 0.25)) I.exec->step();
+    detail::holdHere(*this);
+  }
+  nlohmann::json extra{{"status", out.status == StepStatus::Success ? "success" : "failure"},
+                       {"step", name},
+                       {"duration_s", I.now() - t_start}};
+  if (!out.reason.empty()) extra["reason"] = out.reason;
+  if (I.events) {
+    I.events->writeJson(I.now(), "step", name + (out.status == StepStatus::Success ? " succeeded" : " failed: " + out.reason), extra.dump());
+    if (out.status == StepStatus::Failure) I.events->writeJson(I.now(), "failure", out.reason, extra.dump());
+  }
+  I.state = InspectionState::Idle;
+  I.state_name = "Idle";
+  if (I.recorder) I.recorder->flush();
+  return out;
+}
+
+void VehicleRuntime::idle(double duration_s) {
+  Impl& I = *impl_;
+  const double t_end = I.now() + std::max(0.0, duration_s);
+  while (I.now() < t_end) I.exec->step();
+}
+
+void VehicleRuntime::addGuard(std::string name, Guard g) {
+  impl_->guards.emplace_back(std::move(name), std::move(g));
+}
+
+void VehicleRuntime::setCurrentTarget(const Target* t) {
+  Impl& I = *impl_;
+  if (!t) {
+    I.target.reset();
+    return;
+  }
+  I.target = *t;
+  I.target->normal.normalize();
+  ++I.target_index;
+  I.stats.reset(I.now());
+  if (I.events) {
+    const Eigen::Vector3d& p = I.target->position;
+    const Eigen::Vector3d& n = I.target->normal;
+    nlohmann::json extra{{"index", I.target_index},
+                         {"id", I.target->id},
+                         {"position", {p.x(), p.y(), p.z()}},
+                         {"normal", {n.x(), n.y(), n.z()}}};
+    I.events->writeJson(I.now(), "target", "target " + I.target->id, extra.dump());
+  }
+}
+
+TargetSummary VehicleRuntime::takeTargetSummary() {
+  Impl& I = *impl_;
+  TargetSummary s = I.stats.summary(I.now());
+  I.stats.reset(I.now());
+  return s;
+}
+
+void VehicleRuntime::safeStop() {
+  Impl& I = *impl_;
+  event("state", "SafeStop");
+  const ControllerState& c = I.controller->state();
+  bool in_contact = c.admittance_enabled;
+  if (I.target) {
+    const Eigen::Vector3d tip = detail::tipFromPose(I.platform->telemetry().pose, I.info);
+    const double dist = detail::tipDistance(*I.target, tip);
+    in_contact = in_contact && dist < 0.5;
+    std::optional<std::string> err;
+    if (in_contact || dist < 0.45) err = detail::flyBackoff(*this, *I.target, 0.5, in_contact);
+    else detail::holdHere(*this);
+    if (err) {
+      event("warning", "safeStop: " + *err);
+      detail::holdHere(*this);
+    }
+  } else {
+    detail::holdHere(*this);
+  }
+  const double t0 = I.now();
+  while (I.now() - t0 < kFlyOut_s && !detail::arrived(*this, 0.1, 0.25)) I.exec->step();
+  detail::holdHere(*this);
+  I.state = InspectionState::Idle;
+  I.state_name = "Idle";
+  flushLogs();
+}
+
+void VehicleRuntime::flushLogs() {
+  if (impl_->recorder) impl_->recorder->flush();
+}
+
+const RuntimeConfig& VehicleRuntime::config() const { return impl_->cfg; }
+const Pose& VehicleRuntime::homePose() const { return impl_->home; }
+int VehicleRuntime::stateId() const { return static_cast<int>(impl_->state); }
+const Setpoint& VehicleRuntime::lastSetpoint() const { return impl_->setpoint; }
+std::optional<GroundTruth> VehicleRuntime::groundTruth() const {
+  return impl_->platform->groundTruth();
+}
+
+double VehicleRuntime::now_s() const { return impl_->now(); }
+const Telemetry& VehicleRuntime::telemetry() const { return impl_->platform->telemetry(); }
+const VehicleInfo& VehicleRuntime::vehicle() const { return impl_->info; }
+Platform& VehicleRuntime::platform() { return *impl_->platform; }
+InteractionController& VehicleRuntime::controller() { return *impl_->controller; }
+NdtSensor* VehicleRuntime::ndtSensor() { return impl_->ndt.get(); }
+ApproachPlanner* VehicleRuntime::planner() { return impl_->planner.get(); }
+std::shared_ptr<const WorldMap> VehicleRuntime::map() const { return impl_->map; }
+const Target* VehicleRuntime::currentTarget() const {
+  return impl_->target ? &*impl_->target : nullptr;
+}
+std::map<std::string, ParamValue>& VehicleRuntime::blackboard() { return impl_->blackboard; }
+
+void VehicleRuntime::reportMeasurement(const NdtMeasurement& m) {
+  Impl& I = *impl_;
+  I.stats.measurement(m);
+  if (I.events) {
+    nlohmann::json extra{{"thickness_mm", m.thickness_mm},
+                         {"quality", m.quality},
+                         {"echo_count", m.echo_count},
+                         {"target_index", I.target ? I.target_index : -1}};
+    I.events->writeJson(I.now(), "measurement",
+                        "thickness " + std::to_string(m.thickness_mm) + " mm", extra.dump());
+  }
+}
+
+void VehicleRuntime::event(const std::string& kind, const std::string& message) {
+  Impl& I = *impl_;
+  if (kind == "state") {
+    I.state = inspectionStateFromName(message);
+    I.state_name = message;
+    // NDT flags in the log belong to the Measure state only.
+    I.blackboard[bb::kNdtValid] = false;
+    I.blackboard[bb::kNdtGoodStable] = false;
+    if (I.recorder) I.recorder->flush();
+    if (I.events) {
+      nlohmann::json extra{{"state_id", static_cast<int>(I.state)}};
+      I.events->writeJson(I.now(), kind, message, extra.dump());
+    }
+    return;
+  }
+  if (I.events) I.events->write(I.now(), kind, message);
+}
+
+}  // namespace aerondt::mission

@@ -1,0 +1,141 @@
+#include "contact_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace aerondt::contact_controller {
+
+ContactController::ContactController(const ControllerParams& params) : params_(params) {
+  admittance_.configure(params_.admittance);
+  setVehicle(VehicleInfo{});
+}
+
+void ContactController::setVehicle(const VehicleInfo& info) {
+  mass_kg_ = params_.mass_kg > 0.0 ? params_.mass_kg : info.mass_kg;
+  ObserverConfig oc = params_.observer;
+  oc.mass_kg = mass_kg_;
+  oc.thrust_coefficient =
+      params_.thrust_coefficient > 0.0 ? params_.thrust_coefficient : info.thrust_coefficient;
+  oc.rotor_axis_body = info.rotor_axis_body;
+  for (auto& a : oc.rotor_axis_body) {
+    a = a.norm() > 1e-9 ? Eigen::Vector3d(a.normalized()) : Eigen::Vector3d::UnitZ();
+  }
+  const Eigen::Vector3d bias = observer_.bias();
+  observer_.configure(oc);
+  observer_.setBias(bias);
+  pd_ = params_.pd;
+  pd_.max_tilt_rad = params_.max_tilt_rad > 0.0 ? params_.max_tilt_rad : info.max_tilt_rad;
+}
+
+void ContactController::setTrajectory(const SampledTrajectory& traj, double t0_s) {
+  if (traj.empty() || !(traj.dt_s > 0.0) || !std::isfinite(t0_s)) return;
+  traj_ = traj;  // the only allocation: a command, not a loop
+  t0_s_ = t0_s;
+  has_traj_ = true;
+  initialized_ = true;
+  state_.trajectory_finished = false;
+  compose(t0_s);
+}
+
+void ContactController::hold(const ReferenceState& s) {
+  if (!s.position.allFinite() || !std::isfinite(s.yaw_rad)) return;
+  hold_ = ReferenceState{};
+  hold_.position = s.position;
+  hold_.yaw_rad = s.yaw_rad;
+  has_traj_ = false;
+  initialized_ = true;
+  state_.trajectory_finished = true;
+  compose(t_ref_s_);
+}
+
+void ContactController::enableAdmittance(bool on) {
+  const bool allowed = on && params_.mode == Mode::Admittance;
+  if (allowed != state_.admittance_enabled) admittance_.reset();
+  state_.admittance_enabled = allowed;
+  compose(t_ref_s_);
+}
+
+void ContactController::beginBiasEstimation() { observer_.beginBias(); }
+
+void ContactController::endBiasEstimation() {
+  observer_.endBias();
+  state_.force_bias_world = observer_.bias();
+  state_.force_estimate_world = observer_.estimate();
+}
+
+void ContactController::initFromTelemetry(const Telemetry& tel) {
+  if (initialized_ || !tel.pose.position.allFinite()) return;
+  hold_ = ReferenceState{};
+  hold_.position = tel.pose.position;
+  const double yaw = tel.pose.yaw_rad();
+  hold_.yaw_rad = std::isfinite(yaw) ? yaw : 0.0;
+  initialized_ = true;
+  state_.trajectory_finished = true;
+  compose(tel.t_s);
+}
+
+void ContactController::updateEstimator(const Telemetry& tel) {
+  initFromTelemetry(tel);
+  observer_.update(tel);
+  state_.force_estimate_world = observer_.estimate();
+  state_.force_bias_world = observer_.bias();
+}
+
+void ContactController::updateReference(double t_s) {
+  if (!std::isfinite(t_s)) return;
+  if (state_.admittance_enabled) admittance_.update(observer_.estimate());
+  compose(t_s);
+}
+
+void ContactController::compose(double t_s) {
+  t_ref_s_ = t_s;
+  if (has_traj_) {
+    const double tau = t_s - t0_s_;
+    state_.nominal = traj_.at(tau);
+    state_.trajectory_finished = tau >= traj_.duration_s();
+  } else {
+    state_.nominal = hold_;
+  }
+  state_.reference = state_.nominal;
+  if (state_.admittance_enabled) {
+    state_.reference.position += admittance_.offset();
+    if (params_.admittance_rate_feedforward) {
+      state_.reference.velocity += admittance_.offsetRate();
+    }
+    if (params_.admittance_accel_feedforward) {
+      state_.reference.acceleration += admittance_.offsetAcceleration();
+    }
+  }
+}
+
+Setpoint ContactController::computeSetpoint(const Telemetry& tel) {
+  initFromTelemetry(tel);
+  ReferenceState ref = state_.reference;
+  if (params_.extrapolate_reference) {
+    // The reference moves at 50 Hz, the PD at 200 Hz: extrapolate within one
+    // reference period so the PD sees a smooth ramp instead of a staircase.
+    const double tau = std::clamp(tel.t_s - t_ref_s_, 0.0, 1.0 / params_.rates.reference_hz);
+    if (std::isfinite(tau) && tau > 0.0) {
+      ref.position += tau * ref.velocity + 0.5 * tau * tau * ref.acceleration;
+      ref.velocity += tau * ref.acceleration;
+      ref.yaw_rad += tau * ref.yaw_rate_radps;
+    }
+  }
+  const Eigen::Vector3d ff =
+      params_.force_feedback ? observer_.estimate() : Eigen::Vector3d::Zero();
+  return pdSetpoint(pd_, ref, tel, ff, mass_kg_);
+}
+
+double ContactController::stiffnessAlong(const Eigen::Vector3d& dir) const {
+  const double n = dir.norm();
+  if (!(n > 1e-12) || !std::isfinite(n)) return 0.0;
+  const Eigen::Vector3d u = dir / n;
+  if (params_.mode == Mode::Admittance) {
+    return u.dot(params_.admittance.stiffness_npm.cwiseProduct(u));
+  }
+  // Without admittance and force feedback the wall is held by the position
+  // loop alone: m a = m Kp (p_r - p) at rest, so F = m n^T Kp n * depth.
+  return mass_kg_ * u.dot(pd_.kp.cwiseProduct(u));
+}
+
+}  // namespace aerondt::contact_controller

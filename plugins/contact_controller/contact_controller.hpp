@@ -1,0 +1,72 @@
+// The paper's physical-interaction controller as an InteractionController:
+// force observer (100 Hz) -> admittance filter on the nominal trajectory
+// (50 Hz) -> PD with force feed-forward (200 Hz). Mode::PdBaseline is the
+// manual-pilot-like comparison: same PD, no admittance, no force feedback;
+// its observer still runs so the contact force can be logged.
+//
+// Reference composition: p_r = p_d + d, v_r = v_d + d' (d from the admittance
+// filter), a_r = a_d. Adding d'' to a_r as well (parameter
+// admittance_accel_feedforward) makes the vehicle emulate the 0.5 kg virtual
+// mass, which needs force feedback faster than the observer's 1/L = 0.13 s:
+// against the simulated probe mount (250 N/m) that loop rings at ~0.4 Hz and
+// its linearization has a pole pair at +0.02 +- 15i (see the closed-loop test).
+//
+// Commands may arrive in any order: setTrajectory/hold replace the nominal
+// reference at once (the compliant reference is recomposed immediately, so a
+// PD tick before the next 50 Hz update already tracks it); enableAdmittance
+// (false) drops the offset (p_r = p_d), (true) starts it from zero; bias
+// estimation can begin/end at any time, a second begin restarts it. Before any
+// command the controller holds the first pose it sees in telemetry.
+#pragma once
+
+#include "controller_params.hpp"
+
+#include "aerondt/interfaces/interaction_controller.hpp"
+
+namespace aerondt::contact_controller {
+
+class ContactController final : public InteractionController {
+ public:
+  explicit ContactController(const ControllerParams& params);
+
+  [[nodiscard]] ControllerRates rates() const override { return params_.rates; }
+  void setVehicle(const VehicleInfo& info) override;
+
+  void setTrajectory(const SampledTrajectory& traj, double t0_s) override;
+  void hold(const ReferenceState& state) override;
+  void enableAdmittance(bool on) override;
+  void beginBiasEstimation() override;
+  void endBiasEstimation() override;
+
+  void updateEstimator(const Telemetry& tel) override;
+  void updateReference(double t_s) override;
+  [[nodiscard]] Setpoint computeSetpoint(const Telemetry& tel) override;
+
+  [[nodiscard]] const ControllerState& state() const override { return state_; }
+  [[nodiscard]] double stiffnessAlong(const Eigen::Vector3d& dir_world) const override;
+
+  [[nodiscard]] const ControllerParams& params() const { return params_; }
+  [[nodiscard]] const ForceObserver& observer() const { return observer_; }
+  [[nodiscard]] double mass_kg() const { return mass_kg_; }
+
+ private:
+  void initFromTelemetry(const Telemetry& tel);
+  /// Nominal at t, then p_r = p_d + admittance offset (no filter step).
+  void compose(double t_s);
+
+  ControllerParams params_;
+  ForceObserver observer_;
+  AdmittanceFilter admittance_;
+  PdConfig pd_;
+  double mass_kg_ = 2.3;
+
+  SampledTrajectory traj_;
+  double t0_s_ = 0.0;
+  bool has_traj_ = false;
+  bool initialized_ = false;  // a nominal exists (command or first telemetry)
+  ReferenceState hold_;
+  double t_ref_s_ = 0.0;      // time the reference was composed for
+  ControllerState state_;
+};
+
+}  // namespace aerondt::contact_controller

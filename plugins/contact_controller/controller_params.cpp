@@ -1,0 +1,98 @@
+#include "controller_params.hpp"
+
+namespace aerondt::contact_controller {
+
+std::vector<ParamDecl> declarations(Mode mode) {
+  std::vector<ParamDecl> d;
+  if (mode == Mode::Admittance) {
+    d.push_back(ParamDecl::vec3("admittance_mass", Eigen::Vector3d::Constant(0.5), "kg",
+                                "virtual mass M (diagonal x, y, z), Eq. (4)", 1e-3, 100.0));
+    d.push_back(ParamDecl::vec3("admittance_damping", Eigen::Vector3d::Constant(7.5), "N*s/m",
+                                "virtual damping D (diagonal), Eq. (4)", 1e-3, 1e4));
+    d.push_back(ParamDecl::vec3("admittance_stiffness", Eigen::Vector3d(30, 30, 100), "N/m",
+                                "virtual stiffness K (diagonal), Eq. (4); Move Forward places "
+                                "its goal F/K behind the surface",
+                                1e-3, 1e5));
+    d.push_back(ParamDecl::real("admittance_max_offset", 0.5, "m",
+                                "bound on |p_r - p_d| per axis (safety)", 0.0, 5.0));
+    d.push_back(ParamDecl::flag("force_feedback", true,
+                                "subtract f_hat/m in the PD law (Eq. 5)"));
+    d.push_back(ParamDecl::flag("admittance_accel_feedforward", false,
+                                "feed the admittance filter's acceleration into a_r; off by "
+                                "default: with a 0.5 kg virtual mass and a 1/L = 0.13 s force "
+                                "estimate it destabilizes contact on a compliant probe"));
+    d.push_back(ParamDecl::flag("admittance_rate_feedforward", true,
+                                "feed the admittance filter's velocity into v_r"));
+  }
+  d.push_back(ParamDecl::vec3("observer_gain", Eigen::Vector3d::Constant(7.5), "1/s",
+                              "force observer gain L (diagonal), Eq. (2); time constant 1/L",
+                              1e-3, 1e3));
+  d.push_back(ParamDecl::real("lowpass_cutoff", 31.42, "rad/s",
+                              "cutoff of the first-order low-pass after the observer", 1e-2, 1e4));
+  d.push_back(ParamDecl::real("force_saturation", 20.0, "N",
+                              "force estimates above this norm are implausible and clamped",
+                              1e-3, 1e4));
+  d.push_back(ParamDecl::real("thrust_coefficient", 0.0, "N*s^2/rad^2",
+                              "c_f of the quadratic rotor model; 0 = the vehicle's value", 0.0,
+                              1.0));
+  d.push_back(ParamDecl::real("mass_kg", 0.0, "kg", "vehicle mass; 0 = the vehicle's value", 0.0,
+                              1000.0));
+  d.push_back(ParamDecl::vec3("kp", Eigen::Vector3d(14, 14, 20), "1/s^2",
+                              "PD position gain Kp (diagonal), Eq. (5)", 0.0, 1e4));
+  d.push_back(ParamDecl::vec3("kv", Eigen::Vector3d(4, 4, 8), "1/s",
+                              "PD velocity gain Kv (diagonal), Eq. (5)", 0.0, 1e3));
+  d.push_back(ParamDecl::real("k_yaw", 3.0, "1/s", "yaw gain K_psi, Eq. (6)", 0.0, 100.0));
+  d.push_back(ParamDecl::real("max_accel", 5.0, "m/s^2",
+                              "limit on |a_cmd - g e3| (commanded acceleration)", 0.1, 50.0));
+  d.push_back(ParamDecl::real("min_thrust_accel", 0.3 * kGravity, "m/s^2",
+                              "floor on the vertical thrust acceleration", 0.0, 20.0));
+  d.push_back(ParamDecl::real("max_tilt", 0.0, "rad",
+                              "tilt limit of the thrust direction; 0 = the vehicle's value", 0.0,
+                              1.5));
+  d.push_back(ParamDecl::real("max_yaw_rate", 1.0, "rad/s", "limit on the yaw-rate command",
+                              0.01, 10.0));
+  d.push_back(ParamDecl::flag("extrapolate_reference", true,
+                              "PD extrapolates the 50 Hz reference to the 200 Hz tick"));
+  d.push_back(ParamDecl::real("control_hz", 200.0, "Hz", "PD rate", 1.0, 10000.0));
+  d.push_back(ParamDecl::real("estimator_hz", 100.0, "Hz", "force observer rate", 1.0, 10000.0));
+  d.push_back(ParamDecl::real("reference_hz", 50.0, "Hz", "trajectory + admittance rate", 1.0,
+                              10000.0));
+  return d;
+}
+
+ControllerParams fromParamSet(const ParamSet& p, Mode mode) {
+  ControllerParams c;
+  c.mode = mode;
+  c.rates.control_hz = p.real("control_hz");
+  c.rates.estimator_hz = p.real("estimator_hz");
+  c.rates.reference_hz = p.real("reference_hz");
+  c.observer.gain = p.vec3("observer_gain");
+  c.observer.cutoff_radps = p.real("lowpass_cutoff");
+  c.observer.saturation_n = p.real("force_saturation");
+  c.observer.dt_s = 1.0 / c.rates.estimator_hz;
+  c.thrust_coefficient = p.real("thrust_coefficient");
+  c.mass_kg = p.real("mass_kg");
+  c.max_tilt_rad = p.real("max_tilt");
+  c.pd.kp = p.vec3("kp");
+  c.pd.kv = p.vec3("kv");
+  c.pd.k_yaw = p.real("k_yaw");
+  c.pd.max_accel_mps2 = p.real("max_accel");
+  c.pd.min_thrust_accel_mps2 = p.real("min_thrust_accel");
+  c.pd.max_yaw_rate_radps = p.real("max_yaw_rate");
+  c.extrapolate_reference = p.flag("extrapolate_reference");
+  c.admittance.dt_s = 1.0 / c.rates.reference_hz;
+  if (mode == Mode::Admittance) {
+    c.admittance.mass_kg = p.vec3("admittance_mass");
+    c.admittance.damping_nspm = p.vec3("admittance_damping");
+    c.admittance.stiffness_npm = p.vec3("admittance_stiffness");
+    c.admittance.max_offset_m = p.real("admittance_max_offset");
+    c.force_feedback = p.flag("force_feedback");
+    c.admittance_accel_feedforward = p.flag("admittance_accel_feedforward");
+    c.admittance_rate_feedforward = p.flag("admittance_rate_feedforward");
+  } else {
+    c.force_feedback = false;
+  }
+  return c;
+}
+
+}  // namespace aerondt::contact_controller

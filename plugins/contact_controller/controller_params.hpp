@@ -1,0 +1,38 @@
+// Parameters of the contact controllers: declarations (name, unit, default =
+// Table I of the paper, range, help) and their conversion to the module
+// configurations. Diagonal gain matrices are vec3 parameters (x, y, z).
+#pragma once
+
+#include "admittance_filter.hpp"
+#include "force_observer.hpp"
+#include "pd_controller.hpp"
+
+#include "aerondt/core/params.hpp"
+#include "aerondt/interfaces/interaction_controller.hpp"
+
+#include <vector>
+
+namespace aerondt::contact_controller {
+
+enum class Mode { Admittance, PdBaseline };
+
+struct ControllerParams {
+  Mode mode = Mode::Admittance;
+  ObserverConfig observer;     ///< vehicle fields filled by setVehicle
+  AdmittanceConfig admittance;
+  PdConfig pd;
+  ControllerRates rates;
+  double thrust_coefficient = 0.0;  ///< 0: VehicleInfo::thrust_coefficient
+  double mass_kg = 0.0;             ///< 0: VehicleInfo::mass_kg
+  double max_tilt_rad = 0.0;        ///< 0: VehicleInfo::max_tilt_rad
+  bool force_feedback = true;       ///< the -f_hat/m term of Eq. (5)
+  bool admittance_accel_feedforward = false;  ///< add the filter's acceleration to a_r
+  bool admittance_rate_feedforward = true;    ///< add the filter's velocity to v_r
+  bool extrapolate_reference = true;
+};
+
+[[nodiscard]] std::vector<ParamDecl> declarations(Mode mode);
+/// From a ParamSet completed against declarations(mode).
+[[nodiscard]] ControllerParams fromParamSet(const ParamSet& p, Mode mode);
+
+}  // namespace aerondt::contact_controller

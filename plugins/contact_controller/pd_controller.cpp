@@ -1,0 +1,35 @@
+#include "pd_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace aerondt::contact_controller {
+
+Setpoint pdSetpoint(const PdConfig& cfg, const ReferenceState& ref, const Telemetry& tel,
+                    const Eigen::Vector3d& f_hat, double mass_kg) {
+  Setpoint sp;
+  sp.t_s = tel.t_s;
+  const Eigen::Vector3d& p = tel.pose.position;
+  const Eigen::Vector3d& v = tel.twist.linear_world;
+  Eigen::Vector3d a = ref.acceleration + cfg.kp.cwiseProduct(ref.position - p) +
+                      cfg.kv.cwiseProduct(ref.velocity - v) - f_hat / mass_kg;
+  if (!a.allFinite()) a.setZero();  // bad telemetry: hover thrust, no tilt
+  const double an = a.norm();
+  if (an > cfg.max_accel_mps2) a *= cfg.max_accel_mps2 / an;
+
+  Eigen::Vector3d thrust = a + Eigen::Vector3d(0, 0, kGravity);
+  thrust.z() = std::max(thrust.z(), cfg.min_thrust_accel_mps2);
+  // Tilt limit: keep the vertical part (altitude first), shorten the horizontal.
+  const double h = thrust.head<2>().norm();
+  const double h_max = std::tan(cfg.max_tilt_rad) * thrust.z();
+  if (h > h_max && h > 0.0) thrust.head<2>() *= h_max / h;
+  sp.thrust_acceleration_world = thrust;
+
+  const double yaw = tel.pose.yaw_rad();
+  double rate = ref.yaw_rate_radps + cfg.k_yaw * std::remainder(ref.yaw_rad - yaw, 2.0 * M_PI);
+  if (!std::isfinite(rate)) rate = 0.0;
+  sp.yaw_rate_radps = std::clamp(rate, -cfg.max_yaw_rate_radps, cfg.max_yaw_rate_radps);
+  return sp;
+}
+
+}  // namespace aerondt::contact_controller

@@ -1,0 +1,55 @@
+// Fast OctoMap insertion that builds the same map as octomap's own
+// OcTree::insertPointCloud(scan, origin, max_range, lazy, discretize=false),
+// one scan per sensor origin. Ray keys are computed with octomap's own DDA on
+// several threads into sparse bit blocks (each voxel counted once per scan),
+// occupied endpoints win over free cells as in octomap's computeUpdate, and
+// the node updates are applied in Morton order reusing the tree path (lazy
+// evaluation), with one updateInnerOccupancy() at the end.
+#pragma once
+
+#include "aerondt/core/deadline.hpp"
+#include "aerondt/map/world_map.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace aerondt::octomap_ingest {
+
+enum class RayMode {
+  Exact,     ///< one ray per point, as insertPointCloud(discretize=false)
+  Discrete,  ///< one ray per distinct endpoint voxel, to its center (discretize=true)
+};
+
+struct InsertionOptions {
+  double max_range_m = -1.0;  ///< < 0: unlimited (octomap's maxrange semantics)
+  unsigned threads = 2;       ///< ray-casting threads, >= 1
+  RayMode mode = RayMode::Exact;
+  bool update_inner = true;   ///< updateInnerOccupancy() once at the end
+};
+
+struct InsertionStats {
+  std::size_t scans = 0;
+  std::size_t rays = 0;              ///< rays cast
+  std::size_t occupied_updates = 0;  ///< node updates with a hit
+  std::size_t free_updates = 0;      ///< node updates with a miss
+  std::size_t out_of_bounds = 0;     ///< endpoints outside the octree's key range
+  bool completed = true;             ///< false: the deadline expired, tree partially updated
+};
+
+/// Inserts every origin group of `cloud` as one scan, in origin order (octomap
+/// users insert scan after scan), into `tree`. Points must be finite.
+[[nodiscard]] InsertionStats insertCloud(octomap::OcTree& tree, const PointCloud& cloud,
+                                         const InsertionOptions& options,
+                                         const Deadline& deadline = {},
+                                         const ProgressFn& progress = {});
+
+/// The reference: octomap's stock insertPointCloud per origin group.
+void insertCloudStock(octomap::OcTree& tree, const PointCloud& cloud, double max_range_m,
+                      bool lazy_eval, bool discretize);
+
+/// Indices of the points of each origin group, in origin order (a cloud
+/// without origin_index is one group).
+[[nodiscard]] std::vector<std::vector<std::uint32_t>> originGroups(const PointCloud& cloud);
+
+}  // namespace aerondt::octomap_ingest

@@ -1,0 +1,299 @@
+#include "octomap_ingest.hpp"
+
+#include "aerondt/core/error.hpp"
+
+#include "octree_io.hpp"
+
+#include <octomap/OcTree.h>
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <exception>
+#include <filesystem>
+#include <sstream>
+#include <thread>
+
+namespace aerondt::octomap_ingest {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+[[noreturn]] void bad(const std::string& param, const std::string& value, const std::string& why) {
+  throw ConfigError("MapSource 'octomap_ingest'", 0,
+                    "parameter '" + param + "' = " + value + ": " + why);
+}
+
+std::string num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+struct VoxelCounts {
+  double occupied = 0, free = 0;
+};
+VoxelCounts countVoxels(const octomap::OcTree& t) {
+  VoxelCounts c;
+  const unsigned depth = t.getTreeDepth();
+  for (auto it = t.begin_leafs(), end = t.end_leafs(); it != end; ++it) {
+    const double n = std::pow(8.0, double(depth - it.getDepth()));
+    (t.isNodeOccupied(*it) ? c.occupied : c.free) += n;
+  }
+  return c;
+}
+
+Eigen::AlignedBox3d treeBounds(const octomap::OcTree& t) {
+  double x0, y0, z0, x1, y1, z1;
+  t.getMetricMin(x0, y0, z0);
+  t.getMetricMax(x1, y1, z1);
+  Eigen::AlignedBox3d b;
+  if (t.size() > 0) b.extend(Eigen::Vector3d(x0, y0, z0)).extend(Eigen::Vector3d(x1, y1, z1));
+  return b;
+}
+
+}  // namespace
+
+std::vector<ParamDecl> ingestParams() {
+  return {
+      ParamDecl::real("resolution_m", 0.05, "m", "OctoMap voxel edge; must be > 0", 0.0, 10.0),
+      ParamDecl::real("max_range_m", -1.0, "m",
+                      "rays longer than this clear space up to it but mark no endpoint "
+                      "(octomap's maxrange); < 0: unlimited"),
+      ParamDecl::vec3("origin", Eigen::Vector3d::Zero(), "m",
+                      "sensor origin when the file gives none (no vp_x/vp_y/vp_z fields, "
+                      "zero VIEWPOINT)"),
+      ParamDecl::text("origin_mode", "auto",
+                      "auto: per-point vp fields, else the file's VIEWPOINT, else 'origin'; "
+                      "given: always 'origin'",
+                      {"auto", "given"}),
+      ParamDecl::flag("crop", false, "keep only points inside [crop_min, crop_max]"),
+      ParamDecl::vec3("crop_min", Eigen::Vector3d::Constant(-1e3), "m", "crop box corner"),
+      ParamDecl::vec3("crop_max", Eigen::Vector3d::Constant(1e3), "m", "crop box corner"),
+      ParamDecl::real("voxel_m", 0.0, "m", "voxel downsampling edge (per origin); 0: off", 0.0),
+      ParamDecl::integer("outlier_k", 0, "neighbours for statistical outlier removal; 0: off", 0,
+                         1000),
+      ParamDecl::real("outlier_std", 1.0, "",
+                      "outlier threshold: mean neighbour distance beyond this many std devs",
+                      0.0),
+      ParamDecl::real("max_extent_m", 1e4, "m", "reject clouds whose bounding box is larger",
+                      0.0),
+      ParamDecl::real("max_abs_coord_m", 1e6, "m", "reject clouds with a larger coordinate",
+                      0.0),
+      ParamDecl::flag("build_octree", true, "build the OctoMap (false: cleaned cloud only)"),
+      ParamDecl::text("insertion", "fast",
+                      "fast: parallel, equal to octomap's insertPointCloud; fast_discrete: one "
+                      "ray per endpoint voxel; stock / stock_discrete: octomap's own",
+                      {"fast", "fast_discrete", "stock", "stock_discrete"}),
+      ParamDecl::integer("threads", 2, "ray-casting threads", 1, 64),
+      ParamDecl::text("out_bt", "", "also write the OctoMap to this .bt file"),
+      ParamDecl::real("prob_hit", 0.7, "", "occupancy probability of a hit", 0.5, 1.0),
+      ParamDecl::real("prob_miss", 0.4, "", "occupancy probability of a miss", 0.0, 0.5),
+      ParamDecl::real("clamp_min", 0.1192, "", "lower clamping probability", 0.0, 1.0),
+      ParamDecl::real("clamp_max", 0.971, "", "upper clamping probability", 0.0, 1.0),
+  };
+}
+
+IngestConfig ingestConfig(const ParamSet& p) {
+  IngestConfig c;
+  const auto decls = ingestParams();
+  ParamSet all = ParamSet::defaults(decls);
+  for (const auto& [k, v] : p.values()) all.set(k, v);
+
+  c.resolution_m = all.real("resolution_m");
+  if (!(c.resolution_m > 0.0) || !std::isfinite(c.resolution_m))
+    bad("resolution_m", num(c.resolution_m), "must be a finite number > 0 m");
+  if (c.resolution_m > 10.0) bad("resolution_m", num(c.resolution_m), "must be <= 10 m");
+  c.max_range_m = all.real("max_range_m");
+  if (!std::isfinite(c.max_range_m)) bad("max_range_m", num(c.max_range_m), "must be finite");
+  if (c.max_range_m == 0.0) c.max_range_m = -1.0;  // 0 would clear nothing: treat as unlimited
+  const Eigen::Vector3d o = all.vec3("origin");
+  if (!o.allFinite()) bad("origin", "non-finite", "must be finite");
+  c.origin = o.cast<float>();
+  c.origin_mode = all.text("origin_mode") == "given" ? OriginMode::Given : OriginMode::Auto;
+  c.cleaning.crop = all.flag("crop");
+  c.cleaning.crop_min = all.vec3("crop_min").cast<float>();
+  c.cleaning.crop_max = all.vec3("crop_max").cast<float>();
+  if (c.cleaning.crop && !(c.cleaning.crop_min.array() < c.cleaning.crop_max.array()).all())
+    bad("crop_min", "", "crop_min must be below crop_max on every axis");
+  c.cleaning.voxel_m = all.real("voxel_m");
+  if (!(c.cleaning.voxel_m >= 0.0)) bad("voxel_m", num(c.cleaning.voxel_m), "must be >= 0");
+  c.cleaning.outlier_k = static_cast<int>(all.integer("outlier_k"));
+  if (c.cleaning.outlier_k < 0) bad("outlier_k", std::to_string(c.cleaning.outlier_k), "must be >= 0");
+  c.cleaning.outlier_std = all.real("outlier_std");
+  c.cleaning.max_extent_m = all.real("max_extent_m");
+  c.cleaning.max_abs_coord_m = all.real("max_abs_coord_m");
+  c.build_octree = all.flag("build_octree");
+  const std::string ins = all.text("insertion");
+  if (ins == "fast") {
+    c.insertion = Insertion::Fast;
+  } else if (ins == "fast_discrete") {
+    c.insertion = Insertion::FastDiscrete;
+  } else if (ins == "stock") {
+    c.insertion = Insertion::Stock;
+  } else if (ins == "stock_discrete") {
+    c.insertion = Insertion::StockDiscrete;
+  } else {
+    bad("insertion", ins, "expected fast|fast_discrete|stock|stock_discrete");
+  }
+  const auto threads = all.integer("threads");
+  if (threads < 1 || threads > 64) bad("threads", std::to_string(threads), "must be in [1, 64]");
+  c.threads = static_cast<unsigned>(threads);
+  c.out_bt = all.text("out_bt");
+  c.prob_hit = all.real("prob_hit");
+  c.prob_miss = all.real("prob_miss");
+  c.clamp_min = all.real("clamp_min");
+  c.clamp_max = all.real("clamp_max");
+  if (!(c.prob_hit > 0.5 && c.prob_hit < 1.0)) bad("prob_hit", num(c.prob_hit), "must be in (0.5, 1)");
+  if (!(c.prob_miss > 0.0 && c.prob_miss < 0.5)) bad("prob_miss", num(c.prob_miss), "must be in (0, 0.5)");
+  if (!(c.clamp_min > 0.0 && c.clamp_min < c.clamp_max && c.clamp_max < 1.0))
+    bad("clamp_min", num(c.clamp_min), "need 0 < clamp_min < clamp_max < 1");
+  return c;
+}
+
+MapLoadResult OctomapIngest::load(const std::string& path, const Deadline& deadline,
+                                  const ProgressFn& progress_in) {
+  const auto t0 = Clock::now();
+  MapLoadResult r;
+  auto& st = r.stats;
+  const ProgressFn progress = progress_in ? progress_in : [](double, const std::string&) {};
+  auto fail = [&](std::string why) {
+    r.ok = false;
+    r.reason = std::move(why);
+    r.map.reset();
+    return r;
+  };
+  auto expired = [&](const char* phase) {
+    return fail(path + ": deadline expired while " + phase + " (after " +
+                num(secondsSince(t0)) + " s)");
+  };
+
+  try {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (path.empty()) return fail("no map file given");
+    if (!fs::exists(path, ec)) return fail(path + ": file does not exist");
+    if (fs::is_directory(path, ec)) return fail(path + ": is a directory, not a map file");
+    if (fs::file_size(path, ec) == 0 || ec) return fail(path + ": file is empty (0 bytes)");
+    const std::string ext = lower(fs::path(path).extension().string());
+    const bool octree_file = ext == ".bt" || ext == ".ot";
+    if (!octree_file && ext != ".pcd" && ext != ".ply")
+      return fail(path + ": unsupported extension '" + ext +
+                  "' (expected .pcd, .ply, .bt or .ot)");
+
+    auto map = std::make_shared<WorldMap>();
+    map->source = path;
+    progress(0.0, "reading");
+
+    if (octree_file) {
+      auto tr = readOctree(path);
+      if (!tr.ok) return fail(tr.reason);
+      const VoxelCounts vc = countVoxels(*tr.tree);
+      map->resolution_m = tr.tree->getResolution();
+      map->bounds = treeBounds(*tr.tree);
+      st.emplace_back("occupied_voxels", vc.occupied);
+      st.emplace_back("free_voxels", vc.free);
+      st.emplace_back("octree_nodes", double(tr.tree->size()));
+      if (!config_.out_bt.empty()) {
+        const std::string w = writeOctreeBinary(*tr.tree, config_.out_bt);
+        if (!w.empty()) return fail(w);
+      }
+      map->octree = std::move(tr.tree);
+      st.emplace_back("total_s", secondsSince(t0));
+      progress(1.0, "done");
+      r.ok = true;
+      r.map = std::move(map);
+      return r;
+    }
+
+    CloudReadResult raw = readCloud(path, config_.origin, config_.origin_mode);
+    if (!raw.ok) return fail(raw.reason);
+    st.emplace_back("points_in", double(raw.points_in));
+    st.emplace_back("read_s", secondsSince(t0));
+    if (deadline.expired()) return expired("reading");
+    progress(0.05, "cleaning");
+
+    const auto t_clean = Clock::now();
+    CleaningResult cr = cleanCloud(raw.cloud, config_.cleaning, path);
+    st.emplace_back("dropped_nonfinite", double(cr.stats.dropped_nonfinite));
+    st.emplace_back("dropped_crop", double(cr.stats.dropped_crop));
+    st.emplace_back("merged_voxel", double(cr.stats.merged_voxel));
+    st.emplace_back("dropped_outlier", double(cr.stats.dropped_outlier));
+    if (!cr.ok) return fail(cr.reason);
+    st.emplace_back("points_kept", double(cr.stats.kept));
+    st.emplace_back("origins", double(raw.cloud.origins.size()));
+    st.emplace_back("clean_s", secondsSince(t_clean));
+    if (deadline.expired()) return expired("cleaning");
+    map->cloud = std::move(raw.cloud);
+    map->resolution_m = config_.resolution_m;
+
+    Eigen::AlignedBox3d cloud_box;
+    for (const auto& p : map->cloud.points) cloud_box.extend(p.cast<double>());
+    for (const auto& o : map->cloud.origins) cloud_box.extend(o.cast<double>());
+    map->bounds = cloud_box;
+
+    if (config_.build_octree) {
+      const auto t_ins = Clock::now();
+      auto tree = std::make_shared<octomap::OcTree>(config_.resolution_m);
+      tree->setProbHit(config_.prob_hit);
+      tree->setProbMiss(config_.prob_miss);
+      tree->setClampingThresMin(config_.clamp_min);
+      tree->setClampingThresMax(config_.clamp_max);
+      const ProgressFn sub = [&](double f, const std::string& phase) {
+        progress(0.1 + 0.85 * f, phase);
+      };
+      std::size_t out_of_range = 0;
+      if (config_.insertion == Insertion::Fast || config_.insertion == Insertion::FastDiscrete) {
+        InsertionOptions io;
+        io.max_range_m = config_.max_range_m;
+        io.threads = config_.threads;
+        io.mode = config_.insertion == Insertion::Fast ? RayMode::Exact : RayMode::Discrete;
+        const InsertionStats is = insertCloud(*tree, map->cloud, io, deadline, sub);
+        if (!is.completed) return expired("building the octree");
+        out_of_range = is.out_of_bounds;
+        st.emplace_back("rays", double(is.rays));
+      } else {
+        sub(0.0, "octomap insertPointCloud");
+        insertCloudStock(*tree, map->cloud, config_.max_range_m,
+                         config_.insertion == Insertion::StockDiscrete,
+                         config_.insertion == Insertion::StockDiscrete);
+      }
+      st.emplace_back("out_of_octree_range", double(out_of_range));
+      st.emplace_back("insert_s", secondsSince(t_ins));
+      if (tree->size() == 0)
+        return fail(path + ": no point lies within the octree's range at " +
+                    num(config_.resolution_m) + " m resolution");
+      const VoxelCounts vc = countVoxels(*tree);
+      st.emplace_back("occupied_voxels", vc.occupied);
+      st.emplace_back("free_voxels", vc.free);
+      st.emplace_back("octree_nodes", double(tree->size()));
+      map->bounds = treeBounds(*tree).extend(cloud_box);
+      if (!config_.out_bt.empty()) {
+        progress(0.96, "writing " + config_.out_bt);
+        const std::string w = writeOctreeBinary(*tree, config_.out_bt);
+        if (!w.empty()) return fail(w);
+      }
+      map->octree = std::move(tree);
+    }
+    st.emplace_back("total_s", secondsSince(t0));
+    progress(1.0, "done");
+    r.ok = true;
+    r.map = std::move(map);
+    return r;
+  } catch (const std::bad_alloc&) {
+    return fail(path + ": out of memory while loading (is the cloud or resolution absurd?)");
+  } catch (const std::exception& e) {
+    return fail(path + ": loading failed: " + e.what());
+  }
+}
+
+}  // namespace aerondt::octomap_ingest

@@ -1,0 +1,214 @@
+// The "ompl" ApproachPlanner component (see approach_planner.hpp).
+#include "approach_planner.hpp"
+
+#include <octomap/OcTree.h>
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+namespace aerondt::ompl_planner {
+namespace {
+
+std::string fmtVec(const Eigen::Vector3d& p) {
+  std::ostringstream s;
+  s.precision(3);
+  s << std::fixed << '(' << p.x() << ", " << p.y() << ", " << p.z() << ')';
+  return s.str();
+}
+
+std::string fmtNum(double v) {
+  std::ostringstream s;
+  s.precision(3);
+  s << std::fixed << v;
+  return s.str();
+}
+
+double trajectoryLength(const SampledTrajectory& t) {
+  double l = 0.0;
+  for (std::size_t k = 1; k < t.samples.size(); ++k) {
+    l += (t.samples[k].position - t.samples[k - 1].position).norm();
+  }
+  return l;
+}
+
+}  // namespace
+
+std::vector<ParamDecl> plannerParams() {
+  return {
+      ParamDecl::text("planner", "rrtconnect",
+                      "OMPL planner: rrtconnect (first solution), informed_rrtstar or bitstar "
+                      "(optimize path length for the whole time budget)",
+                      {"rrtconnect", "informed_rrtstar", "bitstar"}),
+      ParamDecl::real("time_budget_s", 1.0, "s", "search time limit (also bounded by the caller's deadline)",
+                      0.001, 600.0),
+      ParamDecl::real("cage_radius_m", 0.25, "m", "radius of the sphere enclosing the cage", 0.01, 5.0),
+      ParamDecl::real("clearance_margin_m", 0.10, "m",
+                      "added to the cage radius for the planned path", 0.0, 5.0),
+      ParamDecl::real("trajectory_margin_m", 0.05, "m",
+                      "added to the cage radius for the smooth trajectory (<= clearance margin: "
+                      "the polynomial may deviate from the path by the difference)",
+                      0.0, 5.0),
+      ParamDecl::flag("unknown_is_occupied", true,
+                      "treat unobserved space as an obstacle (off: fly through unmapped space)"),
+      ParamDecl::real("occupancy_threshold", 0.5, "", "voxel occupancy probability counted as occupied",
+                      0.01, 0.99),
+      ParamDecl::integer("attempts", 8,
+                         "rrtconnect: runs after the first solution within improve_time_s, the "
+                         "shortest simplified path is kept (1: first solution only)",
+                         1, 1000),
+      ParamDecl::real("improve_time_s", 0.01, "s", "time for the extra rrtconnect runs", 0.0, 60.0),
+      ParamDecl::real("simplify_time_s", 0.02, "s", "path simplification time limit", 0.0, 10.0),
+      ParamDecl::real("recheck_step_m", 0.02, "m", "sample spacing of the final dense path re-check",
+                      0.001, 1.0),
+      ParamDecl::real("range_m", 0.0, "m", "RRT extension length (0: OMPL's default)", 0.0, 100.0),
+      ParamDecl::real("max_vel_mps", 0.5, "m/s", "trajectory speed limit (Table I)", 0.01, 10.0),
+      ParamDecl::real("max_acc_mps2", 0.25, "m/s^2", "trajectory acceleration limit (Table I)", 0.01,
+                      20.0),
+      ParamDecl::real("max_yaw_rate_radps", 0.8, "rad/s", "trajectory yaw-rate limit", 0.01, 10.0),
+      ParamDecl::integer("max_smoothing_iterations", 12,
+                         "trajectory regenerations with added waypoints before failing", 0, 100),
+      ParamDecl::flag("reachability_check", true,
+                      "answer no_solution at once when start and goal lie in separate free regions"),
+      ParamDecl::integer("seed", 1, "OMPL random seed (first planner of a process sets it)", 1,
+                         2147483647.0),
+  };
+}
+
+PlannerConfig configFromParams(const ParamSet& p) {
+  PlannerConfig c;
+  c.search.planner = p.text("planner");
+  c.search.time_budget_s = p.real("time_budget_s");
+  c.search.simplify_time_s = p.real("simplify_time_s");
+  c.search.attempts = static_cast<int>(p.integer("attempts"));
+  c.search.improve_time_s = p.real("improve_time_s");
+  c.search.recheck_step_m = p.real("recheck_step_m");
+  c.search.range_m = p.real("range_m");
+  c.cage_radius_m = p.real("cage_radius_m");
+  c.clearance_margin_m = p.real("clearance_margin_m");
+  c.trajectory_margin_m = std::min(p.real("trajectory_margin_m"), c.clearance_margin_m);
+  c.collision.unknown_is_occupied = p.flag("unknown_is_occupied");
+  c.collision.occupancy_threshold = p.real("occupancy_threshold");
+  c.smooth.min_snap.max_vel_mps = p.real("max_vel_mps");
+  c.smooth.min_snap.max_acc_mps2 = p.real("max_acc_mps2");
+  c.smooth.min_snap.max_yaw_rate_radps = p.real("max_yaw_rate_radps");
+  c.smooth.max_iterations = static_cast<int>(p.integer("max_smoothing_iterations"));
+  c.reachability_check = p.flag("reachability_check");
+  c.seed = static_cast<unsigned>(p.integer("seed"));
+  return c;
+}
+
+OmplApproachPlanner::OmplApproachPlanner(PlannerConfig config) : config_(std::move(config)) {
+  config_.search.radius_m = config_.cage_radius_m + config_.clearance_margin_m;
+  config_.smooth.radius_m =
+      config_.cage_radius_m + std::min(config_.trajectory_margin_m, config_.clearance_margin_m);
+  seedOmplOnce(config_.seed);
+}
+
+void OmplApproachPlanner::activate(const ComponentContext& /*ctx*/) {}
+
+void OmplApproachPlanner::setMap(std::shared_ptr<const WorldMap> map) {
+  map_ = std::move(map);
+  checker_.reset();
+  components_ = FreeSpaceComponents();
+  if (!map_ || !map_->octree) return;
+  checker_ = std::make_unique<CollisionChecker>(map_->octree, config_.collision);
+  bounds_ = map_->bounds;
+  if (bounds_.isEmpty()) {
+    double x0 = 0, y0 = 0, z0 = 0, x1 = 0, y1 = 0, z1 = 0;
+    map_->octree->getMetricMin(x0, y0, z0);
+    map_->octree->getMetricMax(x1, y1, z1);
+    bounds_ = Eigen::AlignedBox3d(Eigen::Vector3d(x0, y0, z0), Eigen::Vector3d(x1, y1, z1));
+  }
+  config_.search.bounds = bounds_;
+  if (config_.reachability_check) {
+    const double step = std::max(map_->octree->getResolution(), 0.1);
+    components_ = FreeSpaceComponents(*checker_, bounds_, config_.search.radius_m, step);
+  }
+}
+
+double OmplApproachPlanner::clearance(const Eigen::Vector3d& p, double max_m) const {
+  if (!checker_) return 0.0;
+  return checker_->clearance(p, max_m);
+}
+
+PlanResult OmplApproachPlanner::plan(const Pose& start_pose, const Pose& goal_pose,
+                                     const Deadline& deadline) {
+  const auto t0 = std::chrono::steady_clock::now();
+  PlanResult r;
+  auto finish = [&](PlanStatus s, std::string reason) {
+    r.status = s;
+    r.reason = std::move(reason);
+    r.planning_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return r;
+  };
+  if (!checker_) return finish(PlanStatus::NoMap, "no map with an octree was set");
+  const Eigen::Vector3d start = start_pose.position;
+  const Eigen::Vector3d goal = goal_pose.position;
+  const double rad = config_.search.radius_m;
+  if (!start.allFinite()) return finish(PlanStatus::InvalidStart, "start is not finite");
+  if (!goal.allFinite()) return finish(PlanStatus::InvalidGoal, "goal is not finite");
+  if (!bounds_.contains(start)) {
+    return finish(PlanStatus::InvalidStart, "start " + fmtVec(start) + " is outside the map");
+  }
+  if (!checker_->sphereFree(start, rad)) {
+    return finish(PlanStatus::InvalidStart,
+                  "start " + fmtVec(start) + " in collision: clearance " +
+                      fmtNum(checker_->clearance(start, rad)) + " m < " + fmtNum(rad) +
+                      " m (cage + margin)");
+  }
+  if (!bounds_.contains(goal)) {
+    return finish(PlanStatus::GoalOutsideMap,
+                  "goal " + fmtVec(goal) + " is outside the map " + fmtVec(bounds_.min()) + "-" +
+                      fmtVec(bounds_.max()));
+  }
+  if (!checker_->sphereFree(goal, rad)) {
+    return finish(PlanStatus::InvalidGoal,
+                  "goal " + fmtVec(goal) + " in collision: clearance " +
+                      fmtNum(checker_->clearance(goal, rad)) + " m < " + fmtNum(rad) +
+                      " m (cage + margin)");
+  }
+  if (!components_.empty()) {
+    const auto ls = components_.label(start);
+    const auto lg = components_.label(goal);
+    if (ls != 0 && lg != 0 && ls != lg) {
+      return finish(PlanStatus::NoSolution,
+                    "goal unreachable: start and goal lie in separate free regions of the " +
+                        std::string(config_.collision.unknown_is_occupied ? "known " : "") +
+                        "map for a " + fmtNum(rad) + " m sphere");
+    }
+  }
+
+  std::vector<Eigen::Vector3d> path;
+  if (checker_->capsuleFree(start, goal, rad)) {
+    path = {start, goal};  // the straight line is free: nothing to search
+  } else {
+    SearchResult s = search(*checker_, start, goal, config_.search, deadline);
+    if (s.status != PlanStatus::Success) return finish(s.status, s.reason);
+    path = std::move(s.path);
+  }
+
+  if ((goal - start).norm() < 1e-3) {
+    r.waypoints = {start, goal};
+    ReferenceState st;
+    st.position = goal;
+    st.yaw_rad = goal_pose.yaw_rad();
+    r.trajectory.samples = {st};
+    r.length_m = 0.0;
+    return finish(PlanStatus::Success, "");
+  }
+  SmoothResult sm = smoothTrajectory(*checker_, std::move(path), start_pose.yaw_rad(),
+                                     goal_pose.yaw_rad(), config_.smooth, deadline);
+  if (!sm.ok) {
+    r.waypoints = std::move(sm.waypoints);
+    return finish(deadline.expired() ? PlanStatus::Timeout : PlanStatus::NoSolution,
+                  "trajectory: " + sm.reason);
+  }
+  r.waypoints = std::move(sm.waypoints);
+  r.trajectory = std::move(sm.trajectory);
+  r.length_m = trajectoryLength(r.trajectory);
+  return finish(PlanStatus::Success, "");
+}
+
+}  // namespace aerondt::ompl_planner

@@ -1,0 +1,519 @@
+#include "extractor.hpp"
+
+#include "aerondt/core/error.hpp"
+#include "aruco_markers.hpp"
+#include "cml_csv.hpp"
+#include "free_space.hpp"
+#include "surface_analysis.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <limits>
+#include <optional>
+#include <random>
+#include <unordered_map>
+
+namespace aerondt::target_extractor {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct Params {
+  double spacing_m = 0.4;
+  std::int64_t count = 0;
+  std::int64_t max_candidates = 20000;
+  bool surface_targets = true;
+  SurfaceParams surface;
+  double footprint_radius_m = 0.05;
+  double max_residual_m = 0.004;
+  double max_curvature = 0.04;
+  double min_pipe_radius_m = 0.05;
+  double min_elevation_rad = -kPi / 6;
+  double max_elevation_rad = kPi / 6;
+  double standoff_m = 0.5;
+  double cage_radius_m = 0.25;
+  double cage_margin_m = 0.05;
+  double corridor_radius_m = 0.25;
+  double contact_exclusion_m = 0.08;
+  bool unknown_is_occupied = true;
+  std::string collision_backend = "auto";
+  bool allow_unknown_surface = false;
+  std::string cml_csv;
+  double max_snap_m = 0.1;
+  double snap_search_m = 1.0;
+  std::string images_dir;
+  std::string aruco_dictionary = "DICT_4X4_50";
+  double aruco_marker_length_m = 0.1;
+  bool reject_flagged = false;
+};
+
+struct Verdict {
+  std::string code;
+  std::string detail;
+};
+
+std::string fmt(const char* f, double a) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, f, a);
+  return buf;
+}
+std::string fmt2(const char* f, double a, double b) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, f, a, b);
+  return buf;
+}
+std::string num(double v) { return fmt("%.6g", v); }
+
+double angleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) * 180.0 / kPi;
+}
+
+class SurfaceTargets final : public TargetExtractor {
+ public:
+  explicit SurfaceTargets(Params p) : p_(std::move(p)) {
+    if (!p_.cml_csv.empty()) cml_ = readCmlCsv(p_.cml_csv);
+  }
+
+  void activate(const ComponentContext& ctx) override { seed_ = ctx.seed; }
+
+  ExtractionResult extract(const WorldMap& map, const Deadline& deadline,
+                           const ProgressFn& progress) override {
+    ExtractionResult r;
+    try {
+      run(map, deadline, progress, r);
+    } catch (const std::exception& e) {
+      r.ok = false;
+      r.reason = e.what();
+    }
+    for (const auto& c : r.rejected) ++r.rejected_by_reason[c.reason];
+    return r;
+  }
+
+ private:
+  void report(const ProgressFn& progress, double f, const std::string& phase) const {
+    if (progress) progress(std::clamp(f, 0.0, 1.0), phase);
+  }
+
+  void run(const WorldMap& map, const Deadline& deadline, const ProgressFn& progress,
+           ExtractionResult& r) {
+    std::string error;
+    auto scaled = [&](double f, const std::string& phase) { report(progress, 0.5 * f, phase); };
+    sa_ = SurfaceAnalysis::build(map, p_.surface, deadline, scaled, error);
+    if (!sa_) {
+      r.reason = error;
+      return;
+    }
+    free_ = FreeSpace::make(map, p_.collision_backend, p_.unknown_is_occupied, *sa_);
+    footprint_m_ = std::max(p_.footprint_radius_m, 2.0 * p_.surface.sample_voxel_m);
+
+    if (p_.surface_targets && !spreadTargets(deadline, progress, r)) return;
+    if (!cml_.empty()) {
+      report(progress, 0.9, "cml");
+      for (const CmlPoint& c : cml_) {
+        if (deadline.expired()) return expired(r, "snapping condition-monitoring locations");
+        snapExternal(c.id, "cml", c.position, c.normal, {{"cml_line", std::to_string(c.line)}}, r);
+      }
+    }
+    if (!p_.images_dir.empty()) {
+      report(progress, 0.95, "aruco");
+      const MarkerScan scan = detectMarkers(p_.images_dir, p_.aruco_dictionary, p_.aruco_marker_length_m);
+      if (scan.images == 0) {
+        r.reason = "no readable image in " + p_.images_dir;
+        return;
+      }
+      for (const MarkerSighting& m : scan.markers) {
+        std::map<std::string, std::string> meta{{"marker_id", std::to_string(m.id)},
+                                                {"views", std::to_string(m.views)},
+                                                {"view_spread_m", num(m.spread_m)}};
+        snapExternal("M" + std::to_string(m.id), "aruco", m.position, m.normal, meta, r);
+      }
+    }
+    report(progress, 1.0, "done");
+    r.ok = true;
+  }
+
+  static void expired(ExtractionResult& r, const std::string& during) {
+    r.ok = false;
+    r.reason = "deadline expired while " + during;
+  }
+
+  /// Poisson-disk candidates over every point with a normal, each checked;
+  /// with `count`, a denser set whose feasible members are thinned to `count`
+  /// by farthest-point selection.
+  bool spreadTargets(const Deadline& deadline, const ProgressFn& progress, ExtractionResult& r) {
+    const auto& pts = sa_->points();
+    std::vector<int> order;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      if (pts[i].has_normal) order.push_back(static_cast<int>(i));
+    }
+    std::mt19937 rng(seed_);
+    for (std::size_t i = order.size(); i > 1; --i) {  // portable Fisher-Yates
+      std::swap(order[i - 1], order[static_cast<std::size_t>(rng() % i)]);
+    }
+    double spacing = p_.spacing_m;
+    if (p_.count > 0) {
+      const double v = p_.surface.sample_voxel_m;
+      const double area_m2 = static_cast<double>(order.size()) * v * v;
+      spacing = std::max(2.0 * v, std::sqrt(area_m2 / (4.0 * static_cast<double>(p_.count))));
+    }
+    const double inv = 1.0 / spacing;
+    auto cell = [&](const Eigen::Vector3d& p) {
+      return Eigen::Vector3i(static_cast<int>(std::floor(p.x() * inv)), static_cast<int>(std::floor(p.y() * inv)),
+                             static_cast<int>(std::floor(p.z() * inv)));
+    };
+    auto key = [](const Eigen::Vector3i& c) {
+      return (static_cast<std::uint64_t>(c.x() & 0x1FFFFF) << 42) |
+             (static_cast<std::uint64_t>(c.y() & 0x1FFFFF) << 21) | static_cast<std::uint64_t>(c.z() & 0x1FFFFF);
+    };
+    std::unordered_map<std::uint64_t, std::vector<int>> grid;
+    std::vector<int> candidates;
+    for (int i : order) {
+      const Eigen::Vector3d& p = pts[static_cast<std::size_t>(i)].position;
+      const Eigen::Vector3i c = cell(p);
+      bool near = false;
+      for (int dx = -1; dx <= 1 && !near; ++dx) {
+        for (int dy = -1; dy <= 1 && !near; ++dy) {
+          for (int dz = -1; dz <= 1 && !near; ++dz) {
+            auto it = grid.find(key(c + Eigen::Vector3i(dx, dy, dz)));
+            if (it == grid.end()) continue;
+            for (int j : it->second) {
+              if ((pts[static_cast<std::size_t>(j)].position - p).squaredNorm() < spacing * spacing) {
+                near = true;
+                break;
+              }
+            }
+          }
+        }
+      }
+      if (near) continue;
+      grid[key(c)].push_back(i);
+      candidates.push_back(i);
+      if (static_cast<std::int64_t>(candidates.size()) >= p_.max_candidates) break;
+    }
+
+    std::vector<Target> accepted;
+    for (std::size_t k = 0; k < candidates.size(); ++k) {
+      if (k % 64 == 0) {
+        if (deadline.expired()) {
+          expired(r, "checking candidate " + std::to_string(k) + " of " + std::to_string(candidates.size()));
+          return false;
+        }
+        report(progress, 0.5 + 0.4 * static_cast<double>(k) / static_cast<double>(candidates.size()),
+               "candidates");
+      }
+      const SurfacePoint& sp = pts[static_cast<std::size_t>(candidates[k])];
+      Target t;
+      std::optional<Verdict> v;
+      if (sp.model < 0 && !p_.allow_unknown_surface) {
+        v = Verdict{"unsegmented", sp.segment < 0 ? "not part of any smooth surface region"
+                                                  : "region " + std::to_string(sp.segment) +
+                                                        " fits neither a plane nor a cylinder"};
+        t.position = sp.position;
+        t.normal = sp.normal;
+      } else {
+        locate(sp.position, sp.model, t);
+        v = check(t, sp.model);
+      }
+      if (v) {
+        r.rejected.push_back({t.position, t.normal, v->code, v->detail});
+        continue;
+      }
+      t.source = "extractor";
+      accepted.push_back(std::move(t));
+    }
+
+    if (p_.count > 0) accepted = farthestPoints(accepted, static_cast<std::size_t>(p_.count));
+    const int width = std::max(3, static_cast<int>(std::to_string(accepted.size()).size()));
+    for (std::size_t k = 0; k < accepted.size(); ++k) {
+      std::string id = std::to_string(k + 1);
+      accepted[k].id = "S" + std::string(static_cast<std::size_t>(width) - std::min(id.size(), std::size_t(width)), '0') + id;
+      r.targets.push_back(std::move(accepted[k]));
+    }
+    if (p_.count > 0 && static_cast<std::int64_t>(r.targets.size()) < p_.count) {
+      r.reason = "only " + std::to_string(r.targets.size()) + " of the " + std::to_string(p_.count) +
+                 " requested targets are feasible";
+    }
+    return true;
+  }
+
+  /// Deterministic farthest-point thinning, starting from the first target.
+  static std::vector<Target> farthestPoints(const std::vector<Target>& in, std::size_t n) {
+    if (in.size() <= n) return in;
+    std::vector<double> d(in.size(), std::numeric_limits<double>::infinity());
+    std::vector<Target> out;
+    std::size_t next = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      out.push_back(in[next]);
+      std::size_t best = 0;
+      for (std::size_t i = 0; i < in.size(); ++i) {
+        d[i] = std::min(d[i], (in[i].position - in[next].position).squaredNorm());
+        if (d[i] > d[best]) best = i;
+      }
+      next = best;
+    }
+    return out;
+  }
+
+  /// Puts t on the fitted surface of model m (or on the scan, model -1).
+  void locate(const Eigen::Vector3d& p, int m, Target& t) const {
+    if (m < 0) {
+      const int i = sa_->nearest(p);
+      t.position = sa_->points()[static_cast<std::size_t>(i)].position;
+      t.normal = sa_->points()[static_cast<std::size_t>(i)].normal;
+      t.surface = SurfaceType::Unknown;
+      return;
+    }
+    const SurfaceModel& model = sa_->models()[static_cast<std::size_t>(m)];
+    model.project(p, t.position, t.normal);
+    t.surface = model.type;
+    if (model.type == SurfaceType::Cylinder) {
+      t.radius_m = model.radius_m;
+      t.axis = model.axis;
+      if (model.concave) t.metadata["concave"] = "true";
+    }
+  }
+
+  /// Probe needs at t (on model m): first failed check, or none.
+  std::optional<Verdict> check(Target& t, int m) const {
+    const auto& pts = sa_->points();
+    const SurfaceModel* model = m >= 0 ? &sa_->models()[static_cast<std::size_t>(m)] : nullptr;
+    if (model && model->type == SurfaceType::Cylinder && model->radius_m < p_.min_pipe_radius_m) {
+      return Verdict{"pipe_radius", fmt2("pipe radius %.3f m is below min_pipe_radius_m %.3f", model->radius_m,
+                                         p_.min_pipe_radius_m)};
+    }
+    const double elevation = std::asin(std::clamp(t.normal.z(), -1.0, 1.0));
+    if (elevation < p_.min_elevation_rad || elevation > p_.max_elevation_rad) {
+      return Verdict{"inclination", fmt2("normal elevation %.1f deg outside the probe's reachable range "
+                                         "(max %.1f deg)",
+                                         elevation * 180 / kPi,
+                                         (elevation > 0 ? p_.max_elevation_rad : p_.min_elevation_rad) * 180 / kPi)};
+    }
+    // The probe footprint: enough scan, all on this surface, not hanging over an edge, smooth.
+    const std::vector<int> fp = sa_->radius(t.position, footprint_m_);
+    if (fp.size() < 4) {
+      return Verdict{"edge", "only " + std::to_string(fp.size()) + " scan points within the probe footprint"};
+    }
+    std::size_t same = 0;
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    double sq = 0, curvature = 0;
+    for (int i : fp) {
+      const SurfacePoint& q = pts[static_cast<std::size_t>(i)];
+      same += (q.model == m) ? 1 : 0;
+      centroid += q.position;
+      curvature = std::max(curvature, static_cast<double>(q.curvature));
+      const double d = model ? model->distance(q.position) : t.normal.dot(q.position - t.position);
+      sq += d * d;
+    }
+    centroid /= static_cast<double>(fp.size());
+    const double same_frac = static_cast<double>(same) / static_cast<double>(fp.size());
+    if (model && same_frac < 0.85) {
+      return Verdict{"edge", fmt("only %.0f%% of the probe footprint lies on the same surface", 100 * same_frac)};
+    }
+    const Eigen::Vector3d off = centroid - t.position;
+    const double tangential = (off - t.normal * t.normal.dot(off)).norm();
+    // A full disc's centroid is its centre; half a disc's is 0.42 r off.
+    if (tangential > 0.3 * footprint_m_) {
+      return Verdict{"edge", fmt("probe footprint is not covered by the scan (centroid %.3f m off)", tangential)};
+    }
+    const double rms = std::sqrt(sq / static_cast<double>(fp.size()));
+    t.metadata["residual_m"] = num(rms);
+    if (rms > p_.max_residual_m) {
+      return Verdict{"rough", fmt2("surface residual %.4f m over the footprint exceeds max_residual_m %.4f", rms,
+                                   p_.max_residual_m)};
+    }
+    // Pipes are curved by design (their radius is checked above); curvature
+    // flags kinks and corners of planes.
+    t.metadata["curvature"] = num(curvature);
+    if ((!model || model->type == SurfaceType::Plane) && curvature > p_.max_curvature) {
+      return Verdict{"curvature", fmt2("curvature %.4f exceeds max_curvature %.4f", curvature, p_.max_curvature)};
+    }
+    const Eigen::Vector3d standoff = t.position + p_.standoff_m * t.normal;
+    if (!free_->sphereFree(standoff, p_.cage_radius_m + p_.cage_margin_m)) {
+      return Verdict{"standoff_blocked", fmt2("cage sphere r=%.2f m at %.2f m out along the normal is not free",
+                                              p_.cage_radius_m + p_.cage_margin_m, p_.standoff_m)};
+    }
+    // The last contact_exclusion_m before the surface is left out: the probe touches it.
+    const double end_m = p_.corridor_radius_m + p_.contact_exclusion_m;
+    if (end_m < p_.standoff_m &&
+        !free_->capsuleFree(standoff, t.position + end_m * t.normal, p_.corridor_radius_m)) {
+      return Verdict{"corridor_blocked", fmt2("approach corridor r=%.2f m from the standoff to %.2f m off the "
+                                              "surface is not free",
+                                              p_.corridor_radius_m, end_m)};
+    }
+    return std::nullopt;
+  }
+
+  /// Snaps an approximate location to the scanned surface, then checks it as
+  /// a candidate; failures flag the target (metadata) instead of dropping it
+  /// unless reject_flagged.
+  void snapExternal(const std::string& id, const std::string& source, const Eigen::Vector3d& p,
+                    const std::optional<Eigen::Vector3d>& hint, std::map<std::string, std::string> meta,
+                    ExtractionResult& r) const {
+    const auto& pts = sa_->points();
+    const std::vector<int> near = sa_->radius(p, p_.snap_search_m);
+    int best = -1;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (int pass = 0; pass < 2 && best < 0; ++pass) {  // with a hint, prefer agreeing normals
+      for (int i : near) {
+        const SurfacePoint& q = pts[static_cast<std::size_t>(i)];
+        if (!q.has_normal) continue;
+        if (pass == 0 && hint && q.normal.dot(*hint) < std::cos(kPi / 4)) continue;
+        const double d = (q.position - p).squaredNorm();
+        if (d < best_d) {
+          best_d = d;
+          best = i;
+        }
+      }
+    }
+    if (best < 0) {
+      r.rejected.push_back({p, hint.value_or(Eigen::Vector3d::Zero()), "no_surface",
+                            source + " " + id + ": no scanned surface within snap search radius " +
+                                num(p_.snap_search_m) + " m"});
+      return;
+    }
+    const SurfacePoint& q = pts[static_cast<std::size_t>(best)];
+    Target t;
+    t.id = id;
+    t.source = source;
+    t.metadata = std::move(meta);
+    // The foot of p on the fitted surface is the better snap, if the scan is there.
+    locate(p, q.model, t);
+    if (q.model >= 0) {
+      const int at = sa_->nearest(t.position);
+      if (at < 0 || (pts[static_cast<std::size_t>(at)].position - t.position).norm() > 2.0 * p_.surface.sample_voxel_m) {
+        locate(q.position, q.model, t);
+      }
+    } else {
+      t.position = q.position;
+      t.normal = q.normal;
+    }
+    const double snap = (t.position - p).norm();
+    t.metadata["snap_m"] = num(snap);
+    std::vector<Verdict> flags;
+    if (snap > p_.max_snap_m) {
+      flags.push_back({"snap_too_far", fmt2("snapped %.3f m, more than max_snap_m %.3f", snap, p_.max_snap_m)});
+    }
+    if (hint) {
+      const double a = angleDeg(*hint, t.normal);
+      t.metadata["normal_change_deg"] = fmt("%.1f", a);
+      if (a > 30) {
+        flags.push_back({"normal_mismatch", fmt("given normal differs from the surface's by %.1f deg", a)});
+        if (source == "aruco") t.normal = hint->normalized();  // keep what the marker says
+      }
+    }
+    if (q.model < 0 && !p_.allow_unknown_surface) {
+      flags.push_back({"unsegmented", "nearest surface is neither a plane nor a cylinder"});
+    }
+    if (auto v = check(t, q.model)) flags.push_back(*v);
+    if (!flags.empty()) {
+      std::string codes, details;
+      for (const auto& f : flags) {
+        codes += (codes.empty() ? "" : ",") + f.code;
+        details += (details.empty() ? "" : "; ") + f.detail;
+      }
+      if (p_.reject_flagged) {
+        r.rejected.push_back({t.position, t.normal, flags.front().code, source + " " + id + ": " + details});
+        return;
+      }
+      t.metadata["flags"] = codes;
+      t.metadata["flag_detail"] = details;
+    }
+    r.targets.push_back(std::move(t));
+  }
+
+  Params p_;
+  std::vector<CmlPoint> cml_;
+  unsigned seed_ = 1;
+  std::unique_ptr<SurfaceAnalysis> sa_;
+  std::unique_ptr<FreeSpace> free_;
+  double footprint_m_ = 0.05;
+};
+
+}  // namespace
+
+std::vector<ParamDecl> surfaceTargetsParams() {
+  const Params d;
+  const std::vector<std::string> backends = {"auto", "fcl", "octree", "cloud"};
+  return {
+      ParamDecl::real("spacing_m", d.spacing_m, "m", "distance between candidate targets (Poisson disk)", 0.01, 100),
+      ParamDecl::integer("count", d.count, "number of targets wanted, spread by farthest-point selection "
+                                           "among feasible candidates (0: use spacing_m)", 0, 1e6),
+      ParamDecl::integer("max_candidates", d.max_candidates, "cap on candidates checked", 1, 1e7),
+      ParamDecl::flag("surface_targets", d.surface_targets, "spread targets over the surfaces (off: only CML/ArUco)"),
+      ParamDecl::real("sample_voxel_m", d.surface.sample_voxel_m, "m", "voxel size of the subsampled cloud", 0.002, 1),
+      ParamDecl::real("normal_radius_m", d.surface.normal_radius_m, "m", "neighbourhood radius of normal estimation", 0.005, 2),
+      ParamDecl::real("smoothness_rad", d.surface.smoothness_rad, "rad", "region growing: max angle between neighbour normals", 0.005, 1.5),
+      ParamDecl::real("region_curvature", d.surface.region_curvature, "", "region growing: curvature below which a point seeds growth", 0, 1),
+      ParamDecl::integer("min_segment_points", d.surface.min_segment_points, "smallest surface region / model, in subsampled points", 3, 1e7),
+      ParamDecl::real("plane_distance_m", d.surface.plane_distance_m, "m", "plane RANSAC inlier distance", 1e-4, 1),
+      ParamDecl::real("cylinder_distance_m", d.surface.cylinder_distance_m, "m", "cylinder RANSAC inlier distance", 1e-4, 1),
+      ParamDecl::real("max_fit_radius_m", d.surface.max_fit_radius_m, "m", "largest cylinder radius fitted (larger curvature counts as plane)", 0.05, 100),
+      ParamDecl::real("probe_footprint_radius_m", d.footprint_radius_m, "m", "radius over which the surface must be flat and covered (at least 2 sample voxels)", 0.005, 1),
+      ParamDecl::real("max_residual_m", d.max_residual_m, "m", "RMS distance of the footprint's points from the fitted surface", 1e-5, 1),
+      ParamDecl::real("max_curvature", d.max_curvature, "", "surface variation allowed on planes (corners, kinks)", 0, 1),
+      ParamDecl::real("min_pipe_radius_m", d.min_pipe_radius_m, "m", "smallest pipe radius the probe can sit on", 0, 100),
+      ParamDecl::real("min_normal_elevation_rad", d.min_elevation_rad, "rad", "lowest reachable normal elevation (asin n_z)", -1.5708, 1.5708),
+      ParamDecl::real("max_normal_elevation_rad", d.max_elevation_rad, "rad", "highest reachable normal elevation (asin n_z)", -1.5708, 1.5708),
+      ParamDecl::real("standoff_m", d.standoff_m, "m", "pre-contact waypoint distance along the normal (paper: 0.5)", 0.05, 10),
+      ParamDecl::real("cage_radius_m", d.cage_radius_m, "m", "vehicle cage sphere radius", 0.01, 5),
+      ParamDecl::real("cage_margin_m", d.cage_margin_m, "m", "extra clearance around the cage at the standoff", 0, 5),
+      ParamDecl::real("corridor_radius_m", d.corridor_radius_m, "m", "radius of the straight approach capsule", 0.001, 5),
+      ParamDecl::real("contact_exclusion_m", d.contact_exclusion_m, "m", "corridor ends this far from the surface plus its radius (the probe touches the wall)", 0, 5),
+      ParamDecl::flag("unknown_is_occupied", d.unknown_is_occupied, "treat unmapped space as occupied in standoff/corridor checks"),
+      ParamDecl::text("collision_backend", d.collision_backend, "auto: fcl with an OctoMap, else cloud", backends),
+      ParamDecl::flag("allow_unknown_surface", d.allow_unknown_surface, "accept targets on regions that fit neither plane nor cylinder"),
+      ParamDecl::text("cml_csv", d.cml_csv, "CSV of condition-monitoring locations id,x,y,z[,nx,ny,nz] (empty: none)"),
+      ParamDecl::real("max_snap_m", d.max_snap_m, "m", "CML/ArUco targets moved farther than this by snapping are flagged", 0, 100),
+      ParamDecl::real("snap_search_m", d.snap_search_m, "m", "search radius for the surface under a CML/ArUco location", 0.001, 100),
+      ParamDecl::text("images_dir", d.images_dir, "directory with images and cameras.json for ArUco targets (empty: none)"),
+      ParamDecl::text("aruco_dictionary", d.aruco_dictionary, "ArUco dictionary", arucoDictionaryNames()),
+      ParamDecl::real("aruco_marker_length_m", d.aruco_marker_length_m, "m", "printed marker side length (black square)", 0.001, 10),
+      ParamDecl::flag("reject_flagged", d.reject_flagged, "reject flagged CML/ArUco targets instead of keeping them with flags"),
+  };
+}
+
+std::unique_ptr<TargetExtractor> makeSurfaceTargets(const ParamSet& s) {
+  Params p;
+  p.spacing_m = s.real("spacing_m");
+  p.count = s.integer("count");
+  p.max_candidates = s.integer("max_candidates");
+  p.surface_targets = s.flag("surface_targets");
+  p.surface.sample_voxel_m = s.real("sample_voxel_m");
+  p.surface.normal_radius_m = s.real("normal_radius_m");
+  p.surface.smoothness_rad = s.real("smoothness_rad");
+  p.surface.region_curvature = s.real("region_curvature");
+  p.surface.min_segment_points = static_cast<int>(s.integer("min_segment_points"));
+  p.surface.plane_distance_m = s.real("plane_distance_m");
+  p.surface.cylinder_distance_m = s.real("cylinder_distance_m");
+  p.surface.max_fit_radius_m = s.real("max_fit_radius_m");
+  p.footprint_radius_m = s.real("probe_footprint_radius_m");
+  p.max_residual_m = s.real("max_residual_m");
+  p.max_curvature = s.real("max_curvature");
+  p.min_pipe_radius_m = s.real("min_pipe_radius_m");
+  p.min_elevation_rad = s.real("min_normal_elevation_rad");
+  p.max_elevation_rad = s.real("max_normal_elevation_rad");
+  p.standoff_m = s.real("standoff_m");
+  p.cage_radius_m = s.real("cage_radius_m");
+  p.cage_margin_m = s.real("cage_margin_m");
+  p.corridor_radius_m = s.real("corridor_radius_m");
+  p.contact_exclusion_m = s.real("contact_exclusion_m");
+  p.unknown_is_occupied = s.flag("unknown_is_occupied");
+  p.collision_backend = s.text("collision_backend");
+  p.allow_unknown_surface = s.flag("allow_unknown_surface");
+  p.cml_csv = s.text("cml_csv");
+  p.max_snap_m = s.real("max_snap_m");
+  p.snap_search_m = s.real("snap_search_m");
+  p.images_dir = s.text("images_dir");
+  p.aruco_dictionary = s.text("aruco_dictionary");
+  p.aruco_marker_length_m = s.real("aruco_marker_length_m");
+  p.reject_flagged = s.flag("reject_flagged");
+  AERONDT_THROW_UNLESS(p.min_elevation_rad <= p.max_elevation_rad, "min_normal_elevation_rad",
+                       p.min_elevation_rad, "max_normal_elevation_rad", p.max_elevation_rad);
+  AERONDT_THROW_UNLESS(p.surface.normal_radius_m >= 1.5 * p.surface.sample_voxel_m, "normal_radius_m",
+                       p.surface.normal_radius_m, "needs >= 1.5 sample_voxel_m", p.surface.sample_voxel_m);
+  return std::make_unique<SurfaceTargets>(std::move(p));
+}
+
+}  // namespace aerondt::target_extractor

@@ -1,0 +1,91 @@
+// Surface understanding of a scan: a voxel-subsampled cloud with outward
+// normals and curvature, split into smooth segments and fitted with planes and
+// cylinders. PCL stays inside surface_analysis.cpp; this header is PCL-free.
+#pragma once
+
+#include "aerondt/core/deadline.hpp"
+#include "aerondt/core/types.hpp"
+#include "aerondt/map/world_map.hpp"
+
+#include <Eigen/Core>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace aerondt::target_extractor {
+
+struct SurfaceParams {
+  double sample_voxel_m = 0.02;       ///< subsampling before normals
+  double normal_radius_m = 0.08;      ///< neighbourhood of normal estimation
+  double smoothness_rad = 0.12;       ///< region growing: max normal change
+  double region_curvature = 0.05;     ///< region growing: seeds below this
+  int min_segment_points = 40;
+  double plane_distance_m = 0.012;    ///< RANSAC inlier band
+  double cylinder_distance_m = 0.012;
+  double min_fit_radius_m = 0.02;     ///< cylinder RANSAC radius limits
+  double max_fit_radius_m = 3.0;
+};
+
+/// A fitted surface primitive with its outward side.
+struct SurfaceModel {
+  SurfaceType type = SurfaceType::Plane;
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< plane: outward normal
+  double offset = 0.0;                                ///< plane: normal.dot(x) = offset
+  Eigen::Vector3d axis_point = Eigen::Vector3d::Zero();  ///< cylinder
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();       ///< cylinder, unit
+  double radius_m = 0.0;                                 ///< cylinder
+  bool concave = false;  ///< cylinder seen from inside (duct, tank): outward = toward axis
+  int segment = -1;
+  std::size_t inliers = 0;
+
+  /// Closest point of the surface to p and the outward normal there.
+  void project(const Eigen::Vector3d& p, Eigen::Vector3d& on, Eigen::Vector3d& n) const;
+  /// Unsigned distance from p to the surface.
+  [[nodiscard]] double distance(const Eigen::Vector3d& p) const;
+};
+
+struct SurfacePoint {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< estimated, oriented outward
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();   ///< sensor origin it was seen from
+  float curvature = 0.0f;  ///< surface variation l0 / (l0 + l1 + l2)
+  int segment = -1;        ///< smooth region, -1 none
+  int model = -1;          ///< index in models(), -1 unclassified
+  bool has_normal = false; ///< enough neighbours for a normal
+};
+
+class SurfaceAnalysis {
+ public:
+  /// Returns null and sets `error` on failure (empty cloud, deadline).
+  [[nodiscard]] static std::unique_ptr<SurfaceAnalysis> build(const WorldMap& map,
+                                                              const SurfaceParams& params,
+                                                              const Deadline& deadline,
+                                                              const ProgressFn& progress,
+                                                              std::string& error);
+  ~SurfaceAnalysis();
+  SurfaceAnalysis(const SurfaceAnalysis&) = delete;
+  SurfaceAnalysis& operator=(const SurfaceAnalysis&) = delete;
+
+  [[nodiscard]] const std::vector<SurfacePoint>& points() const { return points_; }
+  [[nodiscard]] const std::vector<SurfaceModel>& models() const { return models_; }
+  [[nodiscard]] int segmentCount() const { return segments_; }
+
+  /// Indices of points within r of p (unsorted).
+  [[nodiscard]] std::vector<int> radius(const Eigen::Vector3d& p, double r) const;
+  /// Nearest point index, -1 if the cloud is empty.
+  [[nodiscard]] int nearest(const Eigen::Vector3d& p) const;
+  /// True if any point lies within r of the segment a-b.
+  [[nodiscard]] bool anyNearSegment(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                    double r) const;
+
+ private:
+  SurfaceAnalysis();
+  struct Index;
+  std::unique_ptr<Index> index_;
+  std::vector<SurfacePoint> points_;
+  std::vector<SurfaceModel> models_;
+  int segments_ = 0;
+};
+
+}  // namespace aerondt::target_extractor

@@ -1,0 +1,70 @@
+// Contact of the vehicle with the world:
+//  - cage: a sphere (radius cage_radius_m) against every enabled primitive,
+//    spring-damper normal force (cage stiffness in series with the surface's)
+//    and velocity-regularised Coulomb friction;
+//  - probe: the tip on a compliant mount along body +x (spring, damper,
+//    limited stroke, then a hard stop), stick-slip Coulomb friction through
+//    a tangential anchor spring;
+//  - magnetic hood (ferromagnetic surfaces only): pulls the tip in within
+//    magnet_range_m, attaches on touch and then holds in tension. It releases
+//    when  pull + lateral_factor * |tangential load|  >=  F_release(twist),
+//    F_release = F_straight - (F_straight - F_twisted) * min(|twist| / twist_full, 1),
+//    twist = rotation of the vehicle about the contact normal since attaching.
+//    With the defaults (11 N straight, 4 N at 60 deg) a straight pull needs
+//    11 N while a 60 deg yaw while backing off releases at about 4 N.
+// compute() never allocates.
+#pragma once
+
+#include "aerondt/sim/dynamics.hpp"
+#include "aerondt/sim/world.hpp"
+
+namespace aerondt::sim {
+
+struct ContactState {
+  // Totals on the vehicle.
+  Eigen::Vector3d force_world = Eigen::Vector3d::Zero();
+  Eigen::Vector3d torque_body = Eigen::Vector3d::Zero();
+  bool cage_collision = false;
+  int cage_primitive = -1;
+  // Probe.
+  bool probe_contact = false;
+  int probe_primitive = -1;          ///< surface under/near the tip
+  Eigen::Vector3d probe_normal = Eigen::Vector3d::Zero();  ///< outward, world
+  Eigen::Vector3d tip_world = Eigen::Vector3d::Zero();     ///< uncompressed tip
+  Eigen::Vector3d contact_point = Eigen::Vector3d::Zero();  ///< on the surface
+  double gap_m = 1e9;                ///< tip to surface (negative: compressed)
+  double compression_m = 0.0;        ///< mount compression (negative: extension)
+  double mount_force_n = 0.0;        ///< + pushes the vehicle away from the wall
+  double tangential_force_n = 0.0;
+  double misalignment_rad = 0.0;     ///< probe axis vs -normal
+  // Magnet.
+  bool magnet_attached = false;
+  double magnet_force_n = 0.0;       ///< attraction before touch / clamp while attached
+  double twist_rad = 0.0;
+  double release_force_n = 0.0;      ///< current release threshold
+  double peel_load_n = 0.0;          ///< current pull + lateral share
+};
+
+class ContactModel {
+ public:
+  explicit ContactModel(const VehicleParams& p);
+  /// Contact forces for the body state; updates the stateful parts (friction
+  /// anchor, magnet attachment). `dt` is the step the result is held over.
+  void compute(const World& world, const BodyState& x, double dt);
+  [[nodiscard]] const ContactState& state() const { return s_; }
+  /// Drops the magnet (e.g. the surface vanished).
+  void detach();
+
+ private:
+  void cage(const World& world, const BodyState& x, const Eigen::Matrix3d& R);
+  void probe(const World& world, const BodyState& x, const Eigen::Matrix3d& R, double dt);
+
+  VehicleParams p_;
+  ContactState s_;
+  Eigen::Vector3d anchor_ = Eigen::Vector3d::Zero();  ///< stick point on the surface
+  bool anchored_ = false;
+  Eigen::Vector3d twist_ref_ = Eigen::Vector3d::Zero();  ///< body y at attach, world
+  int attached_primitive_ = -1;
+};
+
+}  // namespace aerondt::sim

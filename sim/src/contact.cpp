@@ -1,0 +1,188 @@
+#include "aerondt/sim/contact.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace aerondt::sim {
+
+namespace {
+constexpr double kDeg = M_PI / 180.0;
+constexpr double kFrictionVelocityEps = 0.01;  // m/s, regularisation of cage friction
+
+double series(double a, double b) { return a * b / (a + b); }
+}  // namespace
+
+ContactModel::ContactModel(const VehicleParams& p) : p_(p) {}
+
+void ContactModel::detach() {
+  s_.magnet_attached = false;
+  attached_primitive_ = -1;
+  anchored_ = false;
+}
+
+void ContactModel::compute(const World& world, const BodyState& x, double dt) {
+  const Eigen::Matrix3d R = x.q.toRotationMatrix();
+  s_.force_world.setZero();
+  s_.torque_body.setZero();
+  cage(world, x, R);
+  probe(world, x, R, dt);
+}
+
+void ContactModel::cage(const World& world, const BodyState& x, const Eigen::Matrix3d& R) {
+  s_.cage_collision = false;
+  s_.cage_primitive = -1;
+  const double rc = p_.cage_radius_m;
+  const Eigen::Vector3d w_world = R * x.w;
+  for (std::size_t i = 0; i < world.primitives.size(); ++i) {
+    const Primitive& pr = world.primitives[i];
+    if (!pr.enabled) continue;
+    if (pr.shape != Shape::Plane && (x.p - pr.center).norm() > pr.bound_radius_m + rc) continue;
+    Eigen::Vector3d n;
+    const double d = pr.signedDistance(x.p, &n);
+    const double pen = rc - d;
+    if (pen <= 0.0) continue;
+    const Eigen::Vector3d r = -rc * n;  // contact point relative to the CoM
+    const Eigen::Vector3d v_pt = x.v + w_world.cross(r);
+    const double vn = v_pt.dot(n);
+    const double k = series(p_.cage_stiffness_npm, pr.material.stiffness_npm);
+    const double c = p_.cage_damping_nspm + pr.material.damping_nspm;
+    const double fn = std::max(0.0, k * pen - c * vn);
+    const Eigen::Vector3d vt = v_pt - vn * n;
+    const Eigen::Vector3d ft =
+        -pr.material.friction * fn * vt / std::sqrt(vt.squaredNorm() + kFrictionVelocityEps * kFrictionVelocityEps);
+    const Eigen::Vector3d f = fn * n + ft;
+    s_.force_world += f;
+    s_.torque_body += R.transpose() * r.cross(f);
+    s_.cage_collision = true;
+    s_.cage_primitive = static_cast<int>(i);
+  }
+}
+
+void ContactModel::probe(const World& world, const BodyState& x, const Eigen::Matrix3d& R,
+                         double dt) {
+  (void)dt;  // quasi-static mount: no internal state integrated
+  const Eigen::Vector3d tip_b(p_.probe_tip_x_m, p_.probe_tip_y_m, p_.probe_tip_z_m);
+  const Eigen::Vector3d r = R * tip_b;
+  const Eigen::Vector3d tip = x.p + r;
+  const Eigen::Vector3d axis = R.col(0);
+  const Eigen::Vector3d v_tip = x.v + (R * x.w).cross(r);
+  s_.tip_world = tip;
+  s_.magnet_force_n = 0.0;
+  s_.mount_force_n = 0.0;
+  s_.tangential_force_n = 0.0;
+  s_.peel_load_n = 0.0;
+  s_.release_force_n = 0.0;
+
+  if (s_.magnet_attached) {
+    const Primitive& pa = world.primitives[static_cast<std::size_t>(attached_primitive_)];
+    if (!pa.enabled) detach();
+  }
+  // The surface under the tip: the attached one, else the nearest.
+  int idx = attached_primitive_;
+  Eigen::Vector3d n;
+  double gap;
+  if (idx >= 0) {
+    gap = world.primitives[static_cast<std::size_t>(idx)].signedDistance(tip, &n);
+  } else {
+    const Closest c = world.closest(tip, p_.magnet_range_m + 0.5);
+    idx = c.primitive;
+    gap = c.distance;
+    n = c.normal;
+  }
+  s_.probe_primitive = idx;
+  if (idx < 0) {
+    s_.probe_contact = false;
+    s_.gap_m = 1e9;
+    anchored_ = false;
+    return;
+  }
+  const Primitive& pr = world.primitives[static_cast<std::size_t>(idx)];
+  s_.gap_m = gap;
+  s_.probe_normal = n;
+  s_.contact_point = tip - gap * n;
+  s_.misalignment_rad = std::acos(std::clamp(-axis.dot(n), -1.0, 1.0));
+
+  // Magnet attraction before touch, attachment on touch.
+  const bool magnetic = pr.material.ferromagnetic && p_.magnet_attract_n > 0.0;
+  if (!s_.magnet_attached && magnetic && gap < p_.magnet_range_m &&
+      s_.misalignment_rad < 45.0 * kDeg) {
+    if (gap <= 0.0) {
+      s_.magnet_attached = true;
+      attached_primitive_ = idx;
+      twist_ref_ = R.col(1);
+    } else {
+      const double u = 1.0 - gap / p_.magnet_range_m;
+      s_.magnet_force_n = p_.magnet_attract_n * u * u;
+      const Eigen::Vector3d f = -s_.magnet_force_n * n;
+      s_.force_world += f;
+      s_.torque_body += R.transpose() * r.cross(f);
+    }
+  }
+
+  const double s = -gap;  // mount compression
+  s_.compression_m = s;
+  if (!s_.magnet_attached && s <= 0.0) {
+    s_.probe_contact = false;
+    anchored_ = false;
+    return;
+  }
+  s_.probe_contact = true;
+  // Mount: linear within the stroke, hard stop beyond (both directions when
+  // the magnet holds the hood and the vehicle pulls back).
+  const double stroke = p_.probe_stroke_m;
+  double fm = p_.probe_stiffness_npm * std::clamp(s, -stroke, stroke);
+  if (s > stroke) fm += series(p_.probe_stop_stiffness_npm, pr.material.stiffness_npm) * (s - stroke);
+  if (s < -stroke) fm += p_.probe_stop_stiffness_npm * (s + stroke);
+  const double s_dot = -v_tip.dot(n);
+  fm += p_.probe_damping_nspm * s_dot;
+  if (!s_.magnet_attached) fm = std::max(0.0, fm);
+  s_.mount_force_n = fm;
+
+  // Tangential stick-slip through an anchor on the surface.
+  const double clamp = s_.magnet_attached ? p_.magnet_attract_n : 0.0;
+  s_.magnet_force_n = std::max(s_.magnet_force_n, clamp);
+  const Eigen::Vector3d surf = tip - gap * n;
+  if (!anchored_) {
+    anchor_ = surf;
+    anchored_ = true;
+  }
+  Eigen::Vector3d dtan = surf - anchor_;
+  dtan -= dtan.dot(n) * n;
+  const Eigen::Vector3d vt = v_tip - v_tip.dot(n) * n;
+  // Light tangential damping (2 % of the stiffness per m/s) keeps the stick
+  // phase from ringing at the 1 kHz step.
+  Eigen::Vector3d ft = -p_.probe_tangential_stiffness_npm * (dtan + 0.02 * vt);
+  const double f_limit = pr.material.friction * std::max(0.0, fm + clamp);
+  const double ft_norm = ft.norm();
+  if (ft_norm > f_limit) {
+    // Slip: move the anchor so the spring force sits on the friction cone.
+    const double keep = ft_norm > 1e-12 ? f_limit / ft_norm : 0.0;
+    anchor_ = surf - keep * dtan;
+    ft *= keep;
+  }
+  s_.tangential_force_n = ft.norm();
+  const Eigen::Vector3d f = fm * n + ft;
+  s_.force_world += f;
+  s_.torque_body += R.transpose() * r.cross(f);
+
+  if (s_.magnet_attached) {
+    Eigen::Vector3d y_now = R.col(1) - R.col(1).dot(n) * n;
+    Eigen::Vector3d y_ref = twist_ref_ - twist_ref_.dot(n) * n;
+    double twist = 0.0;
+    if (y_now.norm() > 1e-6 && y_ref.norm() > 1e-6) {
+      y_now.normalize();
+      y_ref.normalize();
+      twist = std::atan2(y_ref.cross(y_now).dot(n), y_ref.dot(y_now));
+    }
+    s_.twist_rad = twist;
+    const double frac = std::min(1.0, std::abs(twist) / (p_.magnet_twist_full_deg * kDeg));
+    s_.release_force_n = p_.magnet_release_straight_n -
+                         (p_.magnet_release_straight_n - p_.magnet_release_twisted_n) * frac;
+    s_.peel_load_n = std::max(0.0, -fm) + p_.magnet_lateral_factor * s_.tangential_force_n;
+    if (s_.peel_load_n >= s_.release_force_n) detach();
+  } else {
+    s_.twist_rad = 0.0;
+  }
+}
+
+}  // namespace aerondt::sim

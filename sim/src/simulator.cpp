@@ -1,0 +1,170 @@
+#include "aerondt/sim/simulator.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace aerondt::sim {
+
+namespace {
+// Independent RNG streams per subsystem, so that e.g. reading A-scans more
+// often never changes the flight.
+unsigned stream(unsigned seed, unsigned k) { return seed * 7919u + k * 104729u + 17u; }
+}  // namespace
+
+Simulator::Simulator(World world, const SimOptions& opts)
+    : world_(std::move(world)),
+      opts_(opts),
+      dt_(1.0 / opts.physics_rate_hz),
+      dyn_(world_.vehicle, world_.vehicle.mass_kg + opts.added_mass_kg),
+      fc_(world_.vehicle),
+      contact_(world_.vehicle),
+      dist_(world_.disturbance, stream(opts.seed, 1)),
+      odom_(world_.vehicle, stream(opts.seed, 2)),
+      imu_(world_.vehicle, stream(opts.seed, 3)),
+      rotor_sensor_(world_.vehicle, stream(opts.seed, 4)),
+      couplant_(world_.vehicle),
+      ascan_(world_.vehicle, stream(opts.seed, 5)) {
+  first_touch_s_.assign(world_.primitives.size(), -1.0);
+  ndt_.sample_rate_hz = world_.vehicle.ut_sample_rate_hz;
+  ndt_.samples.reserve(static_cast<std::size_t>(world_.vehicle.ut_samples));
+  const Eigen::Vector3d p0 = opts.start_position.value_or(world_.start_position);
+  const double yaw0 = opts.start_yaw_rad.value_or(world_.start_yaw_deg * M_PI / 180.0);
+  teleport(p0, yaw0);
+}
+
+void Simulator::teleport(const Eigen::Vector3d& p, double yaw_rad) {
+  BodyState s;
+  s.p = p;
+  s.q = Eigen::Quaterniond(Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()));
+  dyn_.setState(s);
+  const double w = std::sqrt(dyn_.mass() * kGravity / (4.0 * world_.vehicle.thrust_coefficient));
+  dyn_.setRotorSpeeds({w, w, w, w});
+  fc_.resetYaw(yaw_rad);
+  telemetry_.pose.position = p;
+  telemetry_.pose.orientation = s.q;
+  telemetry_.twist = Twist{};
+  telemetry_.imu_specific_force_body = Eigen::Vector3d(0, 0, kGravity);
+  telemetry_.rotor_speed_radps = {w, w, w, w};
+  telemetry_.t_s = t_;
+}
+
+void Simulator::advanceTo(double t_s) {
+  while (t_ + 0.5 * dt_ <= t_s) step();
+}
+
+void Simulator::step() {
+  const std::array<double, 4> cmd = fc_.update(t_, dt_, dyn_.state());
+  const BodyState& x = dyn_.state();
+  if (step_count_ % 10 == 0 && world_.disturbance.turbulence_force_std_n > 0) {
+    const Closest c = world_.closest(x.p, 50.0);
+    clearance_m_ = c.distance - world_.vehicle.cage_radius_m;
+  }
+  dist_.update(dt_, clearance_m_);
+  contact_.compute(world_, x, dt_);
+  const ContactState& cs = contact_.state();
+  const Eigen::Vector3d f_ext = cs.force_world + dist_.turbulenceForce();
+  dyn_.step(dt_, cmd, dist_.wind(), f_ext, cs.torque_body);
+  t_ += dt_;
+  ++step_count_;
+
+  // "Wall moved away mid-contact": disable a primitive some time after the
+  // probe first touched it.
+  if (cs.probe_contact && cs.probe_primitive >= 0) {
+    const auto i = static_cast<std::size_t>(cs.probe_primitive);
+    Primitive& pr = world_.primitives[i];
+    if (pr.vanish_after_contact_s >= 0.0) {
+      if (first_touch_s_[i] < 0.0) first_touch_s_[i] = t_;
+      if (t_ - first_touch_s_[i] >= pr.vanish_after_contact_s) {
+        pr.enabled = false;
+        contact_.detach();
+      }
+    }
+  }
+
+  if (sensors_enabled_) {
+    const BodyState& xs = dyn_.state();
+    double stamp = 0;
+    if (odom_.update(t_, xs, &telemetry_.pose, &telemetry_.twist, &stamp)) {
+      telemetry_.t_s = std::max(telemetry_.t_s, stamp);
+    }
+    if (imu_.update(t_, xs, dyn_.lastAcceleration(), &telemetry_.imu_specific_force_body)) {
+      telemetry_.t_s = t_;
+    }
+    rotor_sensor_.update(t_, dyn_.rotorSpeeds(), &telemetry_.rotor_speed_radps);
+  }
+  const double hover = dyn_.mass() * kGravity;
+  telemetry_.battery_fraction = std::max(
+      0.0, telemetry_.battery_fraction -
+               dt_ * dyn_.totalThrust() / hover / (world_.vehicle.battery_hover_minutes * 60.0));
+  updatePayload();
+}
+
+void Simulator::updatePayload() {
+  const ContactState& cs = contact_.state();
+  CouplingInputs in;
+  in.in_contact = cs.probe_contact;
+  in.push_force_n = std::max(0.0, cs.mount_force_n);
+  in.normal_load_n = in.push_force_n + (cs.magnet_attached ? world_.vehicle.magnet_attract_n : 0.0);
+  in.misalignment_rad = cs.misalignment_rad;
+  couplant_.update(dt_, in);
+  coupling_ = couplingFactor(world_.vehicle, in, couplant_.factor());
+  if (!ndt_enabled_ || t_ + 1e-9 < next_ndt_s_) return;
+  next_ndt_s_ = std::max(next_ndt_s_ + 1.0 / world_.vehicle.ut_rate_hz, t_);
+  AScanInputs a;
+  a.coupling = coupling_;
+  if (cs.probe_contact && cs.probe_primitive >= 0) {
+    const Primitive& pr = world_.primitives[static_cast<std::size_t>(cs.probe_primitive)];
+    a.thickness_m = pr.wall_thickness_m;
+    a.speed_of_sound_mps = pr.material.speed_of_sound_mps;
+    a.attenuation_np_per_m = pr.material.attenuation_np_per_m;
+  }
+  ascan_.generate(a, ndt_.samples);
+  ndt_.t_s = t_;
+  ndt_new_ = true;
+}
+
+std::optional<RawNdtReading> Simulator::takeNdtReading() {
+  if (!ndt_new_) return std::nullopt;
+  ndt_new_ = false;
+  return ndt_;
+}
+
+bool Simulator::dispenseCouplant(double volume_ml, std::string* reason) {
+  return couplant_.dispense(volume_ml, reason);
+}
+
+GroundTruth Simulator::groundTruth() const {
+  GroundTruth g;
+  const BodyState& x = dyn_.state();
+  const ContactState& cs = contact_.state();
+  g.t_s = t_;
+  g.pose.position = x.p;
+  g.pose.orientation = x.q;
+  g.twist.linear_world = x.v;
+  g.twist.angular_body = x.w;
+  g.contact_force_world_n = cs.force_world;
+  g.probe_in_contact = cs.probe_contact;
+  g.magnet_attached = cs.magnet_attached;
+  g.cage_collision = cs.cage_collision;
+  g.probe_tip_world = cs.tip_world;
+  if (cs.probe_contact && cs.probe_primitive >= 0) {
+    g.thickness_truth_mm =
+        world_.primitives[static_cast<std::size_t>(cs.probe_primitive)].wall_thickness_m * 1e3;
+  }
+  return g;
+}
+
+VehicleInfo Simulator::info() const {
+  const VehicleParams& p = world_.vehicle;
+  VehicleInfo v;
+  v.name = "sim:" + p.name;
+  v.simulated = true;
+  v.mass_kg = p.mass_kg;
+  v.thrust_coefficient = p.thrust_coefficient;
+  v.probe_tip_body = Eigen::Vector3d(p.probe_tip_x_m, p.probe_tip_y_m, p.probe_tip_z_m);
+  v.cage_radius_m = p.cage_radius_m;
+  v.max_tilt_rad = p.fc_max_tilt_deg * M_PI / 180.0;
+  return v;
+}
+
+}  // namespace aerondt::sim

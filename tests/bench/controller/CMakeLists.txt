@@ -1,0 +1,3 @@
+add_executable(bench_controller bench_controller.cpp)
+target_link_libraries(bench_controller PRIVATE aerondt_contact_controller_static benchmark::benchmark)
+aerondt_warnings(bench_controller)

@@ -1,0 +1,22 @@
+# Mission language tests (label mission_lang): parser/validator, control flow
+# on a simulated clock with fake steps, report and resume, reference.
+add_executable(test_mission_lang
+  fakes.cpp test_parser.cpp test_runner.cpp test_report.cpp test_reference.cpp)
+target_link_libraries(test_mission_lang PRIVATE aerondt::framework GTest::gtest_main)
+aerondt_warnings(test_mission_lang)
+gtest_discover_tests(test_mission_lang DISCOVERY_TIMEOUT 120 PROPERTIES LABELS mission_lang)
+
+# missions/REFERENCE.md must be what `aerondt mission-reference` generates.
+add_test(NAME mission_lang.reference_is_current
+  COMMAND ${CMAKE_COMMAND} -DAERONDT=$<TARGET_FILE:aerondt>
+          -DCOMMITTED=${PROJECT_SOURCE_DIR}/missions/REFERENCE.md
+          -DGENERATED=${CMAKE_CURRENT_BINARY_DIR}/REFERENCE.generated.md
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_reference.cmake)
+set_tests_properties(mission_lang.reference_is_current PROPERTIES LABELS mission_lang)
+
+# The shipped missions validate against the in-tree plugins.
+foreach(_m paper_single_point paper_single_point_baseline duct_survey plant_survey)
+  add_test(NAME mission_lang.validate_${_m}
+    COMMAND aerondt validate ${PROJECT_SOURCE_DIR}/missions/${_m}.xml)
+  set_tests_properties(mission_lang.validate_${_m} PROPERTIES LABELS mission_lang)
+endforeach()

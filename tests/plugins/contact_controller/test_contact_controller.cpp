@@ -1,0 +1,350 @@
+// Contact controllers through the plugin registry: Table I defaults, PD law
+// (Eq. 5, 6) and its limits, admittance on/off, command ordering, and a
+// closed loop against a stiff wall (point mass with an ideal inner loop) that
+// checks the sign convention and the stiffness the mission steps rely on.
+#include "aerondt/interfaces/interaction_controller.hpp"
+#include "aerondt/plugin/abi.hpp"
+#include "aerondt/plugin/registry.hpp"
+#include "aerondt/trajectory/min_snap.hpp"
+#include "contact_controller.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+extern "C" const aerondt_plugin_descriptor* aerondt_plugin_descriptor_contact_controller();
+
+namespace aerondt::contact_controller {
+namespace {
+
+constexpr double kCf = 1.5e-5;
+
+VehicleInfo vehicle() {
+  VehicleInfo v;
+  v.mass_kg = 2.3;
+  v.thrust_coefficient = kCf;
+  v.max_tilt_rad = 0.6;
+  return v;
+}
+
+std::unique_ptr<InteractionController> make(const std::string& name, ParamSet p = {}) {
+  static plugin::Registry reg = [] {
+    plugin::Registry r;
+    aerondt_plugin_descriptor_contact_controller()->register_components(&r);
+    return r;
+  }();
+  auto c = reg.create<InteractionController>(name, p);
+  c->setVehicle(vehicle());
+  return c;
+}
+
+const ContactController& impl(const InteractionController& c) {
+  return dynamic_cast<const ContactController&>(c);
+}
+
+Telemetry at(const Eigen::Vector3d& p, double yaw = 0.0, double t = 0.0) {
+  Telemetry tel;
+  tel.t_s = t;
+  tel.pose = Pose::fromYaw(p, yaw);
+  tel.imu_specific_force_body = Eigen::Vector3d(0, 0, kGravity);
+  const double w = std::sqrt(2.3 * kGravity / (4 * kCf));
+  tel.rotor_speed_radps = {w, w, w, w};
+  return tel;
+}
+
+ReferenceState refAt(const Eigen::Vector3d& p, double yaw = 0.0) {
+  ReferenceState r;
+  r.position = p;
+  r.yaw_rad = yaw;
+  return r;
+}
+
+TEST(ContactController, DefaultsAreTableI) {
+  auto c = make("admittance");
+  const ControllerParams& p = impl(*c).params();
+  EXPECT_EQ(p.admittance.mass_kg, Eigen::Vector3d::Constant(0.5));
+  EXPECT_EQ(p.admittance.damping_nspm, Eigen::Vector3d::Constant(7.5));
+  EXPECT_EQ(p.admittance.stiffness_npm, Eigen::Vector3d(30, 30, 100));
+  EXPECT_EQ(p.observer.gain, Eigen::Vector3d::Constant(7.5));
+  EXPECT_EQ(p.pd.kp, Eigen::Vector3d(14, 14, 20));
+  EXPECT_EQ(p.pd.kv, Eigen::Vector3d(4, 4, 8));
+  EXPECT_EQ(p.pd.k_yaw, 3.0);
+  EXPECT_EQ(p.observer.cutoff_radps, 31.42);
+  EXPECT_EQ(c->rates().control_hz, 200.0);
+  EXPECT_EQ(c->rates().estimator_hz, 100.0);
+  EXPECT_EQ(c->rates().reference_hz, 50.0);
+  EXPECT_DOUBLE_EQ(impl(*c).mass_kg(), 2.3);
+}
+
+TEST(ContactController, ParametersOverridable) {
+  ParamSet p;
+  p.set("admittance_stiffness", Eigen::Vector3d(60, 60, 200));
+  p.set("mass_kg", 3.0);
+  p.set("kp", Eigen::Vector3d(10, 10, 10));
+  auto c = make("admittance", p);
+  EXPECT_DOUBLE_EQ(c->stiffnessAlong(Eigen::Vector3d::UnitX()), 60.0);
+  EXPECT_DOUBLE_EQ(impl(*c).mass_kg(), 3.0);
+  EXPECT_EQ(impl(*c).params().pd.kp, Eigen::Vector3d(10, 10, 10));
+}
+
+TEST(ContactController, StiffnessAlong) {
+  auto a = make("admittance");
+  EXPECT_DOUBLE_EQ(a->stiffnessAlong(Eigen::Vector3d(2, 0, 0)), 30.0);
+  EXPECT_DOUBLE_EQ(a->stiffnessAlong(Eigen::Vector3d::UnitZ()), 100.0);
+  EXPECT_NEAR(a->stiffnessAlong(Eigen::Vector3d(1, 0, 1)), 65.0, 1e-12);
+  EXPECT_EQ(a->stiffnessAlong(Eigen::Vector3d::Zero()), 0.0);
+  auto b = make("pd_baseline");
+  EXPECT_NEAR(b->stiffnessAlong(-Eigen::Vector3d::UnitX()), 2.3 * 14.0, 1e-12);
+  EXPECT_NEAR(b->stiffnessAlong(Eigen::Vector3d::UnitZ()), 2.3 * 20.0, 1e-12);
+}
+
+TEST(ContactController, PdLawEquationFive) {
+  auto c = make("admittance");
+  const Eigen::Vector3d p0(1, 2, 3);
+  c->hold(refAt(p0));
+  c->updateReference(0.0);
+  // On the reference at rest: pure hover thrust, no yaw rate.
+  Setpoint sp = c->computeSetpoint(at(p0));
+  EXPECT_NEAR((sp.thrust_acceleration_world - Eigen::Vector3d(0, 0, kGravity)).norm(), 0, 1e-9);
+  EXPECT_NEAR(sp.yaw_rate_radps, 0.0, 1e-12);
+  // 0.1 m behind in x, 0.05 m high, moving +y at 0.1 m/s.
+  Telemetry tel = at(p0 + Eigen::Vector3d(-0.1, 0, 0.05));
+  tel.twist.linear_world = Eigen::Vector3d(0, 0.1, 0);
+  sp = c->computeSetpoint(tel);
+  const Eigen::Vector3d expected(14 * 0.1, -4 * 0.1, kGravity - 20 * 0.05);
+  EXPECT_NEAR((sp.thrust_acceleration_world - expected).norm(), 0.0, 1e-9);
+  // Yaw, Eq. (6), wrapped: ref 3.1, yaw -3.1 -> error -0.083 rad.
+  c->hold(refAt(p0, 3.1));
+  sp = c->computeSetpoint(at(p0, -3.1));
+  EXPECT_NEAR(sp.yaw_rate_radps, 3.0 * (6.2 - 2 * M_PI), 1e-9);  // short way: decreasing
+}
+
+TEST(ContactController, ForceFeedForwardOnlyInAdmittanceMode) {
+  for (const char* name : {"admittance", "pd_baseline"}) {
+    auto c = make(name);
+    const Eigen::Vector3d p0(0, 0, 1);
+    c->hold(refAt(p0));
+    // A steady 2.3 N push in -x seen by the observer (IMU reads the extra
+    // specific force, rotors unchanged).
+    Telemetry tel = at(p0);
+    tel.imu_specific_force_body.x() = -1.0;
+    for (int k = 0; k < 300; ++k) c->updateEstimator(tel);
+    EXPECT_NEAR(c->state().force_estimate_world.x(), -2.3, 1e-6) << name;
+    const Setpoint sp = c->computeSetpoint(tel);
+    const double expected_ax = std::string(name) == "admittance" ? 1.0 : 0.0;  // -f/m
+    EXPECT_NEAR(sp.thrust_acceleration_world.x(), expected_ax, 1e-6) << name;
+  }
+}
+
+TEST(ContactController, CommandLimits) {
+  ParamSet p;
+  p.set("max_accel", 3.0);
+  p.set("max_yaw_rate", 0.5);
+  auto c = make("admittance", p);
+  c->hold(refAt(Eigen::Vector3d(10, 0, 1), 2.0));
+  Setpoint sp = c->computeSetpoint(at(Eigen::Vector3d(0, 0, 1)));
+  const Eigen::Vector3d a = sp.thrust_acceleration_world - Eigen::Vector3d(0, 0, kGravity);
+  EXPECT_LE(a.norm(), 3.0 + 1e-9);
+  EXPECT_NEAR(a.x(), 3.0, 1e-9);
+  EXPECT_NEAR(sp.yaw_rate_radps, 0.5, 1e-12);
+  // Tilt limit (0.6 rad) binds before the acceleration limit when it is large.
+  ParamSet q;
+  q.set("max_accel", 20.0);
+  auto d = make("admittance", q);
+  d->hold(refAt(Eigen::Vector3d(10, 0, 1)));
+  sp = d->computeSetpoint(at(Eigen::Vector3d(0, 0, 1)));
+  const Eigen::Vector3d& t = sp.thrust_acceleration_world;
+  EXPECT_NEAR(std::atan2(t.head<2>().norm(), t.z()), 0.6, 1e-9);
+  // Falling fast: the vertical thrust never drops below the floor.
+  d->hold(refAt(Eigen::Vector3d(0, 0, -10)));
+  sp = d->computeSetpoint(at(Eigen::Vector3d(0, 0, 1)));
+  EXPECT_GE(sp.thrust_acceleration_world.z(), 0.3 * kGravity - 1e-9);
+  // Garbage telemetry: hover thrust, finite.
+  Telemetry bad = at(Eigen::Vector3d(0, 0, 1));
+  bad.pose.position.x() = std::nan("");
+  sp = d->computeSetpoint(bad);
+  EXPECT_TRUE(sp.thrust_acceleration_world.allFinite());
+  EXPECT_TRUE(std::isfinite(sp.yaw_rate_radps));
+}
+
+TEST(ContactController, AdmittanceShiftsReferenceByForceOverStiffness) {
+  auto c = make("admittance");
+  const Eigen::Vector3d p0(0, 0, 1);
+  c->hold(refAt(p0));
+  Telemetry tel = at(p0);
+  tel.imu_specific_force_body = Eigen::Vector3d(-2.0 / 2.3, 0, kGravity + 1.0 / 2.3);
+  const Eigen::Vector3d F(-2.0, 0, 1.0);
+  // Disabled: p_r = p_d whatever the force.
+  for (int k = 0; k < 200; ++k) {
+    c->updateEstimator(tel);
+    if (k % 2 == 0) c->updateReference(k * 0.01);
+  }
+  EXPECT_EQ(c->state().reference.position, p0);
+  c->enableAdmittance(true);
+  EXPECT_TRUE(c->state().admittance_enabled);
+  for (int k = 200; k < 800; ++k) {
+    c->updateEstimator(tel);
+    if (k % 2 == 0) c->updateReference(k * 0.01);
+  }
+  const Eigen::Vector3d expected = p0 + F.cwiseQuotient(Eigen::Vector3d(30, 30, 100));
+  EXPECT_NEAR((c->state().reference.position - expected).norm(), 0.0, 1e-6);
+  EXPECT_EQ(c->state().nominal.position, p0);
+  c->enableAdmittance(false);
+  EXPECT_EQ(c->state().reference.position, p0);
+  // The baseline ignores admittance requests.
+  auto b = make("pd_baseline");
+  b->enableAdmittance(true);
+  EXPECT_FALSE(b->state().admittance_enabled);
+}
+
+TEST(ContactController, FollowsTrajectoryAndToleratesAnyCommandOrder) {
+  auto c = make("admittance");
+  // Before any command: holds the first telemetry pose.
+  Setpoint sp = c->computeSetpoint(at(Eigen::Vector3d(1, 1, 1), 0.5));
+  EXPECT_NEAR((sp.thrust_acceleration_world - Eigen::Vector3d(0, 0, kGravity)).norm(), 0, 1e-9);
+  EXPECT_NEAR(c->state().reference.yaw_rad, 0.5, 1e-12);
+  c->endBiasEstimation();
+  c->beginBiasEstimation();
+  c->beginBiasEstimation();
+  c->enableAdmittance(true);
+  c->enableAdmittance(true);
+  c->setTrajectory(SampledTrajectory{}, 0.0);  // empty: ignored
+  EXPECT_TRUE(c->state().trajectory_finished);
+
+  SampledTrajectory traj;
+  traj.dt_s = 0.02;
+  for (int k = 0; k <= 100; ++k) {
+    ReferenceState s;
+    s.position = Eigen::Vector3d(0.01 * k, 0, 1);
+    s.velocity = Eigen::Vector3d(0.5, 0, 0);
+    traj.samples.push_back(s);
+  }
+  c->setTrajectory(traj, 10.0);
+  EXPECT_FALSE(c->state().trajectory_finished);
+  EXPECT_EQ(c->state().nominal.position, traj.samples[0].position);  // immediate
+  c->updateReference(11.0);
+  EXPECT_NEAR((c->state().nominal.position - Eigen::Vector3d(0.5, 0, 1)).norm(), 0, 1e-12);
+  EXPECT_FALSE(c->state().trajectory_finished);
+  c->updateReference(12.5);
+  EXPECT_TRUE(c->state().trajectory_finished);
+  EXPECT_NEAR((c->state().nominal.position - Eigen::Vector3d(1.0, 0, 1)).norm(), 0, 1e-12);
+  c->endBiasEstimation();
+  c->hold(refAt(Eigen::Vector3d(0, 0, 2)));
+  EXPECT_TRUE(c->state().trajectory_finished);
+  EXPECT_EQ(c->state().nominal.position, Eigen::Vector3d(0, 0, 2));
+  EXPECT_EQ(c->state().nominal.velocity, Eigen::Vector3d::Zero());
+}
+
+/// Point mass with an ideal inner loop (thrust along the commanded
+/// direction, first-order lag 30 ms) whose probe (at the centre, for
+/// simplicity) touches a rigid wall at x = wall_x through the compliant mount
+/// of the simulated Elios-3 probe (sim/vehicles/elios3.xml: 250 N/m, 6 N s/m,
+/// 3 cm stroke, then 8000 N/m). Unilateral: the wall only pushes. Perfect
+/// sensing, so the test isolates the control law.
+struct WallWorld {
+  double wall_x = 1.0;
+  double m = 2.3;
+  double k_probe = 250.0, c_probe = 6.0;
+  Eigen::Vector3d p = Eigen::Vector3d(0.9, 0, 1), v = Eigen::Vector3d::Zero();
+  Eigen::Vector3d thrust_acc = Eigen::Vector3d(0, 0, kGravity);
+  Eigen::Vector3d f_wall = Eigen::Vector3d::Zero();
+  double t = 0.0;
+
+  Telemetry telemetry() const {
+    Telemetry tel;
+    tel.t_s = t;
+    tel.pose.position = p;
+    tel.pose.orientation = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), thrust_acc);
+    tel.twist.linear_world = v;
+    const double w = std::sqrt(m * thrust_acc.norm() / (4 * kCf));
+    tel.rotor_speed_radps = {w, w, w, w};
+    tel.imu_specific_force_body = tel.pose.orientation.inverse() * (m * thrust_acc + f_wall) / m;
+    return tel;
+  }
+  void step(const Setpoint& sp, double dt) {
+    thrust_acc += (sp.thrust_acceleration_world - thrust_acc) * (dt / 0.03);
+    const double pen = p.x() - wall_x;
+    f_wall.setZero();
+    if (pen > 0) {
+      const double stop = pen > 0.03 ? 8000.0 * (pen - 0.03) : 0.0;
+      f_wall.x() = -std::max(0.0, k_probe * pen + c_probe * v.x() + stop);
+    }
+    const Eigen::Vector3d acc = thrust_acc - Eigen::Vector3d(0, 0, kGravity) + f_wall / m;
+    v += acc * dt;
+    p += v * dt;
+    t += dt;
+  }
+};
+
+struct PushResult {
+  double mean_force_n = 0.0, std_force_n = 0.0, max_force_n = 0.0;
+};
+
+/// Moves slowly (Move Forward style, 5 cm/s min-snap) to goal_x and pushes;
+/// runs the controller at its rates on a 1 kHz grid; force statistics over
+/// the last two seconds.
+PushResult pushAgainstWall(InteractionController& c, WallWorld& w, double goal_x, double seconds) {
+  std::vector<trajectory::Waypoint> wp(2);
+  wp[0].position = w.p;
+  wp[1].position = Eigen::Vector3d(goal_x, 0, 1);
+  trajectory::MinSnapOptions o;
+  o.max_vel_mps = 0.05;
+  const auto traj = trajectory::generateMinSnap(wp, o);
+  EXPECT_TRUE(traj.ok) << traj.reason;
+  c.setTrajectory(traj.trajectory, 0.0);
+  double sum = 0.0, sum2 = 0.0;
+  int n = 0;
+  PushResult r;
+  Setpoint sp;
+  for (int k = 0; k < static_cast<int>(seconds * 1000); ++k) {
+    const Telemetry tel = w.telemetry();
+    if (k % 10 == 0) c.updateEstimator(tel);
+    if (k % 20 == 0) c.updateReference(w.t);
+    if (k % 5 == 0) sp = c.computeSetpoint(tel);
+    w.step(sp, 0.001);
+    r.max_force_n = std::max(r.max_force_n, -w.f_wall.x());
+    if (w.t > seconds - 2.0) {
+      sum += -w.f_wall.x();
+      sum2 += w.f_wall.x() * w.f_wall.x();
+      ++n;
+    }
+  }
+  r.mean_force_n = sum / n;
+  r.std_force_n = std::sqrt(std::max(0.0, sum2 / n - r.mean_force_n * r.mean_force_n));
+  return r;
+}
+
+// Regression: with the admittance filter's acceleration fed into a_r (the
+// literal Eq. 5 with a_r from Eq. 4) this loop rings at ~0.4 Hz and does not
+// settle within 12 s: the 0.5 kg virtual mass, lighter than the vehicle,
+// asks for force feedback faster than the observer's 1/L = 0.13 s.
+TEST(ContactController, ClosedLoopContactForceMatchesStiffness) {
+  // Goal F/K behind the wall: at equilibrium K (p_d - p) = k_probe (p - wall),
+  // so the force is F k_probe / (K + k_probe) -- the probe mount is in series
+  // with the virtual stiffness (mission steps may add 1/k_probe to the depth).
+  const double F = 2.0;
+  {
+    auto c = make("admittance");
+    WallWorld w;
+    c->enableAdmittance(true);
+    const double K = c->stiffnessAlong(Eigen::Vector3d::UnitX());
+    const PushResult r = pushAgainstWall(*c, w, w.wall_x + F / K, 12.0);
+    const double expected = F * w.k_probe / (K + w.k_probe);
+    EXPECT_NEAR(r.mean_force_n, expected, 0.01 * expected);
+    EXPECT_LT(r.std_force_n, 0.01);                  // settled, no oscillation
+    EXPECT_LT(r.max_force_n, 1.3 * expected);        // no impact spike
+    EXPECT_NEAR(c->state().force_estimate_world.x(), -r.mean_force_n, 0.01);
+  }
+  {
+    auto b = make("pd_baseline");
+    WallWorld w;
+    const double K = b->stiffnessAlong(Eigen::Vector3d::UnitX());
+    const PushResult r = pushAgainstWall(*b, w, w.wall_x + F / K, 12.0);
+    const double expected = F * w.k_probe / (K + w.k_probe);
+    EXPECT_NEAR(r.mean_force_n, expected, 0.01 * expected);
+    EXPECT_NEAR(b->state().force_estimate_world.x(), -r.mean_force_n, 0.01);  // logged
+  }
+}
+
+}  // namespace
+}  // namespace aerondt::contact_controller

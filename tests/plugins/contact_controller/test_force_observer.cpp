@@ -1,0 +1,132 @@
+// Force observer (Eq. 2): time constant 1/L, the low-pass cascade, world
+// frame with a tilted vehicle, bias subtraction, saturation, bad input.
+#include "force_observer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace aerondt::contact_controller {
+namespace {
+
+constexpr double kCf = 1.5e-5;
+constexpr double kMass = 2.3;
+
+/// Telemetry of a vehicle at rest with attitude R under external force F:
+/// thrust balances gravity and F is balanced by nothing else, i.e. the
+/// accelerometer reads (f_rot + F) / m in the body frame.
+Telemetry staticTelemetry(const Eigen::Quaterniond& q, const Eigen::Vector3d& thrust_world,
+                          const Eigen::Vector3d& f_ext_world, double cf_true = kCf) {
+  Telemetry t;
+  t.pose.orientation = q;
+  const double thrust_along_z = (q.inverse() * thrust_world).z();
+  const double w = std::sqrt(thrust_along_z / (4 * cf_true));
+  t.rotor_speed_radps = {w, w, w, w};
+  t.imu_specific_force_body = q.inverse() * (thrust_world + f_ext_world) / kMass;
+  return t;
+}
+
+ObserverConfig config(double cutoff = 31.42) {
+  ObserverConfig c;
+  c.mass_kg = kMass;
+  c.thrust_coefficient = kCf;
+  c.cutoff_radps = cutoff;
+  return c;
+}
+
+TEST(ForceObserver, FirstOrderWithTimeConstantOneOverL) {
+  ForceObserver obs;
+  obs.configure(config(1e6));  // low-pass out of the way: e^{-wc dt} = 0
+  const Eigen::Vector3d F(2.0, -1.0, 0.5);
+  const Telemetry tel = staticTelemetry(Eigen::Quaterniond::Identity(),
+                                        Eigen::Vector3d(0, 0, kMass * kGravity), F);
+  const double L = 7.5, dt = 0.01;
+  for (int k = 1; k <= 100; ++k) {
+    obs.update(tel);
+    // Exact ZOH of Eq. (2) for a constant input: F (1 - e^{-L k dt}).
+    const double expected = 1.0 - std::exp(-L * k * dt);
+    ASSERT_NEAR((obs.estimate() - expected * F).norm(), 0.0, 1e-9) << "step " << k;
+  }
+}
+
+TEST(ForceObserver, LowPassCascadeMatchesContinuousModelAndConverges) {
+  ForceObserver obs;
+  obs.configure(config());
+  const Eigen::Vector3d F(-2.0, 0.0, 0.0);
+  const Telemetry tel = staticTelemetry(Eigen::Quaterniond::Identity(),
+                                        Eigen::Vector3d(0, 0, kMass * kGravity), F);
+  const double L = 7.5, wc = 31.42;
+  double worst = 0.0;
+  for (int k = 1; k <= 300; ++k) {
+    obs.update(tel);
+    const double t = k * 0.01;
+    // Continuous cascade 1/(s/L + 1) 1/(s/wc + 1): step response.
+    const double y = 1.0 - (wc * std::exp(-L * t) - L * std::exp(-wc * t)) / (wc - L);
+    worst = std::max(worst, std::abs(obs.estimate().x() - y * F.x()));
+  }
+  // The low-pass is discretized with the newest observer value held over the
+  // step (one-sample lead of at most dt * dF/dt = 0.01 * L * |F| = 0.15 N).
+  EXPECT_LT(worst, 0.15);
+  EXPECT_NEAR((obs.estimate() - F).norm(), 0.0, 1e-6);  // after 3 s = 22 time constants
+}
+
+TEST(ForceObserver, WorldFrameWhenTilted) {
+  ForceObserver obs;
+  obs.configure(config());
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 1, 0).normalized()) *
+                             Eigen::AngleAxisd(1.0, Eigen::Vector3d::UnitZ()));
+  const Eigen::Vector3d thrust = q * Eigen::Vector3d(0, 0, 25.0);
+  const Eigen::Vector3d F(1.0, 2.0, -0.5);
+  const Telemetry tel = staticTelemetry(q, thrust, F);
+  for (int k = 0; k < 400; ++k) obs.update(tel);
+  EXPECT_NEAR((obs.estimate() - F).norm(), 0.0, 1e-6);
+  EXPECT_NEAR((obs.thrustWorld() - thrust).norm(), 0.0, 1e-9);
+}
+
+TEST(ForceObserver, BiasSubtractionRemovesConstantOffset) {
+  ForceObserver obs;
+  obs.configure(config());
+  // True c_f 2% below the model: at hover the model overestimates thrust by
+  // 2% of m g = 0.45 N, a constant downward "force" the bias must absorb.
+  const Eigen::Vector3d hover(0, 0, kMass * kGravity);
+  const Telemetry free_flight =
+      staticTelemetry(Eigen::Quaterniond::Identity(), hover, Eigen::Vector3d::Zero(), kCf * 0.98);
+  for (int k = 0; k < 200; ++k) obs.update(free_flight);
+  const double offset = obs.estimate().z();
+  EXPECT_NEAR(offset, -0.02 / 0.98 * kMass * kGravity, 1e-3);  // the bias is really there
+  obs.endBias();  // without begin: no-op
+  EXPECT_NEAR(obs.bias().norm(), 0.0, 1e-12);
+  obs.beginBias();
+  for (int k = 0; k < 150; ++k) obs.update(free_flight);
+  obs.endBias();
+  EXPECT_NEAR(obs.estimate().norm(), 0.0, 1e-6);
+  EXPECT_FALSE(obs.estimatingBias());
+  // Contact force afterwards is seen without the offset.
+  const Eigen::Vector3d F(-2.0, 0.0, 0.3);
+  const Telemetry contact =
+      staticTelemetry(Eigen::Quaterniond::Identity(), hover, F, kCf * 0.98);
+  for (int k = 0; k < 300; ++k) obs.update(contact);
+  EXPECT_NEAR((obs.estimate() - F).norm(), 0.0, 1e-3);
+}
+
+TEST(ForceObserver, SaturatesImplausibleAndSkipsBadInput) {
+  ObserverConfig c = config();
+  c.saturation_n = 10.0;
+  ForceObserver obs;
+  obs.configure(c);
+  const Telemetry huge = staticTelemetry(Eigen::Quaterniond::Identity(),
+                                         Eigen::Vector3d(0, 0, kMass * kGravity),
+                                         Eigen::Vector3d(500, 0, 0));
+  for (int k = 0; k < 300; ++k) obs.update(huge);
+  EXPECT_LE(obs.estimate().norm(), 10.0 + 1e-12);
+  EXPECT_GT(obs.estimate().norm(), 9.9);
+  const Eigen::Vector3d before = obs.estimate();
+  Telemetry bad = huge;
+  bad.imu_specific_force_body.x() = std::nan("");
+  obs.update(bad);
+  EXPECT_TRUE(obs.estimate().allFinite());
+  EXPECT_EQ(obs.estimate(), before);
+}
+
+}  // namespace
+}  // namespace aerondt::contact_controller

@@ -1,0 +1,7 @@
+# ApproachPlanner "ompl" (label planning).
+add_executable(test_ompl_planner test_ompl_planner.cpp)
+target_include_directories(test_ompl_planner SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(test_ompl_planner PRIVATE aerondt_ompl_planner_static ${OCTOMAP_LIBRARIES}
+  GTest::gtest_main)
+aerondt_warnings(test_ompl_planner)
+gtest_discover_tests(test_ompl_planner DISCOVERY_TIMEOUT 120 PROPERTIES LABELS planning)

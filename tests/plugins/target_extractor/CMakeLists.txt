@@ -1,0 +1,19 @@
+# Tests of the target_extractor plugin (label perception).
+find_package(PCL 1.10 QUIET REQUIRED COMPONENTS common io)
+find_package(OpenCV 4 QUIET REQUIRED COMPONENTS core imgproc imgcodecs aruco)
+add_executable(test_target_extractor
+  synthetic_scene.cpp
+  test_surface_targets.cpp
+  test_cml.cpp
+  test_aruco.cpp
+  test_real_clouds.cpp)
+target_include_directories(test_target_extractor SYSTEM PRIVATE
+  ${PCL_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(test_target_extractor PRIVATE aerondt_target_extractor_static
+  ${PCL_IO_LIBRARIES} ${PCL_COMMON_LIBRARIES} ${OpenCV_LIBS} ${OCTOMAP_LIBRARIES}
+  nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(test_target_extractor PRIVATE
+  AERONDT_REAL_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/real"
+  AERONDT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+aerondt_warnings(test_target_extractor)
+gtest_discover_tests(test_target_extractor DISCOVERY_TIMEOUT 120 PROPERTIES LABELS perception)

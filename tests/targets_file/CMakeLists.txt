@@ -1,0 +1,4 @@
+add_executable(test_targets_file test_targets_file.cpp)
+target_link_libraries(test_targets_file PRIVATE aerondt::framework GTest::gtest_main)
+aerondt_warnings(test_targets_file)
+gtest_discover_tests(test_targets_file DISCOVERY_TIMEOUT 120 PROPERTIES LABELS perception)

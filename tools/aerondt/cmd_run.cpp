@@ -1,0 +1,303 @@
+// `aerondt run mission.xml --out DIR`: validates the mission, creates its
+// components from the plugins, loads the map and the targets, and flies the
+// tree on a VehicleRuntime (simulated by default). Progress on the terminal;
+// Ctrl-C stops safely (back off, hover, write everything); the report is
+// rewritten after every target; `--resume DIR` skips targets already measured.
+#include "aerondt/core/clock.hpp"
+#include "aerondt/core/error.hpp"
+#include "aerondt/mission/metrics.hpp"
+#include "aerondt/mission/parser.hpp"
+#include "aerondt/mission/runner.hpp"
+#include "aerondt/mission/vehicle_runtime.hpp"
+#include "aerondt/plugin/host.hpp"
+#include "subcommand.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <set>
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace aerondt;
+using namespace aerondt::mission;
+
+struct Options {
+  std::string mission;
+  std::string out;
+  std::string resume;
+  std::optional<unsigned> seed;
+  bool realtime = false;
+  bool quiet = false;
+  bool no_plots = false;
+  std::vector<std::string> plugin_dirs;
+};
+
+std::atomic<int> g_interrupts{0};
+extern "C" void onSigint(int) {
+  g_interrupts.fetch_add(1);
+  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C kills the process
+}
+
+/// Component parameters from the mission, with --seed applied to any
+/// component that declares an integer `seed`.
+ParamSet paramsWithSeed(const plugin::Registry& reg, const ComponentDecl& d,
+                        const std::optional<unsigned>& seed) {
+  ParamSet p = d.params;
+  if (!seed) return p;
+  if (const auto* info = reg.find(d.kind, d.component)) {
+    for (const auto& decl : info->params)
+      if (decl.name == "seed" && decl.type == ParamType::Int) p.set("seed", std::int64_t{*seed});
+  }
+  return p;
+}
+
+std::string nextResumeDir(const std::string& out) {
+  for (int i = 1;; ++i) {
+    const fs::path p = fs::path(out) / fmt::format("resume_{}", i);
+    if (!fs::exists(p)) return p.string();
+  }
+}
+
+/// Terminal progress, throttled on the wall clock (this is the CLI, not control code).
+class ProgressPrinter {
+ public:
+  explicit ProgressPrinter(bool quiet) : quiet_(quiet), tty_(::isatty(STDERR_FILENO) != 0) {}
+  void operator()(const RunProgress& p) {
+    if (quiet_) return;
+    const auto now = std::chrono::steady_clock::now();
+    const std::string key = fmt::format("{}/{}", p.target_id, p.step);
+    const bool changed = key != last_key_;
+    if (!changed && now - last_ < std::chrono::milliseconds(tty_ ? 200 : 5000)) return;
+    last_ = now;
+    last_key_ = key;
+    std::string line =
+        p.target_count > 0 && p.target_index > 0
+            ? fmt::format("target {} of {} ({}): {:<14} t = {:7.1f} s", p.target_index,
+                          p.target_count, p.target_id, p.step, p.t_s)
+            : fmt::format("{:<14} t = {:7.1f} s", p.step, p.t_s);
+    if (tty_) {
+      std::cerr << "\r" << line << "\033[K" << std::flush;
+    } else if (changed) {
+      std::cerr << line << "\n";
+    }
+  }
+  void done() {
+    if (tty_ && !quiet_) std::cerr << "\n";
+  }
+
+ private:
+  bool quiet_;
+  bool tty_;
+  std::chrono::steady_clock::time_point last_{};
+  std::string last_key_;
+};
+
+std::optional<std::string> findPlotScript() {
+  std::vector<fs::path> candidates;
+  if (const char* env = std::getenv("AERONDT_PLOT_SCRIPT")) candidates.emplace_back(env);
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    candidates.push_back(exe.parent_path() / "../../tools/plot_experiment.py");  // build tree
+    candidates.push_back(exe.parent_path() / "../share/aerondt/plot_experiment.py");
+  }
+  candidates.emplace_back("tools/plot_experiment.py");
+  for (const auto& c : candidates)
+    if (fs::is_regular_file(c, ec)) return fs::weakly_canonical(c, ec).string();
+  return std::nullopt;
+}
+
+void plot(const std::string& dir, bool quiet) {
+  if (!fs::exists("/usr/bin/python3")) return;
+  const auto script = findPlotScript();
+  if (!script) return;
+  const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}' > '{}/plot.log' 2>&1", *script,
+                                      dir, dir);
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0 && !quiet) {
+    std::cerr << "aerondt run: plotting failed (see " << dir << "/plot.log); the run's files are complete\n";
+  }
+}
+
+int runMission(const Options& o) {
+  plugin::Host host(o.plugin_dirs);
+  const auto& reg = host.registry();
+  const auto loaded = loadMission(o.mission, reg);
+  for (const auto& d : loaded.diagnostics) std::cerr << d.text() << "\n";
+  if (!loaded.ok()) {
+    std::cerr << o.mission << ": " << loaded.errorCount() << " error(s); not flying\n";
+    return 2;
+  }
+  const Mission& m = *loaded.mission;
+  const std::string out = o.out.empty() ? o.resume : o.out;
+  if (out.empty()) {
+    std::cerr << "aerondt run: --out DIR is required\n";
+    return 2;
+  }
+  fs::create_directories(out);
+
+  std::vector<ReportRow> previous;
+  if (!o.resume.empty()) {
+    try {
+      previous = readReport(o.resume).rows;
+    } catch (const ConfigError& e) {
+      std::cerr << "aerondt run: --resume: " << e.what() << "\n";
+      return 2;
+    }
+  }
+  // A resumed run's logs go next to the first run's instead of replacing them.
+  const bool logs_exist = fs::exists(fs::path(out) / "flight.csv") || fs::exists(fs::path(out) / "events.jsonl");
+  const std::string log_dir = !o.resume.empty() && logs_exist ? nextResumeDir(out) : out;
+  fs::create_directories(log_dir);
+
+  SimClock setup_clock;
+  ComponentContext cctx;
+  cctx.clock = &setup_clock;
+  cctx.seed = o.seed.value_or(1);
+
+  // Map and targets first: nothing flies until they are known.
+  std::shared_ptr<WorldMap> map;
+  if (m.map) {
+    auto source = reg.create<MapSource>(m.map->component, paramsWithSeed(reg, *m.map, o.seed));
+    source->activate(cctx);
+    if (!o.quiet) std::cerr << "loading map " << m.map->file << " ...\n";
+    auto r = source->load(m.map->file, Deadline::in(600.0), {});
+    source->deactivate();
+    if (!r.ok) {
+      std::cerr << m.map->loc.file << ":" << m.map->loc.line << ": <Map> failed: " << r.reason << "\n";
+      return 1;
+    }
+    map = r.map;
+  }
+  std::vector<Target> targets = m.targets.listed;
+  if (m.targets.extractor) {
+    const auto& ed = *m.targets.extractor;
+    auto ex = reg.create<TargetExtractor>(ed.component, paramsWithSeed(reg, ed, o.seed));
+    ex->activate(cctx);
+    auto r = ex->extract(*map, Deadline::in(600.0), {});
+    ex->deactivate();
+    if (!r.ok) {
+      std::cerr << ed.loc.file << ":" << ed.loc.line << ": <Extractor> failed: " << r.reason << "\n";
+      return 1;
+    }
+    std::set<std::string> ids;
+    for (const auto& t : targets) ids.insert(t.id);
+    for (auto t : r.targets) {
+      if (!ids.insert(t.id).second) t.id = "x_" + t.id;
+      t.source = "extractor";
+      targets.push_back(std::move(t));
+    }
+    if (!o.quiet) {
+      std::cerr << "extractor '" << ed.component << "': " << r.targets.size() << " target(s), "
+                << r.rejected.size() << " candidate(s) rejected\n";
+    }
+  }
+  for (const auto& t : targets) {
+    if (auto why = uninspectableReason(m, t))
+      std::cerr << "warning: target '" << t.id << "' cannot be inspected: " << *why << "\n";
+  }
+
+  RuntimeConfig cfg;
+  cfg.out_dir = log_dir;
+  cfg.realtime = o.realtime;
+  cfg.seed = o.seed.value_or(1);
+  std::unique_ptr<NdtSensor> ndt;
+  std::unique_ptr<ApproachPlanner> planner;
+  auto platform = reg.create<Platform>(m.platform->component, paramsWithSeed(reg, *m.platform, o.seed));
+  auto controller = reg.create<InteractionController>(m.controller->component,
+                                                      paramsWithSeed(reg, *m.controller, o.seed));
+  if (m.ndt_sensor)
+    ndt = reg.create<NdtSensor>(m.ndt_sensor->component, paramsWithSeed(reg, *m.ndt_sensor, o.seed));
+  if (m.planner)
+    planner = reg.create<ApproachPlanner>(m.planner->component, paramsWithSeed(reg, *m.planner, o.seed));
+  VehicleRuntime runtime(cfg, std::move(platform), std::move(controller), std::move(ndt),
+                         std::move(planner), map);
+  VehicleRuntimeAdapter adapter(runtime);
+
+  ProgressPrinter printer(o.quiet);
+  RunOptions ropt;
+  ropt.previous_rows = previous;
+  ropt.stop = [] { return g_interrupts.load() > 0; };
+  ropt.progress = [&printer](const RunProgress& p) { printer(p); };
+  std::string report_error;
+  ropt.on_report = [&](const SurveyReport& r) {
+    try {
+      writeReport(out, r);
+    } catch (const std::exception& e) {
+      report_error = e.what();
+    }
+  };
+  if (!o.quiet) {
+    std::cerr << "mission '" << m.name << "': " << targets.size() << " target(s), "
+              << (runtime.vehicle().simulated ? "simulated" : "REAL VEHICLE") << ", logs in "
+              << log_dir << "\n";
+  }
+  g_interrupts = 0;
+  std::signal(SIGINT, onSigint);
+  MissionRunner runner(m, reg, adapter, targets, ropt);
+  const RunOutcome outcome = runner.run();
+  std::signal(SIGINT, SIG_DFL);
+  printer.done();
+  runtime.flushLogs();
+
+  const auto metrics = writeMetrics(log_dir);
+  if (!metrics.ok && !o.quiet) std::cerr << "metrics: " << metrics.reason << "\n";
+  if (!o.no_plots) plot(log_dir, o.quiet);
+
+  int measured = 0, unreachable = 0, failed = 0;
+  for (const auto& r : outcome.report.rows) {
+    measured += r.status == TargetStatus::Measured ? 1 : 0;
+    unreachable += r.status == TargetStatus::Unreachable ? 1 : 0;
+    failed += r.status == TargetStatus::Failed ? 1 : 0;
+  }
+  std::cout << fmt::format("{}: {} of {} target(s) measured, {} failed, {} unreachable; {}\n",
+                           m.name, measured, outcome.report.rows.size(), failed, unreachable,
+                           outcome.stopped_by_user ? "stopped by the user (resume with --resume " + out + ")"
+                           : outcome.aborted       ? "aborted: " + outcome.reason
+                           : outcome.success       ? "completed"
+                                                   : "completed with failure: " + outcome.reason);
+  std::cout << "report: " << (fs::path(out) / "report.csv").string() << ", "
+            << (fs::path(out) / "report.json").string() << "\n";
+  if (!report_error.empty()) {
+    std::cerr << "aerondt run: the report could not be written: " << report_error << "\n";
+    return 1;
+  }
+  if (outcome.stopped_by_user) return 130;
+  return outcome.aborted ? 3 : 0;
+}
+
+const aerondt::cli::RegisterSubcommand reg("run", [](CLI::App& app, int& rc) {
+  auto opt = std::make_shared<Options>();
+  auto* sub = app.add_subcommand("run", "Fly a mission (simulated by default) and write the "
+                                        "logs and the survey report into --out");
+  sub->add_option("mission", opt->mission, "mission XML file")->required()->check(CLI::ExistingFile);
+  sub->add_option("--out", opt->out, "output folder (flight log, events, report.csv/json, metrics)");
+  sub->add_option("--resume", opt->resume,
+                  "continue the survey of this output folder: targets already measured are not "
+                  "flown again (default --out: the same folder)")
+      ->check(CLI::ExistingDirectory);
+  sub->add_option("--seed", opt->seed, "seed for every component that declares one and the runtime");
+  sub->add_flag("--realtime", opt->realtime, "pace with the wall clock");
+  sub->add_flag("-q,--quiet", opt->quiet, "no progress output");
+  sub->add_flag("--no-plots", opt->no_plots, "do not draw the PNG plots");
+  sub->add_option("--plugin-path", opt->plugin_dirs, "plugin directories");
+  sub->callback([opt, &rc] {
+    try {
+      rc = runMission(*opt);
+    } catch (const std::exception& e) {
+      std::cerr << "aerondt run: error: " << e.what() << "\n";
+      rc = 1;
+    }
+  });
+});
+
+}  // namespace
