@@ -26,6 +26,11 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(AERONDT_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/aerondt/plugins)
 set(AERONDT_PLUGIN_BUILD_DIR ${CMAKE_BINARY_DIR}/${AERONDT_PLUGIN_INSTALL_DIR})
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR};$ORIGIN/../..")
+# Install components: everything is "sdk" (framework, sim, headers, CMake
+# package, the `aerondt` command, data) except plugin libraries, which
+# aerondt_add_plugin puts in "plugins". `cmake --install build --component sdk`
+# gives a bare SDK.
+set(CMAKE_INSTALL_DEFAULT_COMPONENT_NAME sdk)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(tinyxml2 REQUIRED)
@@ -58,8 +63,5 @@ write_basic_package_version_file(${CMAKE_BINARY_DIR}/aerondtConfigVersion.cmake
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_BINARY_DIR}/aerondtConfig.cmake ${CMAKE_BINARY_DIR}/aerondtConfigVersion.cmake
   cmake/AerondtPlugin.cmake cmake/AerondtWarnings.cmake
-  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/aerondt COMPONENT sdk)
-# Component "sdk" = framework library, headers, CMake package, `aerondt`
-# command (what tests/downstream installs); plugins are the default component.
-install(EXPORT aerondtTargets NAMESPACE aerondt:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/aerondt
-  COMPONENT sdk)
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/aerondt)
+install(EXPORT aerondtTargets NAMESPACE aerondt:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/aerondt)

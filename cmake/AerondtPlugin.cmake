@@ -48,6 +48,7 @@ function(aerondt_add_plugin name)
     endif()
   endif()
   if(DEFINED AERONDT_PLUGIN_INSTALL_DIR AND NOT P_NO_INSTALL)
-    install(TARGETS aerondt_plugin_${name} LIBRARY DESTINATION ${AERONDT_PLUGIN_INSTALL_DIR})
+    install(TARGETS aerondt_plugin_${name} LIBRARY DESTINATION ${AERONDT_PLUGIN_INSTALL_DIR}
+      COMPONENT plugins)
   endif()
 endfunction()

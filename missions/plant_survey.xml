@@ -7,7 +7,12 @@
      out. Coordinates: the inspection hints of sim/worlds/README.md.
        aerondt run missions/plant_survey.xml --out out/plant_survey -->
 <Mission name="plant_survey" step_timeout_s="180">
-  <Platform component="sim" world="plant"/>
+  <!-- 22 contacts take about 12 min of flight, more than one Elios 3 battery
+       (9 min at hover, sim/vehicles/elios3.xml): this simulation assumes a
+       30 min battery. With the stock battery the Battery guard returns home
+       and the survey continues after the swap with
+         aerondt run missions/plant_survey.xml --resume out/plant_survey -->
+  <Platform component="sim" world="plant" vehicle_overrides="battery_hover_minutes=30"/>
   <Controller component="admittance"/>
   <NdtSensor component="ut_multi_echo"/>
   <Map component="octomap_ingest" file="../maps/plant.pcd"/>

@@ -133,6 +133,13 @@ def plot(out_dir, show=False):
             ax.plot(t, tr["f" + a], color=COLORS[k], lw=0.8, ls=":", label=f"$f_{a}$ true")
     ax.set_ylabel("external force [N]")
     ax.set_xlabel("time [s]")
+    # Scale to the estimate; truth spikes (impacts) are clipped, not hidden.
+    est = np.concatenate([fl["f" + a] for a in AXES])
+    est = est[np.isfinite(est)]
+    if est.size:
+        lo, hi = np.percentile(est, 0.2), np.percentile(est, 99.8)
+        pad = max(0.5, 0.15 * (hi - lo))
+        ax.set_ylim(lo - pad, hi + pad)
     ax.legend(ncol=3, fontsize=8, loc="upper left")
     ax.grid(alpha=0.3)
     title = os.path.basename(os.path.normpath(out_dir))
@@ -168,6 +175,9 @@ def plot(out_dir, show=False):
                         label="true contact force along the normal")
         annotate_states(ax, [s for s in spans if s[1] >= t0 and s[0] <= t1])
         ax.set_xlim(t0, t1)
+        fin = fn[m][np.isfinite(fn[m])]
+        if fin.size:
+            ax.set_ylim(min(-1.0, fin.min() - 0.5), max(3.0, fin.max() + 0.5))
         ax.set_xlabel("time [s]")
         ax.set_ylabel("force [N]")
         ax.grid(alpha=0.3)

@@ -68,6 +68,10 @@ std::vector<ParamDecl> plannerParams() {
       ParamDecl::real("max_yaw_rate_radps", 0.8, "rad/s", "trajectory yaw-rate limit", 0.01, 10.0),
       ParamDecl::integer("max_smoothing_iterations", 12,
                          "trajectory regenerations with added waypoints before failing", 0, 100),
+      ParamDecl::flag("lattice_search", true,
+                      "also search a lattice with A* (string-pulled); the shorter checked path "
+                      "of it and the OMPL planner wins"),
+      ParamDecl::real("lattice_time_s", 0.02, "s", "time limit of the lattice search", 0.0, 60.0),
       ParamDecl::flag("reachability_check", true,
                       "answer no_solution at once when start and goal lie in separate free regions"),
       ParamDecl::integer("seed", 1, "OMPL random seed (first planner of a process sets it)", 1,
@@ -94,6 +98,8 @@ PlannerConfig configFromParams(const ParamSet& p) {
   c.smooth.min_snap.max_yaw_rate_radps = p.real("max_yaw_rate_radps");
   c.smooth.max_iterations = static_cast<int>(p.integer("max_smoothing_iterations"));
   c.reachability_check = p.flag("reachability_check");
+  c.lattice_search = p.flag("lattice_search");
+  c.lattice_time_s = p.real("lattice_time_s");
   c.seed = static_cast<unsigned>(p.integer("seed"));
   return c;
 }
@@ -111,6 +117,7 @@ void OmplApproachPlanner::setMap(std::shared_ptr<const WorldMap> map) {
   map_ = std::move(map);
   checker_.reset();
   components_ = FreeSpaceComponents();
+  lattice_ = LatticeSearch();
   if (!map_ || !map_->octree) return;
   checker_ = std::make_unique<CollisionChecker>(map_->octree, config_.collision);
   bounds_ = map_->bounds;
@@ -124,6 +131,10 @@ void OmplApproachPlanner::setMap(std::shared_ptr<const WorldMap> map) {
   if (config_.reachability_check) {
     const double step = std::max(map_->octree->getResolution(), 0.1);
     components_ = FreeSpaceComponents(*checker_, bounds_, config_.search.radius_m, step);
+  }
+  if (config_.lattice_search) {
+    const double step = std::max(2.0 * map_->octree->getResolution(), 0.2);
+    lattice_ = LatticeSearch(*checker_, bounds_, config_.search.radius_m, step);
   }
 }
 
@@ -185,8 +196,25 @@ PlanResult OmplApproachPlanner::plan(const Pose& start_pose, const Pose& goal_po
     path = {start, goal};  // the straight line is free: nothing to search
   } else {
     SearchResult s = search(*checker_, start, goal, config_.search, deadline);
-    if (s.status != PlanStatus::Success) return finish(s.status, s.reason);
-    path = std::move(s.path);
+    std::vector<Eigen::Vector3d> lp;
+    if (!lattice_.empty() && !deadline.expired()) {
+      const Deadline dl = Deadline::in(std::min(config_.lattice_time_s, deadline.remaining_s()));
+      lp = lattice_.plan(*checker_, start, goal, dl);
+      if (!lp.empty()) lp = shortenPolyline(*checker_, std::move(lp), rad);
+      if (!lp.empty() && !polylineFree(*checker_, lp, rad, config_.search.recheck_step_m)) lp.clear();
+    }
+    if (s.status == PlanStatus::Success) {
+      std::vector<Eigen::Vector3d> sp = shortenPolyline(*checker_, s.path, rad);
+      if (polylineFree(*checker_, sp, rad, config_.search.recheck_step_m)) s.path = std::move(sp);
+    }
+    if (!lp.empty() && (s.status != PlanStatus::Success ||
+                        polylineLength(lp) < polylineLength(s.path))) {
+      path = std::move(lp);
+    } else if (s.status == PlanStatus::Success) {
+      path = std::move(s.path);
+    } else {
+      return finish(s.status, s.reason);
+    }
   }
 
   if ((goal - start).norm() < 1e-3) {

@@ -11,6 +11,7 @@
 #include "aerondt/interfaces/approach_planner.hpp"
 #include "aerondt/map/collision_checker.hpp"
 
+#include "lattice_search.hpp"
 #include "reachability.hpp"
 #include "search.hpp"
 #include "smooth.hpp"
@@ -28,6 +29,8 @@ struct PlannerConfig {
   double clearance_margin_m = 0.10;
   double trajectory_margin_m = 0.05;
   bool reachability_check = true;
+  bool lattice_search = true;     ///< also try lattice A* (shorter route wins)
+  double lattice_time_s = 0.02;
   unsigned seed = 1;
 };
 
@@ -54,6 +57,7 @@ class OmplApproachPlanner final : public ApproachPlanner {
   std::unique_ptr<CollisionChecker> checker_;
   Eigen::AlignedBox3d bounds_;
   FreeSpaceComponents components_;
+  LatticeSearch lattice_;
 };
 
 }  // namespace aerondt::ompl_planner

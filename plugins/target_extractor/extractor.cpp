@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <optional>
 #include <random>
@@ -106,6 +107,7 @@ class SurfaceTargets final : public TargetExtractor {
       return;
     }
     free_ = FreeSpace::make(map, p_.collision_backend, p_.unknown_is_occupied, *sa_);
+    if (std::getenv("AERONDT_TARGETS_DEBUG") != nullptr) dumpModels();
     footprint_m_ = std::max(p_.footprint_radius_m, 2.0 * p_.surface.sample_voxel_m);
 
     if (p_.surface_targets && !spreadTargets(deadline, progress, r)) return;
@@ -134,6 +136,22 @@ class SurfaceTargets final : public TargetExtractor {
     r.ok = true;
   }
 
+  void dumpModels() const {
+    std::fprintf(stderr, "surface_targets: %zu points, %d regions, %zu models, collision backend %s\n",
+                 sa_->points().size(), sa_->segmentCount(), sa_->models().size(), free_->name());
+    for (std::size_t i = 0; i < sa_->models().size(); ++i) {
+      const SurfaceModel& m = sa_->models()[i];
+      if (m.type == SurfaceType::Plane) {
+        std::fprintf(stderr, "  model %zu region %d plane n=(%.3f %.3f %.3f) d=%.3f inliers %zu\n", i, m.segment,
+                     m.normal.x(), m.normal.y(), m.normal.z(), m.offset, m.inliers);
+      } else {
+        std::fprintf(stderr, "  model %zu region %d cylinder p=(%.3f %.3f %.3f) a=(%.3f %.3f %.3f) r=%.3f%s inliers %zu\n",
+                     i, m.segment, m.axis_point.x(), m.axis_point.y(), m.axis_point.z(), m.axis.x(), m.axis.y(),
+                     m.axis.z(), m.radius_m, m.concave ? " concave" : "", m.inliers);
+      }
+    }
+  }
+
   static void expired(ExtractionResult& r, const std::string& during) {
     r.ok = false;
     r.reason = "deadline expired while " + during;
@@ -156,7 +174,10 @@ class SurfaceTargets final : public TargetExtractor {
     if (p_.count > 0) {
       const double v = p_.surface.sample_voxel_m;
       const double area_m2 = static_cast<double>(order.size()) * v * v;
-      spacing = std::max(2.0 * v, std::sqrt(area_m2 / (4.0 * static_cast<double>(p_.count))));
+      // Dense enough that ~20 candidates per wanted target are checked: most
+      // surface (floors, corners) is usually infeasible.
+      spacing = std::min(p_.spacing_m,
+                         std::max(2.0 * v, std::sqrt(area_m2 / (20.0 * static_cast<double>(p_.count)))));
     }
     const double inv = 1.0 / spacing;
     auto cell = [&](const Eigen::Vector3d& p) {

@@ -271,7 +271,10 @@ std::unique_ptr<SurfaceAnalysis> SurfaceAnalysis::build(const WorldMap& map, con
         centroid /= static_cast<double>(in.indices.size());
         const Eigen::Vector3d p0(v[0], v[1], v[2]);
         m.axis_point = p0 + m.axis * m.axis.dot(centroid - p0);
-        if (m.axis.z() < 0 || (m.axis.z() == 0 && m.axis.x() < 0)) m.axis = -m.axis;
+        // Canonical sign: largest component positive.
+        Eigen::Index big = 0;
+        m.axis.cwiseAbs().maxCoeff(&big);
+        if (m.axis[big] < 0) m.axis = -m.axis;
         for (int i : in.indices) {
           const Eigen::Vector3d q = pts[static_cast<std::size_t>(i)].position - m.axis_point;
           side += pts[static_cast<std::size_t>(i)].normal.dot(q - m.axis * m.axis.dot(q));

@@ -109,7 +109,7 @@ void ContactModel::probe(const World& world, const BodyState& x, const Eigen::Ma
     if (gap <= 0.0) {
       s_.magnet_attached = true;
       attached_primitive_ = idx;
-      twist_ref_ = R.col(1);
+      twist_ref_ = axis;
     } else {
       const double u = 1.0 - gap / p_.magnet_range_m;
       s_.magnet_force_n = p_.magnet_attract_n * u * u;
@@ -127,14 +127,22 @@ void ContactModel::probe(const World& world, const BodyState& x, const Eigen::Ma
     return;
   }
   s_.probe_contact = true;
-  // Mount: linear within the stroke, hard stop beyond (both directions when
-  // the magnet holds the hood and the vehicle pulls back).
+  // Mount: a preloaded spring resting on a forward stop. It compresses
+  // linearly within the stroke, then hits the rear hard stop; it cannot
+  // extend, so a pull (magnet holding the hood) goes straight through the
+  // forward stop.
   const double stroke = p_.probe_stroke_m;
-  double fm = p_.probe_stiffness_npm * std::clamp(s, -stroke, stroke);
-  if (s > stroke) fm += series(p_.probe_stop_stiffness_npm, pr.material.stiffness_npm) * (s - stroke);
-  if (s < -stroke) fm += p_.probe_stop_stiffness_npm * (s + stroke);
   const double s_dot = -v_tip.dot(n);
-  fm += p_.probe_damping_nspm * s_dot;
+  double fm;
+  if (s < 0.0) {
+    fm = p_.probe_stop_stiffness_npm * s + p_.probe_stop_damping_nspm * s_dot;
+  } else {
+    fm = p_.probe_stiffness_npm * std::min(s, stroke) + p_.probe_damping_nspm * s_dot;
+    if (s > stroke) {
+      fm += series(p_.probe_stop_stiffness_npm, pr.material.stiffness_npm) * (s - stroke) +
+            p_.probe_stop_damping_nspm * s_dot;
+    }
+  }
   if (!s_.magnet_attached) fm = std::max(0.0, fm);
   s_.mount_force_n = fm;
 
@@ -166,14 +174,9 @@ void ContactModel::probe(const World& world, const BodyState& x, const Eigen::Ma
   s_.torque_body += R.transpose() * r.cross(f);
 
   if (s_.magnet_attached) {
-    Eigen::Vector3d y_now = R.col(1) - R.col(1).dot(n) * n;
-    Eigen::Vector3d y_ref = twist_ref_ - twist_ref_.dot(n) * n;
-    double twist = 0.0;
-    if (y_now.norm() > 1e-6 && y_ref.norm() > 1e-6) {
-      y_now.normalize();
-      y_ref.normalize();
-      twist = std::atan2(y_ref.cross(y_now).dot(n), y_ref.dot(y_now));
-    }
+    // Twist = rotation of the probe axis since attaching (a yaw of the
+    // vehicle pries the hood's edge off the surface).
+    const double twist = std::acos(std::clamp(axis.dot(twist_ref_), -1.0, 1.0));
     s_.twist_rad = twist;
     const double frac = std::min(1.0, std::abs(twist) / (p_.magnet_twist_full_deg * kDeg));
     s_.release_force_n = p_.magnet_release_straight_n -

@@ -41,6 +41,7 @@ const std::vector<VehicleParamInfo>& vehicleParamTable() {
       {"probe_damping_nspm", "N s/m", "compliant mount damper", &VehicleParams::probe_damping_nspm},
       {"probe_stroke_m", "m", "travel before the hard stop", &VehicleParams::probe_stroke_m},
       {"probe_stop_stiffness_npm", "N/m", "stiffness once the stroke is used up", &VehicleParams::probe_stop_stiffness_npm},
+      {"probe_stop_damping_nspm", "N s/m", "damping while on a stop", &VehicleParams::probe_stop_damping_nspm},
       {"probe_tangential_stiffness_npm", "N/m", "stick phase of friction", &VehicleParams::probe_tangential_stiffness_npm},
       {"probe_self_align_deg", "deg", "gimbal range that aligns the probe face", &VehicleParams::probe_self_align_deg},
       {"magnet_range_m", "m", "attraction starts at this gap", &VehicleParams::magnet_range_m},

@@ -39,6 +39,7 @@
   <param name="probe_damping_nspm" value="6.0" unit="N s/m" help="compliant mount damper"/>
   <param name="probe_stroke_m" value="0.03" unit="m" help="travel before the hard stop"/>
   <param name="probe_stop_stiffness_npm" value="8000.0" unit="N/m" help="stiffness once the stroke is used up"/>
+  <param name="probe_stop_damping_nspm" value="60.0" unit="N s/m" help="damping while on a stop"/>
   <param name="probe_tangential_stiffness_npm" value="2000.0" unit="N/m" help="stick phase of friction"/>
   <param name="probe_self_align_deg" value="10.0" unit="deg" help="gimbal range that aligns the probe face"/>
   <!-- Magnetic hood. -->

@@ -3,8 +3,8 @@
 # 1. cmake --install BUILD_DIR into WORK_DIR/prefix (COMPONENT: only that one)
 # 2. configure + build PROJECT_DIR with CMAKE_PREFIX_PATH=WORK_DIR/prefix
 # 3. run WORK_DIR/prefix/bin/aerondt plugins --json --path <downstream build>
-#    and check the downstream plugin is loaded, not rejected; then the same
-#    through AERONDT_PLUGIN_PATH.
+#    and check the downstream plugin is loaded and no installed plugin is
+#    rejected; then the same through AERONDT_PLUGIN_PATH.
 foreach(v BUILD_DIR PROJECT_DIR WORK_DIR)
   if(NOT ${v})
     message(FATAL_ERROR "run_downstream.cmake: -D${v}=... is required")
@@ -22,6 +22,10 @@ endfunction()
 set(prefix ${WORK_DIR}/prefix)
 set(build ${WORK_DIR}/build)
 file(REMOVE_RECURSE ${WORK_DIR})
+file(MAKE_DIRECTORY ${prefix} ${build})
+# The loader reports canonical paths.
+file(REAL_PATH ${prefix} prefix)
+file(REAL_PATH ${build} build)
 set(ENV{AERONDT_PLUGIN_PATH} "")
 
 set(component_args)
@@ -79,8 +83,11 @@ function(check_listing json how)
       string(JSON rlib GET "${json}" rejected ${i} library)
       string(JSON why GET "${json}" rejected ${i} reason)
       message(STATUS "downstream (${how}): rejected ${rlib}: ${why}")
-      if(rlib MATCHES "downstream_example")
-        message(FATAL_ERROR "downstream (${how}): plugin rejected: ${why}")
+      # The downstream plugin and every installed in-tree plugin must load
+      # from the install tree (RUNPATH, SDK version, dependencies).
+      string(FIND "${rlib}" "${prefix}/" in_prefix)
+      if(rlib STREQUAL plugin OR in_prefix EQUAL 0)
+        message(FATAL_ERROR "downstream (${how}): ${rlib} rejected: ${why}")
       endif()
     endforeach()
   endif()

@@ -8,7 +8,8 @@ add_executable(test_framework
   test_registry.cpp
   test_executor.cpp
   test_logs.cpp
-  test_loader.cpp)
+  test_loader.cpp
+  test_no_alloc.cpp)
 target_link_libraries(test_framework PRIVATE aerondt::framework GTest::gtest_main
   nlohmann_json::nlohmann_json)
 target_compile_definitions(test_framework PRIVATE

@@ -68,6 +68,17 @@ TEST_F(HostWithFixtures, GoodPluginComponentsWorkDespiteTheRejections) {
   EXPECT_DOUBLE_EQ(sensor->process(raw).thickness_mm, 6.0);  // code from the library ran
 }
 
+TEST_F(HostWithFixtures, FactoryThrowingInsideAPluginIsAnErrorNotACrash) {
+  try {
+    (void)host.registry().create<NdtSensor>("FixtureFailingSensor", {});
+    FAIL() << "factory did not throw";
+  } catch (const std::runtime_error& e) {  // type shared across the RTLD_LOCAL boundary
+    EXPECT_CONTAINS(e.what(), "calibration file missing");
+  }
+  ParamSet p;  // the host still creates the other components
+  EXPECT_NE(host.registry().create<NdtSensor>("FixtureSensor", p), nullptr);
+}
+
 TEST_F(HostWithFixtures, WrongAbiNamesBothVersions) {
   const RejectedLibrary* r = rejection(loader, "b_bad_abi");
   ASSERT_NE(r, nullptr);

@@ -20,3 +20,19 @@ foreach(_m paper_single_point paper_single_point_baseline duct_survey plant_surv
     COMMAND aerondt validate ${PROJECT_SOURCE_DIR}/missions/${_m}.xml)
   set_tests_properties(mission_lang.validate_${_m} PROPERTIES LABELS mission_lang)
 endforeach()
+
+# Simulated duct survey: needs the simulator, the controller and an NDT sensor
+# plugin (loaded through the Host from the build tree).
+if(TARGET aerondt_plugin_sim AND TARGET aerondt_plugin_contact_controller)
+  add_executable(test_mission_duct_survey test_duct_survey.cpp)
+  target_link_libraries(test_mission_duct_survey PRIVATE aerondt::framework GTest::gtest_main)
+  target_compile_definitions(test_mission_duct_survey PRIVATE AERONDT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  aerondt_warnings(test_mission_duct_survey)
+  foreach(_p sim contact_controller ut_thickness)
+    if(TARGET aerondt_plugin_${_p})
+      add_dependencies(test_mission_duct_survey aerondt_plugin_${_p})
+    endif()
+  endforeach()
+  gtest_discover_tests(test_mission_duct_survey DISCOVERY_TIMEOUT 120
+    PROPERTIES LABELS mission_lang TIMEOUT 120)
+endif()

@@ -61,9 +61,11 @@ TEST(CollisionChecker, SphereAndClearanceMatchBruteForce) {
   auto tree = test::gapMap(false);
   const BruteForce bf(*tree, kRoom, 0.1);
   ASSERT_FALSE(bf.unknown.empty());
-  for (bool unknown_blocked : {true, false}) {
+  for (int mode = 0; mode < 4; ++mode) {
+    const bool unknown_blocked = (mode & 1) == 0;
     CollisionOptions o;
     o.unknown_is_occupied = unknown_blocked;
+    o.fcl_exact = (mode & 2) != 0;  // both exact back ends
     const CollisionChecker cc(tree, o);
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> ux(-0.2, 6.2), uy(-0.2, 4.2), uz(-0.2, 2.7);
@@ -101,9 +103,13 @@ TEST(CollisionChecker, UnknownGapIsBlockedByDefaultOnly) {
   EXPECT_NEAR(lax.clearance(in_gap, 1.0), 0.6, 1e-3);
 }
 
-TEST(CollisionChecker, CapsuleMatchesDenseSpheres) {
+class CapsuleVsSpheres : public ::testing::TestWithParam<bool> {};
+
+TEST_P(CapsuleVsSpheres, CapsuleMatchesDenseSpheres) {
   auto tree = test::mazeMap();
-  const CollisionChecker cc(tree);
+  CollisionOptions opt;
+  opt.fcl_exact = GetParam();
+  const CollisionChecker cc(tree, opt);
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> ux(0.2, 5.8), uy(0.2, 3.8), uz(0.3, 2.2);
   int blocked = 0;
@@ -135,6 +141,8 @@ TEST(CollisionChecker, CapsuleMatchesDenseSpheres) {
   EXPECT_GT(blocked, 30);
   EXPECT_GT(free, 30);
 }
+
+INSTANTIATE_TEST_SUITE_P(CollisionChecker, CapsuleVsSpheres, ::testing::Values(false, true));
 
 TEST(CollisionChecker, BadInputIsBlockedNotACrash) {
   const CollisionChecker cc(test::mazeMap());

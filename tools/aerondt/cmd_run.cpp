@@ -3,12 +3,10 @@
 // tree on a VehicleRuntime (simulated by default). Progress on the terminal;
 // Ctrl-C stops safely (back off, hover, write everything); the report is
 // rewritten after every target; `--resume DIR` skips targets already measured.
-#include "aerondt/core/clock.hpp"
 #include "aerondt/core/error.hpp"
 #include "aerondt/mission/metrics.hpp"
 #include "aerondt/mission/parser.hpp"
-#include "aerondt/mission/runner.hpp"
-#include "aerondt/mission/vehicle_runtime.hpp"
+#include "aerondt/mission/flight.hpp"
 #include "aerondt/plugin/host.hpp"
 #include "subcommand.hpp"
 
@@ -22,7 +20,6 @@
 #include <filesystem>
 #include <iostream>
 #include <optional>
-#include <set>
 
 namespace {
 
@@ -45,19 +42,6 @@ std::atomic<int> g_interrupts{0};
 extern "C" void onSigint(int) {
   g_interrupts.fetch_add(1);
   std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C kills the process
-}
-
-/// Component parameters from the mission, with --seed applied to any
-/// component that declares an integer `seed`.
-ParamSet paramsWithSeed(const plugin::Registry& reg, const ComponentDecl& d,
-                        const std::optional<unsigned>& seed) {
-  ParamSet p = d.params;
-  if (!seed) return p;
-  if (const auto* info = reg.find(d.kind, d.component)) {
-    for (const auto& decl : info->params)
-      if (decl.name == "seed" && decl.type == ParamType::Int) p.set("seed", std::int64_t{*seed});
-  }
-  return p;
 }
 
 std::string nextResumeDir(const std::string& out) {
@@ -159,95 +143,35 @@ int runMission(const Options& o) {
   const std::string log_dir = !o.resume.empty() && logs_exist ? nextResumeDir(out) : out;
   fs::create_directories(log_dir);
 
-  SimClock setup_clock;
-  ComponentContext cctx;
-  cctx.clock = &setup_clock;
-  cctx.seed = o.seed.value_or(1);
-
-  // Map and targets first: nothing flies until they are known.
-  std::shared_ptr<WorldMap> map;
-  if (m.map) {
-    auto source = reg.create<MapSource>(m.map->component, paramsWithSeed(reg, *m.map, o.seed));
-    source->activate(cctx);
-    if (!o.quiet) std::cerr << "loading map " << m.map->file << " ...\n";
-    auto r = source->load(m.map->file, Deadline::in(600.0), {});
-    source->deactivate();
-    if (!r.ok) {
-      std::cerr << m.map->loc.file << ":" << m.map->loc.line << ": <Map> failed: " << r.reason << "\n";
-      return 1;
-    }
-    map = r.map;
-  }
-  std::vector<Target> targets = m.targets.listed;
-  if (m.targets.extractor) {
-    const auto& ed = *m.targets.extractor;
-    auto ex = reg.create<TargetExtractor>(ed.component, paramsWithSeed(reg, ed, o.seed));
-    ex->activate(cctx);
-    auto r = ex->extract(*map, Deadline::in(600.0), {});
-    ex->deactivate();
-    if (!r.ok) {
-      std::cerr << ed.loc.file << ":" << ed.loc.line << ": <Extractor> failed: " << r.reason << "\n";
-      return 1;
-    }
-    std::set<std::string> ids;
-    for (const auto& t : targets) ids.insert(t.id);
-    for (auto t : r.targets) {
-      if (!ids.insert(t.id).second) t.id = "x_" + t.id;
-      t.source = "extractor";
-      targets.push_back(std::move(t));
-    }
-    if (!o.quiet) {
-      std::cerr << "extractor '" << ed.component << "': " << r.targets.size() << " target(s), "
-                << r.rejected.size() << " candidate(s) rejected\n";
-    }
-  }
-  for (const auto& t : targets) {
-    if (auto why = uninspectableReason(m, t))
-      std::cerr << "warning: target '" << t.id << "' cannot be inspected: " << *why << "\n";
-  }
-
-  RuntimeConfig cfg;
-  cfg.out_dir = log_dir;
-  cfg.realtime = o.realtime;
-  cfg.seed = o.seed.value_or(1);
-  std::unique_ptr<NdtSensor> ndt;
-  std::unique_ptr<ApproachPlanner> planner;
-  auto platform = reg.create<Platform>(m.platform->component, paramsWithSeed(reg, *m.platform, o.seed));
-  auto controller = reg.create<InteractionController>(m.controller->component,
-                                                      paramsWithSeed(reg, *m.controller, o.seed));
-  if (m.ndt_sensor)
-    ndt = reg.create<NdtSensor>(m.ndt_sensor->component, paramsWithSeed(reg, *m.ndt_sensor, o.seed));
-  if (m.planner)
-    planner = reg.create<ApproachPlanner>(m.planner->component, paramsWithSeed(reg, *m.planner, o.seed));
-  VehicleRuntime runtime(cfg, std::move(platform), std::move(controller), std::move(ndt),
-                         std::move(planner), map);
-  VehicleRuntimeAdapter adapter(runtime);
-
   ProgressPrinter printer(o.quiet);
-  RunOptions ropt;
-  ropt.previous_rows = previous;
-  ropt.stop = [] { return g_interrupts.load() > 0; };
-  ropt.progress = [&printer](const RunProgress& p) { printer(p); };
+  FlightOptions fopt;
+  fopt.out_dir = log_dir;
+  fopt.seed = o.seed;
+  fopt.realtime = o.realtime;
+  fopt.previous_rows = previous;
+  fopt.stop = [] { return g_interrupts.load() > 0; };
+  fopt.progress = [&printer](const RunProgress& p) { printer(p); };
+  fopt.message = [&o](const std::string& s) {
+    if (!o.quiet || s.rfind("warning", 0) == 0) std::cerr << s << "\n";
+  };
   std::string report_error;
-  ropt.on_report = [&](const SurveyReport& r) {
+  fopt.on_report = [&](const SurveyReport& r) {
     try {
       writeReport(out, r);
     } catch (const std::exception& e) {
       report_error = e.what();
     }
   };
-  if (!o.quiet) {
-    std::cerr << "mission '" << m.name << "': " << targets.size() << " target(s), "
-              << (runtime.vehicle().simulated ? "simulated" : "REAL VEHICLE") << ", logs in "
-              << log_dir << "\n";
-  }
   g_interrupts = 0;
   std::signal(SIGINT, onSigint);
-  MissionRunner runner(m, reg, adapter, targets, ropt);
-  const RunOutcome outcome = runner.run();
+  const FlightResult flight = flyMission(m, reg, fopt);
   std::signal(SIGINT, SIG_DFL);
   printer.done();
-  runtime.flushLogs();
+  if (!flight.ok) {
+    std::cerr << "aerondt run: " << flight.error << "\n";
+    return 1;
+  }
+  const RunOutcome& outcome = flight.outcome;
 
   const auto metrics = writeMetrics(log_dir);
   if (!metrics.ok && !o.quiet) std::cerr << "metrics: " << metrics.reason << "\n";

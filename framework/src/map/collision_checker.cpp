@@ -6,9 +6,13 @@
 // The distance field gives a conservative lower bound and an upper bound on
 // the clearance of any point in O(1); only points whose bounds straddle the
 // query radius (a band about one voxel wide around obstacles) are decided
-// exactly, by FCL sphere/capsule collide/distance against fcl::OcTree for
-// occupied voxels and an exact sphere-box test against the unknown voxels of
-// the grid. Everything outside the grid is unknown.
+// exactly: by exact sphere-box tests against the grid's blocked voxels when
+// the grid has the octree's resolution (its cells are then exactly the
+// voxels), else (or with CollisionOptions::fcl_exact) by FCL sphere/capsule
+// collide against fcl::OcTree for occupied space plus the grid's unknown
+// voxels. Clearance near obstacles is FCL's distance to the occupied octree
+// and the exact distance to the unknown voxels. Everything outside the grid
+// is unknown.
 #include "aerondt/map/collision_checker.hpp"
 
 #include <fcl/fcl.h>
@@ -29,8 +33,9 @@ constexpr std::uint8_t kFree = 0;
 constexpr std::uint8_t kOccupied = 1;
 constexpr std::uint8_t kUnknown = 2;
 
-/// Cells kept in memory: one byte of state and one float of distance each.
-constexpr std::size_t kMaxCells = 24u * 1024u * 1024u;
+/// Cells kept in memory: one byte of state and one float of distance each
+/// (the plant hall, 22 x 14 x 8 m, is 19.7 M cells at 5 cm).
+constexpr std::size_t kMaxCells = 32u * 1024u * 1024u;
 /// Distances beyond this are stored as this (clearance queries cap lower).
 constexpr float kDistanceCapM = 8.0f;
 constexpr double kSqrt3 = 1.7320508075688772;
@@ -107,6 +112,10 @@ struct CollisionChecker::Impl {
   CollisionOptions options;
   std::shared_ptr<fcl::OcTree<double>> fcl_tree;
   bool has_occupied = false;
+  /// Grid at the tree's resolution: its cells are exactly the voxels, so
+  /// exact checks run on the grid; a coarsened grid defers occupied space
+  /// to FCL against the octree.
+  bool grid_exact = true;
 
   // Dense grid: cell (i, j, k) covers origin + [i, i+1) * res ...
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
@@ -138,9 +147,15 @@ struct CollisionChecker::Impl {
 
   [[nodiscard]] bool occupiedHits(const fcl::CollisionGeometry<double>& g,
                                   const fcl::Transform3<double>& tf) const;
-  [[nodiscard]] bool unknownWithinSphere(const Eigen::Vector3d& p, double r) const;
-  [[nodiscard]] bool unknownWithinCapsule(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                          double r) const;
+  /// Does a blocked cell of the grid (unknown if so configured, and
+  /// occupied if occupied_too) intersect the sphere / swept sphere?
+  [[nodiscard]] bool cellsWithinSphere(const Eigen::Vector3d& p, double r,
+                                       bool occupied_too) const;
+  [[nodiscard]] bool cellsWithinCapsule(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                        double r, bool occupied_too) const;
+  [[nodiscard]] bool counts(std::uint8_t s, bool occupied_too) const {
+    return (s == kUnknown && options.unknown_is_occupied) || (occupied_too && s == kOccupied);
+  }
   [[nodiscard]] bool sphereFreeExact(const Eigen::Vector3d& p, double r) const;
   [[nodiscard]] bool capsuleFreeExact(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                       double r) const;
@@ -176,6 +191,7 @@ void CollisionChecker::Impl::build() {
     res *= 2.0;
     ++level;
   }
+  grid_exact = level == 0 && !options.fcl_exact;
   const std::size_t n = static_cast<std::size_t>(nx) * ny * nz;
   state.assign(n, kUnknown);
   const double fine_per_cell = std::pow(8.0, level);
@@ -221,17 +237,19 @@ void CollisionChecker::Impl::build() {
 }
 
 void CollisionChecker::Impl::computeDistanceField() {
+  // Squared distances in cells, in place in dist_m (float holds the
+  // integers involved exactly; "no blocked cell on this line" stays huge).
   const std::size_t n = state.size();
-  const double big = 1e12;
-  std::vector<double> g(n);
-  for (std::size_t id = 0; id < n; ++id) g[id] = blocked(state[id]) ? 0.0 : big;
+  constexpr float kBig = 1e12f;
+  dist_m.resize(n);
+  for (std::size_t id = 0; id < n; ++id) dist_m[id] = blocked(state[id]) ? 0.0f : kBig;
   const int m = std::max({nx, ny, nz});
   std::vector<double> f(m), d(m), z(m + 1);
   std::vector<int> v(m);
   auto pass = [&](int len, auto&& at) {
-    for (int q = 0; q < len; ++q) f[q] = g[at(q)];
+    for (int q = 0; q < len; ++q) f[q] = dist_m[at(q)];
     edt1d(f.data(), d.data(), len, v.data(), z.data());
-    for (int q = 0; q < len; ++q) g[at(q)] = d[q];
+    for (int q = 0; q < len; ++q) dist_m[at(q)] = static_cast<float>(std::min<double>(d[q], kBig));
   };
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j) pass(nx, [&](int q) { return index(q, j, k); });
@@ -239,9 +257,9 @@ void CollisionChecker::Impl::computeDistanceField() {
     for (int i = 0; i < nx; ++i) pass(ny, [&](int q) { return index(i, q, k); });
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) pass(nz, [&](int q) { return index(i, j, q); });
-  dist_m.resize(n);
   for (std::size_t id = 0; id < n; ++id) {
-    dist_m[id] = static_cast<float>(std::min<double>(std::sqrt(g[id]) * res, kDistanceCapM));
+    dist_m[id] = static_cast<float>(
+        std::min<double>(std::sqrt(static_cast<double>(dist_m[id])) * res, kDistanceCapM));
   }
 }
 
@@ -284,18 +302,22 @@ bool CollisionChecker::Impl::occupiedHits(const fcl::CollisionGeometry<double>& 
   return out.isCollision();
 }
 
-bool CollisionChecker::Impl::unknownWithinSphere(const Eigen::Vector3d& p, double r) const {
-  if (!options.unknown_is_occupied) return false;
+bool CollisionChecker::Impl::cellsWithinSphere(const Eigen::Vector3d& p, double r,
+                                               bool occupied_too) const {
+  if (!options.unknown_is_occupied && !occupied_too) return false;
   const Eigen::Vector3d lo = (p.array() - r - origin.array()) / res;
   const Eigen::Vector3d hi = (p.array() + r - origin.array()) / res;
   if (lo.x() < 0 || lo.y() < 0 || lo.z() < 0 || hi.x() >= nx || hi.y() >= ny || hi.z() >= nz) {
-    return true;  // reaches outside the grid, which is unknown
+    // Reaches outside the grid: unknown (and nothing occupied is there).
+    if (options.unknown_is_occupied) return true;
   }
+  const Eigen::Vector3d lo_c = lo.cwiseMax(Eigen::Vector3d::Zero());
+  const Eigen::Vector3d hi_c = hi.cwiseMin(Eigen::Vector3d(nx - 1, ny - 1, nz - 1));
   const double r2 = r * r;
-  for (int k = static_cast<int>(lo.z()); k <= static_cast<int>(hi.z()); ++k) {
-    for (int j = static_cast<int>(lo.y()); j <= static_cast<int>(hi.y()); ++j) {
-      for (int i = static_cast<int>(lo.x()); i <= static_cast<int>(hi.x()); ++i) {
-        if (state[index(i, j, k)] != kUnknown) continue;
+  for (int k = static_cast<int>(lo_c.z()); k <= static_cast<int>(hi_c.z()); ++k) {
+    for (int j = static_cast<int>(lo_c.y()); j <= static_cast<int>(hi_c.y()); ++j) {
+      for (int i = static_cast<int>(lo_c.x()); i <= static_cast<int>(hi_c.x()); ++i) {
+        if (!counts(state[index(i, j, k)], occupied_too)) continue;
         const Eigen::Vector3d c0 = cellLo(i, j, k);
         if (pointBoxDistanceSq(p, c0, c0 + Eigen::Vector3d::Constant(res)) <= r2) return true;
       }
@@ -304,31 +326,37 @@ bool CollisionChecker::Impl::unknownWithinSphere(const Eigen::Vector3d& p, doubl
   return false;
 }
 
-bool CollisionChecker::Impl::unknownWithinCapsule(const Eigen::Vector3d& a,
-                                                  const Eigen::Vector3d& b, double r) const {
-  if (!options.unknown_is_occupied) return false;
+bool CollisionChecker::Impl::cellsWithinCapsule(const Eigen::Vector3d& a,
+                                                const Eigen::Vector3d& b, double r,
+                                                bool occupied_too) const {
+  if (!options.unknown_is_occupied && !occupied_too) return false;
   const Eigen::Vector3d mn = a.cwiseMin(b);
   const Eigen::Vector3d mx = a.cwiseMax(b);
   const Eigen::Vector3d lo = (mn.array() - r - origin.array()) / res;
   const Eigen::Vector3d hi = (mx.array() + r - origin.array()) / res;
   if (lo.x() < 0 || lo.y() < 0 || lo.z() < 0 || hi.x() >= nx || hi.y() >= ny || hi.z() >= nz) {
-    return true;
+    if (options.unknown_is_occupied) return true;
   }
+  const Eigen::Vector3d lo_c = lo.cwiseMax(Eigen::Vector3d::Zero());
+  const Eigen::Vector3d hi_c = hi.cwiseMin(Eigen::Vector3d(nx - 1, ny - 1, nz - 1));
   const double r2 = r * r;
   const Eigen::Vector3d half = Eigen::Vector3d::Constant(res / 2);
   // A cell is only tested exactly when its centre is within reach.
   const double reach2 = (r + res * kSqrt3 / 2) * (r + res * kSqrt3 / 2);
   const Eigen::Vector3d ab = b - a;
   const double len2 = ab.squaredNorm();
-  for (int k = static_cast<int>(lo.z()); k <= static_cast<int>(hi.z()); ++k) {
-    for (int j = static_cast<int>(lo.y()); j <= static_cast<int>(hi.y()); ++j) {
-      for (int i = static_cast<int>(lo.x()); i <= static_cast<int>(hi.x()); ++i) {
-        if (state[index(i, j, k)] != kUnknown) continue;
+  for (int k = static_cast<int>(lo_c.z()); k <= static_cast<int>(hi_c.z()); ++k) {
+    for (int j = static_cast<int>(lo_c.y()); j <= static_cast<int>(hi_c.y()); ++j) {
+      for (int i = static_cast<int>(lo_c.x()); i <= static_cast<int>(hi_c.x()); ++i) {
+        if (!counts(state[index(i, j, k)], occupied_too)) continue;
         const Eigen::Vector3d c0 = cellLo(i, j, k);
+        const Eigen::Vector3d c1 = c0 + Eigen::Vector3d::Constant(res);
         const Eigen::Vector3d centre = c0 + half;
         const double t = len2 > 0 ? std::clamp((centre - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-        if ((a + t * ab - centre).squaredNorm() > reach2) continue;
-        if (segmentNearBox(a, b, c0, c0 + Eigen::Vector3d::Constant(res), r2)) return true;
+        const Eigen::Vector3d q = a + t * ab;
+        if ((q - centre).squaredNorm() > reach2) continue;
+        if (pointBoxDistanceSq(q, c0, c1) <= r2) return true;  // quick accept
+        if (segmentNearBox(a, b, c0, c1, r2)) return true;
       }
     }
   }
@@ -336,7 +364,8 @@ bool CollisionChecker::Impl::unknownWithinCapsule(const Eigen::Vector3d& a,
 }
 
 bool CollisionChecker::Impl::sphereFreeExact(const Eigen::Vector3d& p, double r) const {
-  if (unknownWithinSphere(p, r)) return false;
+  if (grid_exact) return !cellsWithinSphere(p, r, true);
+  if (cellsWithinSphere(p, r, false)) return false;
   if (!has_occupied) return true;
   fcl::Sphere<double> s(r);
   fcl::Transform3<double> tf = fcl::Transform3<double>::Identity();
@@ -349,7 +378,8 @@ bool CollisionChecker::Impl::capsuleFreeExact(const Eigen::Vector3d& a, const Ei
   const Eigen::Vector3d ab = b - a;
   const double len = ab.norm();
   if (len < 1e-9) return sphereFreeExact(a, r);
-  if (unknownWithinCapsule(a, b, r)) return false;
+  if (grid_exact) return !cellsWithinCapsule(a, b, r, true);
+  if (cellsWithinCapsule(a, b, r, false)) return false;
   if (!has_occupied) return true;
   // fcl::Capsule is centred on its frame, axis along z.
   fcl::Capsule<double> cap(r, len);

@@ -138,11 +138,15 @@ bool Loader::loadLibrary(const std::string& path_in) {
     // Typical: a dependency library is missing ("libfoo.so: cannot open shared
     // object file") or an undefined symbol (built against another SDK).
     const std::string e = dlError();
-    const bool missing_dep = e.find("cannot open shared object file") != std::string::npos;
-    rejected_.push_back(
-        {path, std::string(missing_dep ? "cannot load library (missing dependency): "
-                                       : "cannot load library: ") +
-                   e});
+    std::string why = "cannot load library: ";
+    if (e.find("cannot open shared object file") != std::string::npos) {
+      why = "cannot load library (missing dependency): ";
+    } else if (e.find("undefined symbol") != std::string::npos) {
+      why =
+          "cannot load library (undefined symbol: built against another aerondt SDK or "
+          "missing a library to link?): ";
+    }
+    rejected_.push_back({path, why + e});
     return false;
   }
   dlerror();

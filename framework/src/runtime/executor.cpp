@@ -1,6 +1,12 @@
 // Multi-rate executor on an integer tick grid. Time is always computed as
 // t0 + tick / base_rate (never accumulated), so there is no drift and a run
 // with a SimClock is bit-for-bit repeatable.
+//
+// Wall clock: each tick sleeps until its scheduled start; tasks get the
+// scheduled time (not the measured one), so they see the same grid as in
+// simulation. A late tick (jitter = start - scheduled) is not skipped: the
+// executor catches up without sleeping, and a tick later than one period
+// counts as an overrun.
 #include "aerondt/runtime/executor.hpp"
 
 #include <fmt/format.h>

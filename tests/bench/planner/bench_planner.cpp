@@ -313,6 +313,32 @@ std::vector<Eigen::Vector3d> randomTargets(std::size_t n, unsigned seed) {
   return p;
 }
 
+/// Targets on the plant's surfaces, as a survey would have them: the -x side
+/// of the five rack pipes, the tank wall facing the rack, the column and
+/// the crates (clustered: the case where nearest neighbour strands points).
+std::vector<Eigen::Vector3d> surfaceTargets(std::size_t n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u01(0, 1);
+  const double pipe_z[5] = {1.2, 2.2, 3.4, 4.8, 6.0};
+  const double pipe_r[5] = {0.10, 0.20, 0.30, 0.40, 0.125};
+  std::vector<Eigen::Vector3d> p;
+  while (p.size() < n) {
+    const double pick = u01(rng);
+    if (pick < 0.5) {
+      const int k = static_cast<int>(u01(rng) * 5) % 5;
+      p.emplace_back(4.0 - pipe_r[k], -5 + 10 * u01(rng), pipe_z[k]);
+    } else if (pick < 0.85) {
+      const double a = (u01(rng) - 0.5) * 1.6;  // +-46 deg of the tank facing the rack
+      p.emplace_back(14 - 4 * std::cos(a), 4 * std::sin(a), 0.5 + 6 * u01(rng));
+    } else if (pick < 0.95) {
+      p.emplace_back(7.3, -3.5 + 0.4 * (u01(rng) - 0.5), 0.5 + 7 * u01(rng));
+    } else {
+      p.emplace_back(0.9, 4.5 + 1.2 * (u01(rng) - 0.5), 1.2 * u01(rng));
+    }
+  }
+  return p;
+}
+
 planning::TourOptions tourOptions() {
   planning::TourOptions o;
   o.start = Eigen::Vector3d(1.0, 0, 1.5);  // the plant world's start and home
@@ -325,23 +351,50 @@ void BM_Tour200(benchmark::State& state) {
   const auto o = tourOptions();
   planning::TourResult r;
   for (auto _ : state) r = planning::orderTour(pts, o, Deadline::in(0.1));
-  planning::TourOptions lo = o;
-  lo.max_kicks = 200000;
-  const auto t0 = std::chrono::steady_clock::now();
-  const planning::TourResult longrun = planning::orderTour(pts, lo);
-  const double long_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  state.counters["shorter_than_nn_pct"] = 100.0 * (1.0 - r.length_m / r.nearest_neighbour_length_m);
-  state.counters["above_longrun_pct"] = 100.0 * (r.length_m / longrun.length_m - 1.0);
   state.counters["kicks"] = r.kicks;
-  std::printf("tour 200: %.1f m vs nearest neighbour %.1f m (%.1f%% shorter); long run "
-              "(200000 kicks, %.1f s) %.1f m: %.2f%% above; %d kicks%s\n",
-              r.length_m, r.nearest_neighbour_length_m,
-              100.0 * (1.0 - r.length_m / r.nearest_neighbour_length_m), long_s, longrun.length_m,
-              100.0 * (r.length_m / longrun.length_m - 1.0), r.kicks,
-              r.deadline_hit ? " (stopped by the 100 ms deadline)" : "");
+  state.counters["shorter_than_nn_pct"] = 100.0 * (1.0 - r.length_m / r.nearest_neighbour_length_m);
 }
 BENCHMARK(BM_Tour200)->Unit(benchmark::kMillisecond);
+
+/// Ten instances: the 100 ms tour against nearest neighbour and against a
+/// long run (100000 kicks, no deadline) of the same search.
+void BM_Tour200Quality(benchmark::State& state) {
+  double vs_nn = 0, vs_long = 0, worst_long = 0, min_vs_nn = 1e9, t_max_ms = 0;
+  const int sets = 10;
+  const bool surfaces = state.range(0) == 1;
+  for (auto _ : state) {
+    for (int s = 0; s < sets; ++s) {
+      const auto pts = surfaces ? surfaceTargets(200, 1000 + s) : randomTargets(200, 1000 + s);
+      const auto o = tourOptions();
+      const auto t0 = std::chrono::steady_clock::now();
+      const planning::TourResult r = planning::orderTour(pts, o, Deadline::in(0.1));
+      t_max_ms = std::max(t_max_ms, 1e3 * std::chrono::duration<double>(
+                                              std::chrono::steady_clock::now() - t0).count());
+      planning::TourOptions lo = o;
+      lo.max_kicks = 100000;
+      const planning::TourResult longrun = planning::orderTour(pts, lo);
+      const double a = 100.0 * (1.0 - r.length_m / r.nearest_neighbour_length_m);
+      const double b = 100.0 * (r.length_m / longrun.length_m - 1.0);
+      std::printf("  tour 200 #%d: %.1f m, NN %.1f m (%.1f%% shorter), long run %.1f m "
+                  "(%.2f%% above), %d kicks\n",
+                  s, r.length_m, r.nearest_neighbour_length_m, a, longrun.length_m, b, r.kicks);
+      vs_nn += a / sets;
+      vs_long += b / sets;
+      min_vs_nn = std::min(min_vs_nn, a);
+      worst_long = std::max(worst_long, b);
+    }
+  }
+  state.counters["shorter_than_nn_pct_mean"] = vs_nn;
+  state.counters["shorter_than_nn_pct_min"] = min_vs_nn;
+  state.counters["above_longrun_pct_mean"] = vs_long;
+  state.counters["above_longrun_pct_max"] = worst_long;
+  state.counters["time_max_ms"] = t_max_ms;
+  std::printf("tour 200 %s (10 sets, 100 ms deadline): %.1f%% shorter than nearest neighbour on "
+              "average (min %.1f%%), %.2f%% above the long run on average (max %.2f%%), "
+              "slowest %.0f ms wall\n",
+              surfaces ? "on plant surfaces" : "uniform in the hall", vs_nn, min_vs_nn, vs_long, worst_long, t_max_ms);
+}
+BENCHMARK(BM_Tour200Quality)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 void BM_TourNearestNeighbour200(benchmark::State& state) {
   const auto pts = randomTargets(200, 7);

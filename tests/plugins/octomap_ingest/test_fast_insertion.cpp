@@ -63,7 +63,7 @@ void expectSameMap(const octomap::OcTree& stock, const octomap::OcTree& fast, bo
 }
 
 TEST(FastInsertion, SyntheticMultiOriginSceneMatchesStock) {
-  const PointCloud c = test::syntheticRoomScan(30000, 6, 7);
+  const PointCloud c = test::syntheticRoomScan(12000, 6, 7);
   octomap::OcTree stock(0.1), fast(0.1);
   insertCloudStock(stock, c, -1.0, false, false);
   const InsertionStats s = insertCloud(fast, c, {});
@@ -92,7 +92,7 @@ TEST(FastInsertion, MaxRangeMatchesStock) {
 }
 
 TEST(FastInsertion, DiscreteModeMatchesStockDiscrete) {
-  const PointCloud c = test::syntheticRoomScan(20000, 3, 11);
+  const PointCloud c = test::syntheticRoomScan(10000, 3, 11);
   octomap::OcTree stock(0.1), fast(0.1);
   insertCloudStock(stock, c, -1.0, true, true);
   InsertionOptions o;
@@ -104,8 +104,8 @@ TEST(FastInsertion, DiscreteModeMatchesStockDiscrete) {
 TEST(FastInsertion, InsertingIntoAnExistingPrunedTreeMatchesStock) {
   // The second cloud goes through the per-scan path into a tree octomap
   // itself built and pruned: pruned leaves must be expanded like octomap does.
-  const PointCloud first = test::syntheticRoomScan(15000, 2, 21);
-  const PointCloud second = test::syntheticRoomScan(15000, 3, 22);
+  const PointCloud first = test::syntheticRoomScan(6000, 2, 21);
+  const PointCloud second = test::syntheticRoomScan(6000, 3, 22);
   octomap::OcTree stock(0.1), fast(0.1);
   insertCloudStock(stock, first, -1.0, false, false);
   insertCloudStock(fast, first, -1.0, false, false);

@@ -1,5 +1,5 @@
 # ApproachPlanner "ompl" (label planning).
-add_executable(test_ompl_planner test_ompl_planner.cpp)
+add_executable(test_ompl_planner test_ompl_planner.cpp test_smooth.cpp)
 target_include_directories(test_ompl_planner SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(test_ompl_planner PRIVATE aerondt_ompl_planner_static ${OCTOMAP_LIBRARIES}
   GTest::gtest_main)

@@ -118,7 +118,7 @@ std::shared_ptr<WorldMap> scan(const Scene& s, const std::vector<Eigen::Vector3d
 
 std::shared_ptr<const WorldMap> sharedDefaultScan() {
   static const std::shared_ptr<const WorldMap> m =
-      scan(defaultScene(), {{0.0, 0.0, 1.5}, {-1.0, -0.6, 1.0}}, 40000, 0.002, 0.05, 7);
+      scan(defaultScene(), {{0.0, 0.0, 1.5}, {-1.0, -0.6, 1.0}}, 40000, 0.002, 0.1, 7);
   return m;
 }
 

@@ -42,7 +42,8 @@ struct Scene {
                                              double octree_resolution_m, unsigned seed);
 
 /// defaultScene() scanned once per test process from (0,0,1.5) and (-1,-0.6,1):
-/// 40k rays each, 2 mm range noise, OctoMap at 5 cm.
+/// 40k rays each, 2 mm range noise, OctoMap at 10 cm (at 5 cm the rays, 4-5 cm
+/// apart on the far walls, leave unknown holes in free space).
 [[nodiscard]] std::shared_ptr<const WorldMap> sharedDefaultScan();
 
 /// OctoMap from an existing cloud (origin per point), octomap's stock insertion.

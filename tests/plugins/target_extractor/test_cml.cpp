@@ -34,16 +34,16 @@ ExtractionResult runCml(const std::string& csv, bool reject_flagged = false) {
                           {"normal_radius_m", "0.1"},
                           {"surface_targets", "false"},
                           {"reject_flagged", reject_flagged ? "true" : "false"},
-                          {"cml_csv", csv}});
+                          {"cml_csv", csv}, {"collision_backend", std::getenv("TGT_BACKEND") ? std::getenv("TGT_BACKEND") : "auto"}});
   return e->extract(*sharedDefaultScan(), Deadline::never(), {});
 }
 
 const char* kCsv =
     "id,x,y,z,nx,ny,nz\n"
     "# approximate locations from the inspection database\n"
-    "W1, 2.96, 1.0, 1.5, -1, 0, 0\n"
+    "W1, 2.96, -0.3, 1.5, -1, 0, 0\n"
     "W2, 2.75, -0.5, 2.0\n"
-    "P1, 1.40, 0.8, 1.4\n"
+    "P1, 1.00, 0.8, 1.4\n"
     "\n"
     "AIR, 0.0, 0.0, 1.5\n"
     "CORNER, 2.95, 2.40, 1.5\n";
@@ -56,8 +56,8 @@ TEST(CmlSnapping, SnapsFlagsAndRejects) {
   const Target* w1 = find(r, "W1");
   ASSERT_NE(w1, nullptr);
   EXPECT_EQ(w1->source, "cml");
-  // Foot of the given point on the fitted wall plane: (3, 1, 1.5); 1 cm per the requirement.
-  EXPECT_LT((w1->position - Eigen::Vector3d(3, 1, 1.5)).norm(), 0.01);
+  // Foot of the given point on the fitted wall plane: (3, -0.3, 1.5); 1 cm per the requirement.
+  EXPECT_LT((w1->position - Eigen::Vector3d(3, -0.3, 1.5)).norm(), 0.01);
   EXPECT_LT(angleDeg(w1->normal, {-1, 0, 0}), 5.0);
   EXPECT_EQ(w1->surface, SurfaceType::Plane);
   EXPECT_EQ(w1->metadata.count("flags"), 0u) << w1->metadata.at("flags");
@@ -71,8 +71,9 @@ TEST(CmlSnapping, SnapsFlagsAndRejects) {
 
   const Target* p1 = find(r, "P1");
   ASSERT_NE(p1, nullptr);
-  EXPECT_LT((p1->position - Eigen::Vector3d(1.35, 0.8, 1.4)).norm(), 0.01);
-  EXPECT_LT(angleDeg(p1->normal, {1, 0, 0}), 5.0);
+  // The side of the pipe facing the scanners (its far side was never seen).
+  EXPECT_LT((p1->position - Eigen::Vector3d(1.05, 0.8, 1.4)).norm(), 0.01);
+  EXPECT_LT(angleDeg(p1->normal, {-1, 0, 0}), 5.0);
   ASSERT_EQ(p1->surface, SurfaceType::Cylinder);
   EXPECT_NEAR(p1->radius_m, 0.15, 0.015);
 

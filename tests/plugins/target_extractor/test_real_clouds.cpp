@@ -10,6 +10,7 @@
 #include <pcl/point_types.h>
 
 #include <filesystem>
+#include <iostream>
 
 namespace aerondt::test {
 namespace {
@@ -20,17 +21,19 @@ struct Loaded {
 };
 
 /// Loads a PCD with its VIEWPOINT as sensor origin; OctoMap at 0.1 m.
-std::optional<Loaded> load(const std::string& name) {
+/// `scale` converts the file's units to metres.
+std::optional<Loaded> load(const std::string& name, float scale = 1.0f) {
   const std::string path = std::string(AERONDT_REAL_DATA_DIR) + "/" + name;
   if (!std::filesystem::exists(path)) return std::nullopt;
   Loaded l;
   if (pcl::io::loadPCDFile(path, *l.raw) != 0) return std::nullopt;
+  for (auto& p : l.raw->points) p.getVector3fMap() *= scale;
   l.map = std::make_shared<WorldMap>();
   l.map->source = path;
   for (const auto& p : l.raw->points) {
     if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) l.map->cloud.points.emplace_back(p.x, p.y, p.z);
   }
-  l.map->cloud.origins.push_back(l.raw->sensor_origin_.head<3>());
+  l.map->cloud.origins.push_back(l.raw->sensor_origin_.head<3>() * scale);
   buildOctree(*l.map, 0.1);
   return l;
 }
@@ -63,6 +66,9 @@ TEST(RealClouds, RoomScan1WallTargets) {
   const auto l = load("room_scan1.pcd");
   if (!l) GTEST_SKIP() << "room_scan1.pcd not available";
   const ExtractionResult r = makeExtractor(kRealParams)->extract(*l->map, Deadline::in(60), {});
+  std::cout << "room_scan1: " << r.targets.size() << " targets;";
+  for (const auto& [k, n] : r.rejected_by_reason) std::cout << " " << k << "=" << n;
+  std::cout << "\n";
   ASSERT_TRUE(r.ok) << r.reason;
   EXPECT_GE(r.targets.size(), 10u);
   expectOnScanFacingOrigin(*l, r);
@@ -84,13 +90,18 @@ TEST(RealClouds, RoomScan1WallTargets) {
 }
 
 TEST(RealClouds, RegionGrowingTutorialRuns) {
-  const auto l = load("region_growing_tutorial.pcd");
+  // Its coordinates are millimetres (extent 5.2 x 7.6 x 1.9 thousand units,
+  // 12.8-14.7 thousand from the viewpoint): scaled to metres.
+  const auto l = load("region_growing_tutorial.pcd", 0.001f);
   if (!l) GTEST_SKIP() << "region_growing_tutorial.pcd not available";
   auto params = kRealParams;
   params["sample_voxel_m"] = "0.02";
   params["normal_radius_m"] = "0.06";
   params["spacing_m"] = "0.15";
   const ExtractionResult r = makeExtractor(params)->extract(*l->map, Deadline::in(60), {});
+  std::cout << "region_growing_tutorial: " << r.targets.size() << " targets;";
+  for (const auto& [k, n] : r.rejected_by_reason) std::cout << " " << k << "=" << n;
+  std::cout << "\n";
   ASSERT_TRUE(r.ok) << r.reason;
   EXPECT_FALSE(r.rejected.empty());
   expectOnScanFacingOrigin(*l, r);

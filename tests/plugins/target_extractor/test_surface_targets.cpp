@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <iostream>
 #include <set>
 
 namespace aerondt::test {
@@ -23,6 +24,9 @@ class SurfaceTargetsTest : public ::testing::Test {
     map_ = sharedDefaultScan();
     auto e = makeExtractor(kParams);
     result_ = new ExtractionResult(e->extract(*map_, Deadline::never(), {}));
+    std::cout << "synthetic room: " << result_->targets.size() << " targets;";
+    for (const auto& [k, n] : result_->rejected_by_reason) std::cout << " " << k << "=" << n;
+    std::cout << "\n";
   }
   static void TearDownTestSuite() {
     delete result_;

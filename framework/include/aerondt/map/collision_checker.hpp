@@ -17,6 +17,11 @@ namespace aerondt {
 struct CollisionOptions {
   bool unknown_is_occupied = true;
   double occupancy_threshold = 0.5;
+  /// Decide queries near obstacles with FCL (sphere/capsule collide against
+  /// fcl::OcTree) instead of the voxel grid: same answers, ~4x slower. The
+  /// grid is always used for unknown space, and FCL whenever the grid had to
+  /// be coarser than the octree to fit in memory.
+  bool fcl_exact = false;
 };
 
 class CollisionChecker {

@@ -29,7 +29,9 @@ struct RejectedLibrary {
 class Loader {
  public:
   explicit Loader(Registry& registry);
-  ~Loader();  ///< keeps libraries open until destroyed (after components die)
+  /// Does not dlclose: a loaded library stays mapped for the life of the
+  /// process, since components and factories made from it may outlive the Loader.
+  ~Loader();
   Loader(const Loader&) = delete;
   Loader& operator=(const Loader&) = delete;
 

@@ -11,9 +11,20 @@
 namespace aerondt::mission {
 namespace {
 
-std::string cell(std::string s) {
+/// Prose for Markdown: element names such as <Targets> would be read as HTML.
+std::string md(const std::string& s) {
   std::string out;
   for (char c : s) {
+    if (c == '<') out += "&lt;";
+    else if (c == '>') out += "&gt;";
+    else out += c;
+  }
+  return out;
+}
+
+std::string cell(const std::string& s) {
+  std::string out;
+  for (char c : md(s)) {
     if (c == '|') out += "\\|";
     else if (c == '\n') out += ' ';
     else out += c;
@@ -109,8 +120,8 @@ std::string missionReferenceMarkdown(const plugin::Registry& registry) {
       section = e.section;
       o << "## " << section << "\n\n";
     }
-    o << "### `<" << e.name << ">`\n\n" << e.help << "\n\n";
-    if (!e.children.empty()) o << "Children: " << e.children << ".\n\n";
+    o << "### `<" << e.name << ">`\n\n" << md(e.help) << "\n\n";
+    if (!e.children.empty()) o << "Children: " << md(e.children) << ".\n\n";
     table(o, e.params);
   }
 
@@ -126,10 +137,10 @@ std::string missionReferenceMarkdown(const plugin::Registry& registry) {
        "`timeout_s` is limited by the mission's `step_timeout_s`.\n\n";
   for (const auto& i : infos) {
     if (i.kind != plugin::Kind::MissionStep) continue;
-    o << "### `<" << i.name << ">`\n\n" << i.help << " (plugin `" << i.plugin << "`)\n\n";
+    o << "### `<" << i.name << ">`\n\n" << md(i.help) << " (plugin `" << i.plugin << "`)\n\n";
     table(o, i.params);
   }
-  o << "## Components\n\n"
+  o << "## Component parameters\n\n"
        "Parameters of every loaded component, given as attributes (or `<param>`) of the "
        "element that declares it: `<Platform>`, `<Controller>`, `<NdtSensor>`, `<Map>`, "
        "`<Planner>`, `<Extractor>`.\n\n";
@@ -146,7 +157,7 @@ std::string missionReferenceMarkdown(const plugin::Registry& registry) {
     for (const auto& i : infos) {
       if (i.kind != kind) continue;
       any = true;
-      o << "#### `" << i.name << "`\n\n" << i.help << " (plugin `" << i.plugin << "`)\n\n";
+      o << "#### `" << i.name << "`\n\n" << md(i.help) << " (plugin `" << i.plugin << "`)\n\n";
       table(o, i.params);
     }
     if (!any) o << "None loaded.\n\n";

@@ -242,10 +242,10 @@ struct MissionRunner::Impl {
     double timeout_s = m.step_timeout_s;
     if (info != nullptr) {
       for (const auto& d : info->params) {
-        if (d.name != "timeout_s") continue;
-        const double own = n.params.has("timeout_s") ? n.params.real("timeout_s")
-                                                     : std::get<double>(d.default_value);
-        timeout_s = own + 0.5;  // let the step report its own timeout reason first
+        if (d.name != "timeout_s" || (d.type != ParamType::Double && d.type != ParamType::Int)) continue;
+        ParamSet p = ParamSet::defaults({d});
+        if (n.params.has("timeout_s")) p.set("timeout_s", n.params.values().at("timeout_s"));
+        if (p.has("timeout_s")) timeout_s = p.real("timeout_s") + 0.5;  // the step's own reason first
       }
     }
     bool clipped = false;
@@ -300,18 +300,26 @@ struct MissionRunner::Impl {
 
   NodeResult execForEach(const Node& n, const ExecCtx& c) {
     saw_foreach = true;
-    const auto order = orderTargets(targets, n.order, rt.context().telemetry().pose.position);
+    // Resume: targets measured already keep their row and are not flown again;
+    // the order is planned over the others only.
+    std::vector<std::size_t> todo;
+    for (std::size_t i = 0; i < targets.size(); ++i) {
+      auto prev = previous.find(targets[i].id);
+      if (prev != previous.end() && prev->second.status == TargetStatus::Measured) {
+        rows[targets[i].id] = prev->second;
+      } else {
+        todo.push_back(i);
+      }
+    }
+    std::vector<Target> todo_targets;
+    for (std::size_t i : todo) todo_targets.push_back(targets[i]);
+    const auto order = orderTargets(todo_targets, n.order, rt.context().telemetry().pose.position);
     progress.target_count = static_cast<int>(targets.size());
-    int k = 0;
-    for (std::size_t idx : order) {
-      const Target& t = targets[idx];
+    int k = static_cast<int>(targets.size() - todo.size());
+    for (std::size_t oi : order) {
+      const Target& t = targets[todo[oi]];
       progress.target_index = ++k;
       progress.target_id = t.id;
-      auto prev = previous.find(t.id);
-      if (prev != previous.end() && prev->second.status == TargetStatus::Measured) {
-        rows[t.id] = prev->second;  // resume: measured already, not flown again
-        continue;
-      }
       ReportRow w = rowFor(t);
       if (auto why = uninspectableReason(m, t)) {
         w.status = TargetStatus::Unreachable;

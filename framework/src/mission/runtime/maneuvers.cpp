@@ -3,6 +3,7 @@
 #include "aerondt/interfaces/interaction_controller.hpp"
 #include "aerondt/trajectory/min_snap.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -128,11 +129,36 @@ void holdHere(MissionContext& ctx) {
 std::optional<std::string> flyDetach(MissionContext& ctx, const Target& t,
                                      const DetachShape& shape, const MoveLimits& limits) {
   const Eigen::Vector3d n = t.normal.normalized();
+  const VehicleInfo& v = ctx.vehicle();
   const ReferenceState& nom = ctx.controller().state().nominal;
-  const Eigen::Vector3d via = nom.position + shape.back_m * n + shape.side_m * sideDirection(n);
-  const double via_yaw = nom.yaw_rad + deg2rad(shape.yaw_deg);
-  const Pose goal = standoffPose(t, shape.standoff_m, ctx.vehicle(), nom.yaw_rad);
-  return flyVia(ctx, via, via_yaw, goal.position, goal.yaw_rad(), limits);
+  const double yaw0 = nom.yaw_rad;
+  const double sign = shape.yaw_deg >= 0.0 ? 1.0 : -1.0;
+  // Where the probe sits: the odometry tip projected onto the surface plane.
+  const Eigen::Vector3d tip_odom = tipFromPose(ctx.telemetry().pose, v);
+  const Eigen::Vector3d tip_s = tip_odom - tipDistance(t, tip_odom) * n;
+  // 1) Twist about the probe tip (the hood turns on the surface, the push
+  //    relaxes to zero) as far as the cage clears the surface:
+  //    |probe| cos(yaw) >= cage radius + 2 cm.
+  const double reach = v.probe_tip_body.head<2>().norm();
+  const double clear = v.cage_radius_m + 0.02;
+  double pivot_deg = 0.0;
+  if (reach > clear) pivot_deg = std::min(std::abs(shape.yaw_deg), std::acos(clear / reach) * 180.0 / M_PI);
+  const double yaw1 = yaw0 + sign * deg2rad(pivot_deg);
+  const Eigen::Vector3d body1 = bodyForTip(tip_s, yaw1, v);
+  // 2) Finish the twist while the tip pulls back_m off the surface and
+  //    side_m along it (peel): the magnet lets go at the low twisted force.
+  const double yaw2 = yaw0 + deg2rad(shape.yaw_deg);
+  const Eigen::Vector3d tip2 = tip_s + shape.back_m * n + sign * shape.side_m * sideDirection(n);
+  const Eigen::Vector3d body2 = bodyForTip(tip2, yaw2, v);
+  // 3) Back to the standoff, facing the target again.
+  const Pose goal = standoffPose(t, shape.standoff_m, v, yaw0);
+
+  trajectory::Waypoint a = startWaypoint(ctx);
+  std::vector<trajectory::Waypoint> wps{a};
+  if (pivot_deg > 1.0) wps.push_back({body1, unwrapNear(a.yaw_rad, yaw1), std::nullopt});
+  wps.push_back({body2, unwrapNear(wps.back().yaw_rad, yaw2), std::nullopt});
+  wps.push_back({goal.position, unwrapNear(wps.back().yaw_rad, goal.yaw_rad()), std::nullopt});
+  return fly(ctx, std::move(wps), limits);
 }
 
 std::optional<std::string> flyBackoff(MissionContext& ctx, const Target& t, double standoff_m,

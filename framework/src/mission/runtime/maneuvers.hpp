@@ -59,13 +59,16 @@ struct MoveLimits {
 /// Holds the current nominal position (or the odometry if the nominal is far off).
 void holdHere(MissionContext& ctx);
 
-/// The detach twist (paper, Section "Inspection algorithm"): yaw by
-/// `yaw_deg` while moving `back_m` away along the normal and `side_m`
-/// sideways, then to the standoff facing the target again.
+/// The detach twist (paper, Section "Inspection algorithm": a 60 deg yaw
+/// while moving backward and laterally releases the magnetic hood most
+/// easily). Flown as: twist about the probe tip as far as the cage clears the
+/// surface, then the rest of the yaw while the tip moves back_m off the
+/// surface and side_m along it (in the sense of the yaw), then to the
+/// standoff facing the target again.
 struct DetachShape {
   double yaw_deg = 60.0;
-  double back_m = 0.25;
-  double side_m = -0.15;  // against the yaw: the tip stays near the contact point
+  double back_m = 0.15;
+  double side_m = 0.05;
   double standoff_m = 0.5;
 };
 [[nodiscard]] std::optional<std::string> flyDetach(MissionContext& ctx, const Target& t,

@@ -9,7 +9,8 @@
 //    magnet_range_m, attaches on touch and then holds in tension. It releases
 //    when  pull + lateral_factor * |tangential load|  >=  F_release(twist),
 //    F_release = F_straight - (F_straight - F_twisted) * min(|twist| / twist_full, 1),
-//    twist = rotation of the vehicle about the contact normal since attaching.
+//    twist = angle between the probe axis now and when it attached (a yaw of
+//    the vehicle while backing off pries the hood's edge off the surface).
 //    With the defaults (11 N straight, 4 N at 60 deg) a straight pull needs
 //    11 N while a 60 deg yaw while backing off releases at about 4 N.
 // compute() never allocates.
@@ -63,7 +64,7 @@ class ContactModel {
   ContactState s_;
   Eigen::Vector3d anchor_ = Eigen::Vector3d::Zero();  ///< stick point on the surface
   bool anchored_ = false;
-  Eigen::Vector3d twist_ref_ = Eigen::Vector3d::Zero();  ///< body y at attach, world
+  Eigen::Vector3d twist_ref_ = Eigen::Vector3d::UnitX();  ///< probe axis at attach, world
   int attached_primitive_ = -1;
 };
 

@@ -45,7 +45,8 @@ struct VehicleParams {
   double probe_stiffness_npm = 250.0;   ///< compliant mount spring
   double probe_damping_nspm = 6.0;
   double probe_stroke_m = 0.03;         ///< travel before the hard stop
-  double probe_stop_stiffness_npm = 8000.0;
+  double probe_stop_stiffness_npm = 8000.0;  ///< rear hard stop and forward stop (pull)
+  double probe_stop_damping_nspm = 60.0;
   double probe_tangential_stiffness_npm = 2000.0;  ///< stick phase of friction
   double probe_self_align_deg = 10.0;   ///< gimbal range that aligns the probe face
   // Magnetic hood.

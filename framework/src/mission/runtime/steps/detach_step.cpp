@@ -7,6 +7,7 @@
 #include "step_base.hpp"
 #include "steps.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace aerondt::mission::detail {
@@ -21,6 +22,7 @@ class Detach final : public StepBase {
   std::optional<std::string> onStart(MissionContext& ctx) override {
     if (!target()) return "no_target: Detach needs a current target";
     released_ = false;
+    max_pull_n_ = 0.0;
     DetachShape shape;
     shape.yaw_deg = params().real("yaw_deg");
     shape.back_m = params().real("back_m");
@@ -35,9 +37,14 @@ class Detach final : public StepBase {
     const Eigen::Vector3d tip = tipFromPose(ctx.telemetry().pose, ctx.vehicle());
     const double dist = tipDistance(t, tip);
     const double f = ctx.controller().state().force_estimate_world.norm();
+    // Pull felt so far: the force along the normal goes negative while the
+    // magnet holds the probe.
+    max_pull_n_ = std::max(max_pull_n_, -forceAlongNormal(ctx, t));
     if (!released_ && dist > params().real("release_distance_m") && f < params().real("release_n")) {
       released_ = true;
-      ctx.event("released", "probe free " + std::to_string(dist) + " m from the surface");
+      ctx.event("released", "probe free " + std::to_string(dist) + " m from the surface after a pull of " +
+                                std::to_string(max_pull_n_) + " N" +
+                                (max_pull_n_ < params().real("release_n") ? " (no magnetic hold: non-ferromagnetic surface?)" : ""));
     }
     if (released_ && dist > standoff_m_ - 0.05 && arrived(ctx, 0.1, 0.1)) {
       ctx.controller().enableAdmittance(false);
@@ -52,6 +59,7 @@ class Detach final : public StepBase {
   }
 
   bool released_ = false;
+  double max_pull_n_ = 0.0;
 };
 
 }  // namespace
@@ -59,10 +67,10 @@ class Detach final : public StepBase {
 std::vector<ParamDecl> detachParams() {
   return {
       ParamDecl::real("yaw_deg", 60.0, "deg", "yaw twist while pulling away (paper: 60 deg)", -180.0, 180.0),
-      ParamDecl::real("back_m", 0.25, "m", "distance moved back along the normal during the twist", 0.0, 2.0),
-      ParamDecl::real("side_m", -0.15, "m", "sideways distance during the twist (+: left facing the surface; opposite to the yaw so the probe tip stays near the contact and the cage between obstacles)", -2.0, 2.0),
+      ParamDecl::real("back_m", 0.15, "m", "probe tip pulled back along the normal while the twist completes", 0.0, 2.0),
+      ParamDecl::real("side_m", 0.05, "m", "probe tip moved along the surface meanwhile, in the sense of the yaw (peels the hood)", -2.0, 2.0),
       ParamDecl::real("standoff_m", 0.5, "m", "final distance of the probe tip from the surface", 0.1, 5.0),
-      ParamDecl::real("max_vel_mps", 0.5, "m/s", "trajectory speed limit (Table I)", 0.05, 3.0),
+      ParamDecl::real("max_vel_mps", 0.15, "m/s", "trajectory speed limit (slow: the pull builds up gently)", 0.02, 3.0),
       ParamDecl::real("max_acc_mps2", 0.25, "m/s^2", "trajectory acceleration limit (Table I)", 0.05, 5.0),
       ParamDecl::real("release_n", 1.0, "N", "released when the force estimate norm is below this", 0.05, 20.0),
       ParamDecl::real("release_distance_m", 0.03, "m", "... and the probe tip this far off the surface", 0.0, 1.0),

@@ -31,6 +31,11 @@ class Measure final : public StepBase {
     (void)ctx.platform().takeNdtReading();  // drop a reading taken before this contact
     stable_since_.reset();
     low_since_.reset();
+    contact_dist_ = 0.0;
+    auto cp = ctx.blackboard().find(bb::kContactPoint);
+    if (cp != ctx.blackboard().end() && std::holds_alternative<Eigen::Vector3d>(cp->second)) {
+      contact_dist_ = tipDistance(*target(), std::get<Eigen::Vector3d>(cp->second));
+    }
     run_.clear();
     last_reason_ = "no reading";
     readings_ = 0;
@@ -52,7 +57,11 @@ class Measure final : public StepBase {
     if (f > params().real("max_force_n")) {
       return fail(ctx, "force_limit: " + std::to_string(f) + " N along the normal", true);
     }
-    if (f < params().real("lost_threshold_n")) {
+    // Lost: no force and the probe further in than where it touched (a magnet
+    // holding the probe at zero push is still contact).
+    const double beyond =
+        contact_dist_ - tipDistance(t, tipFromPose(ctx.telemetry().pose, ctx.vehicle()));
+    if (f < params().real("lost_threshold_n") && beyond > params().real("lost_travel_m")) {
       if (!low_since_) low_since_ = ctx.now_s();
       if (ctx.now_s() - *low_since_ >= params().real("lost_debounce_s")) {
         return fail(ctx, "contact_lost: force " + std::to_string(f) + " N along the normal", false);
@@ -113,6 +122,7 @@ class Measure final : public StepBase {
 
   std::optional<double> stable_since_;
   std::optional<double> low_since_;
+  double contact_dist_ = 0.0;  ///< probe tip from the surface plane at contact
   std::vector<NdtMeasurement> run_;
   std::string last_reason_;
   long readings_ = 0;
@@ -122,11 +132,12 @@ class Measure final : public StepBase {
 
 std::vector<ParamDecl> measureParams() {
   return {
-      ParamDecl::real("hold_s", 3.0, "s", "good and stable without a break for this long", 0.1, 60.0),
+      ParamDecl::real("hold_s", 4.0, "s", "good and stable without a break for this long", 0.1, 60.0),
       ParamDecl::real("couplant_ml", 0.5, "ml", "couplant dispensed at the start (0: none)", 0.0, 10.0),
       ParamDecl::real("max_force_n", 8.0, "N", "force_limit above this force along the normal", 0.5, 50.0),
-      ParamDecl::real("lost_threshold_n", 0.5, "N", "contact_lost below this force along the normal", 0.0, 20.0),
+      ParamDecl::real("lost_threshold_n", 0.3, "N", "contact_lost below this force along the normal", 0.0, 20.0),
       ParamDecl::real("lost_debounce_s", 0.3, "s", "... for this long", 0.0, 5.0),
+      ParamDecl::real("lost_travel_m", 0.02, "m", "... with the probe this far beyond the contact point", 0.0, 0.5),
       ParamDecl::real("standoff_m", 0.5, "m", "back-off distance on failure", 0.1, 5.0),
       ParamDecl::real("timeout_s", 20.0, "s", "fails with unstable_measurement after this", 1.0, 600.0),
   };

@@ -24,6 +24,7 @@ class MoveForward final : public StepBase {
     if (!t) return "no_target: MoveForward needs a current target";
     above_since_.reset();
     finished_since_.reset();
+    low_since_.reset();
     contact_ = false;
     const Eigen::Vector3d n = t->normal.normalized();
     const double k = ctx.controller().stiffnessAlong(n);
@@ -65,12 +66,26 @@ class MoveForward final : public StepBase {
       }
       return StepResult::running();
     }
-    if (!contact_) {
+    if (contact_) {
+      // Contact made, then gone (the wall moved away, the probe slipped off):
+      // no force and the probe further in than where it touched. A magnet
+      // holding the probe at zero push is not a loss.
+      const double beyond = contact_dist_ - tipDistance(t, tipFromPose(ctx.telemetry().pose, ctx.vehicle()));
+      if (f < params().real("lost_threshold_n") && beyond > params().real("lost_travel_m")) {
+        if (!low_since_) low_since_ = ctx.now_s();
+        if (ctx.now_s() - *low_since_ >= params().real("lost_debounce_s")) {
+          return fail(ctx, "contact_lost: force " + std::to_string(f) + " N along the normal after contact", false);
+        }
+      } else {
+        low_since_.reset();
+      }
+    } else {
       if (f > params().real("threshold_n")) {
         if (!above_since_) above_since_ = ctx.now_s();
         if (ctx.now_s() - *above_since_ >= params().real("debounce_s")) {
           contact_ = true;
           const Eigen::Vector3d tip = tipFromPose(ctx.telemetry().pose, ctx.vehicle());
+          contact_dist_ = tipDistance(t, tip);
           ctx.blackboard()[bb::kContactPoint] = tip;
           ctx.event("contact", "contact at " + std::to_string(f) + " N, tip " +
                                    std::to_string(tipDistance(t, tip)) + " m from the target plane");
@@ -106,8 +121,10 @@ class MoveForward final : public StepBase {
   Eigen::Vector3d goal_ = Eigen::Vector3d::Zero();
   double yaw_ = 0.0;
   double start_tip_dist_ = 0.0;
+  double contact_dist_ = 0.0;
   std::optional<double> above_since_;
   std::optional<double> finished_since_;
+  std::optional<double> low_since_;
 };
 
 }  // namespace
@@ -122,6 +139,9 @@ std::vector<ParamDecl> moveForwardParams() {
       ParamDecl::real("speed_mps", 0.03, "m/s", "speed limit of the slow move through contact", 0.005, 0.5),
       ParamDecl::real("max_acc_mps2", 0.1, "m/s^2", "acceleration limit of the move", 0.01, 1.0),
       ParamDecl::real("max_travel_m", 0.8, "m", "no_contact when the probe travels further than this", 0.05, 5.0),
+      ParamDecl::real("lost_threshold_n", 0.3, "N", "after contact: contact_lost below this force", 0.0, 20.0),
+      ParamDecl::real("lost_debounce_s", 0.3, "s", "... for this long", 0.0, 5.0),
+      ParamDecl::real("lost_travel_m", 0.02, "m", "... with the probe this far beyond the contact point", 0.0, 0.5),
       ParamDecl::real("max_force_n", 8.0, "N", "force_limit above this force along the normal", 0.5, 50.0),
       ParamDecl::real("settle_s", 1.0, "s", "in contact: force settling time after the move ended", 0.0, 10.0),
       ParamDecl::real("no_contact_wait_s", 1.5, "s", "no_contact this long after the move ended", 0.0, 10.0),

@@ -1,0 +1,54 @@
+// Flying a validated mission end to end: creates its components from the
+// Registry, loads the map, gathers the targets (listed and extracted), builds
+// the VehicleRuntime and runs the tree with MissionRunner. What `aerondt run`
+// and the simulated survey tests call.
+//
+//   auto loaded = loadMission(path, host.registry());
+//   FlightOptions o; o.out_dir = "out/survey";
+//   o.on_report = [&](const SurveyReport& r) { writeReport(o.out_dir, r); };
+//   FlightResult f = flyMission(*loaded.mission, host.registry(), o);
+#pragma once
+
+#include "aerondt/mission/mission.hpp"
+#include "aerondt/mission/runner.hpp"
+#include "aerondt/plugin/registry.hpp"
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace aerondt::mission {
+
+struct FlightOptions {
+  std::string out_dir;              ///< logs of the VehicleRuntime (flight.csv, events.jsonl, ...)
+  std::optional<unsigned> seed;     ///< applied to every component declaring an int `seed`
+  bool realtime = false;
+  std::vector<ReportRow> previous_rows;  ///< resume
+  std::function<bool()> stop;
+  std::function<void(const RunProgress&)> progress;
+  std::function<void(const SurveyReport&)> on_report;
+  /// Informational messages (map loaded, targets extracted, warnings).
+  std::function<void(const std::string&)> message;
+  /// Extra targets appended to the mission's (tests, tools).
+  std::vector<Target> extra_targets;
+};
+
+struct FlightResult {
+  bool ok = false;         ///< the flight took place (outcome is valid)
+  std::string error;       ///< why it could not start (component, map, extractor)
+  bool simulated = false;
+  std::vector<Target> targets;
+  RunOutcome outcome;
+};
+
+/// Never throws for run-time problems; component factories' exceptions are
+/// caught and returned as `error`.
+[[nodiscard]] FlightResult flyMission(const Mission& mission, const plugin::Registry& registry,
+                                      const FlightOptions& options);
+
+/// Parameters of a declared component with the seed applied (if it declares one).
+[[nodiscard]] ParamSet componentParams(const plugin::Registry& registry, const ComponentDecl& d,
+                                       const std::optional<unsigned>& seed);
+
+}  // namespace aerondt::mission

@@ -1,0 +1,136 @@
+// flyMission: components from the Registry, map, targets, VehicleRuntime,
+// then the MissionRunner over it.
+#include "aerondt/mission/flight.hpp"
+
+#include "aerondt/core/clock.hpp"
+#include "aerondt/mission/parser.hpp"
+#include "aerondt/mission/step_runtime.hpp"
+#include "aerondt/mission/vehicle_runtime.hpp"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <set>
+
+namespace aerondt::mission {
+
+ParamSet componentParams(const plugin::Registry& registry, const ComponentDecl& d,
+                         const std::optional<unsigned>& seed) {
+  ParamSet p = d.params;
+  if (!seed) return p;
+  if (const auto* info = registry.find(d.kind, d.component)) {
+    for (const auto& decl : info->params)
+      if (decl.name == "seed" && decl.type == ParamType::Int) p.set("seed", std::int64_t{*seed});
+  }
+  return p;
+}
+
+namespace {
+
+std::string where(const ComponentDecl& d) {
+  return fmt::format("{}:{}: <{} component=\"{}\">", d.loc.file, d.loc.line, d.element, d.component);
+}
+
+}  // namespace
+
+FlightResult flyMission(const Mission& m, const plugin::Registry& reg, const FlightOptions& o) {
+  FlightResult res;
+  const auto say = [&](const std::string& s) {
+    if (o.message) o.message(s);
+  };
+  SimClock setup_clock;
+  ComponentContext cctx;
+  cctx.clock = &setup_clock;
+  cctx.seed = o.seed.value_or(1);
+  const ComponentDecl* current = nullptr;
+  try {
+    // Map and targets first: nothing flies until they are known.
+    std::shared_ptr<WorldMap> map;
+    if (m.map) {
+      current = &*m.map;
+      auto source = reg.create<MapSource>(m.map->component, componentParams(reg, *m.map, o.seed));
+      source->activate(cctx);
+      say("loading map " + m.map->file);
+      auto r = source->load(m.map->file, Deadline::in(600.0), {});
+      source->deactivate();
+      if (!r.ok || !r.map) {
+        res.error = where(*m.map) + " failed: " + r.reason;
+        return res;
+      }
+      map = r.map;
+    }
+    res.targets = m.targets.listed;
+    if (m.targets.extractor) {
+      const auto& ed = *m.targets.extractor;
+      current = &ed;
+      auto ex = reg.create<TargetExtractor>(ed.component, componentParams(reg, ed, o.seed));
+      ex->activate(cctx);
+      auto r = ex->extract(*map, Deadline::in(600.0), {});
+      ex->deactivate();
+      if (!r.ok) {
+        res.error = where(ed) + " failed: " + r.reason;
+        return res;
+      }
+      std::set<std::string> ids;
+      for (const auto& t : res.targets) ids.insert(t.id);
+      for (auto t : r.targets) {
+        while (!ids.insert(t.id).second) t.id = "x_" + t.id;
+        t.source = "extractor";
+        res.targets.push_back(std::move(t));
+      }
+      say(fmt::format("extractor '{}': {} target(s), {} candidate(s) rejected", ed.component,
+                      r.targets.size(), r.rejected.size()));
+    }
+    for (const auto& t : o.extra_targets) res.targets.push_back(t);
+    for (const auto& t : res.targets) {
+      if (auto why = uninspectableReason(m, t))
+        say(fmt::format("warning: target '{}' cannot be inspected: {}", t.id, *why));
+    }
+
+    RuntimeConfig cfg;
+    cfg.out_dir = o.out_dir;
+    cfg.realtime = o.realtime;
+    cfg.seed = o.seed.value_or(1);
+    current = &*m.platform;
+    auto platform = reg.create<Platform>(m.platform->component, componentParams(reg, *m.platform, o.seed));
+    current = &*m.controller;
+    auto controller = reg.create<InteractionController>(m.controller->component,
+                                                        componentParams(reg, *m.controller, o.seed));
+    std::unique_ptr<NdtSensor> ndt;
+    std::unique_ptr<ApproachPlanner> planner;
+    if (m.ndt_sensor) {
+      current = &*m.ndt_sensor;
+      ndt = reg.create<NdtSensor>(m.ndt_sensor->component, componentParams(reg, *m.ndt_sensor, o.seed));
+    }
+    if (m.planner) {
+      current = &*m.planner;
+      planner = reg.create<ApproachPlanner>(m.planner->component, componentParams(reg, *m.planner, o.seed));
+    }
+    current = nullptr;
+    if (!platform || !controller) {
+      res.error = "a component factory returned nothing";
+      return res;
+    }
+    VehicleRuntime runtime(cfg, std::move(platform), std::move(controller), std::move(ndt),
+                           std::move(planner), map);
+    VehicleRuntimeAdapter adapter(runtime);
+    res.simulated = runtime.vehicle().simulated;
+    say(fmt::format("mission '{}': {} target(s), {}, logs in {}", m.name, res.targets.size(),
+                    res.simulated ? "simulated" : "REAL VEHICLE",
+                    o.out_dir.empty() ? "(none)" : o.out_dir));
+    RunOptions ropt;
+    ropt.previous_rows = o.previous_rows;
+    ropt.stop = o.stop;
+    ropt.progress = o.progress;
+    ropt.on_report = o.on_report;
+    MissionRunner runner(m, reg, adapter, res.targets, ropt);
+    res.outcome = runner.run();
+    runtime.flushLogs();
+    res.ok = true;
+  } catch (const std::exception& e) {
+    res.error = (current != nullptr ? where(*current) + ": " : std::string()) + e.what();
+  }
+  return res;
+}
+
+}  // namespace aerondt::mission

@@ -1,0 +1,165 @@
+// Test doubles for the runtime unit tests: a kinematic vehicle that tracks
+// the controller's reference perfectly (telemetry = p_r), and a controller
+// that follows trajectories and reports the force of a virtual wall spring at
+// x = wall_x_m (normal -x) as its estimate. Every call is recorded so tick
+// order and rates can be checked.
+#pragma once
+
+#include "aerondt/interfaces/interaction_controller.hpp"
+#include "aerondt/interfaces/ndt_sensor.hpp"
+#include "aerondt/interfaces/platform.hpp"
+
+#include <string>
+#include <vector>
+
+namespace aerondt::test {
+
+struct CallLog {
+  std::vector<std::pair<char, double>> calls;  ///< (module letter, time)
+  void add(char c, double t) { calls.emplace_back(c, t); }
+  [[nodiscard]] int count(char c) const {
+    int n = 0;
+    for (const auto& [k, t] : calls) n += k == c;
+    return n;
+  }
+};
+
+class FakeController final : public InteractionController {
+ public:
+  explicit FakeController(CallLog* log) : log_(log) {}
+  double wall_x_m = 1e9;        ///< virtual wall (normal -x), spring below
+  double wall_k_npm = 30.0;
+  double probe_x_m = 0.25;      ///< VehicleInfo default probe tip
+  Eigen::Vector3d extra_force = Eigen::Vector3d::Zero();
+
+  [[nodiscard]] ControllerRates rates() const override { return {}; }
+  void setVehicle(const VehicleInfo& v) override { probe_x_m = v.probe_tip_body.x(); }
+  void setTrajectory(const SampledTrajectory& traj, double t0_s) override {
+    traj_ = traj;
+    t0_ = t0_s;
+    has_traj_ = true;
+    s_.trajectory_finished = false;
+  }
+  void hold(const ReferenceState& st) override {
+    has_traj_ = false;
+    s_.nominal = st;
+    s_.nominal.velocity.setZero();
+    s_.reference = s_.nominal;
+    s_.trajectory_finished = true;
+  }
+  void enableAdmittance(bool on) override { s_.admittance_enabled = on; }
+  void beginBiasEstimation() override { ++bias_begin; }
+  void endBiasEstimation() override { ++bias_end; }
+  void updateEstimator(const Telemetry& tel) override {
+    log_->add('E', tel.t_s);
+    const double tip_x = s_.reference.position.x() + probe_x_m;
+    const double pen = tip_x - wall_x_m;
+    s_.force_estimate_world = extra_force;
+    if (pen > 0) s_.force_estimate_world.x() -= wall_k_npm * pen;
+  }
+  void updateReference(double t_s) override {
+    log_->add('R', t_s);
+    if (has_traj_) {
+      s_.nominal = traj_.at(t_s - t0_);
+      s_.trajectory_finished = t_s - t0_ >= traj_.duration_s();
+    }
+    s_.reference = s_.nominal;
+  }
+  [[nodiscard]] Setpoint computeSetpoint(const Telemetry& tel) override {
+    log_->add('S', tel.t_s);
+    return {};
+  }
+  [[nodiscard]] const ControllerState& state() const override { return s_; }
+  [[nodiscard]] double stiffnessAlong(const Eigen::Vector3d&) const override { return 30.0; }
+
+  int bias_begin = 0, bias_end = 0;
+
+ private:
+  CallLog* log_;
+  ControllerState s_;
+  SampledTrajectory traj_;
+  double t0_ = 0.0;
+  bool has_traj_ = false;
+};
+
+class FakePlatform final : public Platform {
+ public:
+  FakePlatform(CallLog* log, const FakeController* ctrl, bool truth)
+      : log_(log), ctrl_(ctrl), truth_(truth) {
+    tel_.pose.position = {0.5, 0.0, 1.4};
+  }
+  bool ndt_contact_needed = true;  ///< readings only while pressing > 0.5 N
+  double thickness_mm = 3.0;
+
+  [[nodiscard]] VehicleInfo info() const override {
+    VehicleInfo v;
+    v.name = "fake";
+    v.simulated = true;
+    return v;
+  }
+  [[nodiscard]] double update_rate_hz() const override { return 1000.0; }
+  void update(double t_s) override {
+    log_->add('P', t_s);
+    tel_.t_s = t_s;
+    if (started_) {
+      const ReferenceState& r = ctrl_->state().reference;
+      tel_.pose = Pose::fromYaw(r.position, r.yaw_rad);
+      tel_.twist.linear_world = r.velocity;
+    }
+    started_ = true;
+  }
+  [[nodiscard]] const Telemetry& telemetry() const override { return tel_; }
+  void command(const Setpoint& sp) override {
+    log_->add('C', sp.t_s);
+    ++commands;
+  }
+  bool dispenseCouplant(double, std::string*) override {
+    ++couplant;
+    return true;
+  }
+  [[nodiscard]] std::optional<RawNdtReading> takeNdtReading() override {
+    RawNdtReading r;
+    r.t_s = tel_.t_s;
+    const double push = -ctrl_->state().force_estimate_world.x();
+    if (!ndt_contact_needed || push > 0.5) r.samples = {static_cast<float>(thickness_mm)};
+    return r;
+  }
+  [[nodiscard]] std::optional<GroundTruth> groundTruth() const override {
+    if (!truth_) return std::nullopt;
+    GroundTruth g;
+    g.t_s = tel_.t_s;
+    g.pose = tel_.pose;
+    g.thickness_truth_mm = thickness_mm;
+    g.probe_in_contact = -ctrl_->state().force_estimate_world.x() > 0.0;
+    return g;
+  }
+  int commands = 0, couplant = 0;
+
+ private:
+  CallLog* log_;
+  const FakeController* ctrl_;
+  bool truth_;
+  bool started_ = false;
+  Telemetry tel_;
+};
+
+/// Valid when the reading has a sample; good and stable after 3 in a row.
+class FakeNdt final : public NdtSensor {
+ public:
+  void reset() override { run_ = 0; }
+  NdtMeasurement process(const RawNdtReading& raw) override {
+    NdtMeasurement m;
+    m.t_s = raw.t_s;
+    m.valid = !raw.samples.empty();
+    run_ = m.valid ? run_ + 1 : 0;
+    m.good_and_stable = run_ >= 3;
+    m.thickness_mm = m.valid ? raw.samples[0] : 0.0;
+    m.quality = m.valid ? 0.9 : 0.0;
+    return m;
+  }
+
+ private:
+  int run_ = 0;
+};
+
+}  // namespace aerondt::test

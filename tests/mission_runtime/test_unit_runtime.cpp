@@ -1,0 +1,260 @@
+// VehicleRuntime wiring (tick order, rates, logs, timeout / guard / stop
+// handling, per-target summary) and the built-in state machine on a
+// kinematic fake vehicle with a virtual wall spring.
+#include "fakes.hpp"
+
+#include "aerondt/mission/builtin_steps.hpp"
+#include "aerondt/mission/vehicle_runtime.hpp"
+#include "aerondt/plugin/registry.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+namespace aerondt::test {
+namespace {
+
+std::string outDir(const std::string& name) {
+  const auto d = std::filesystem::path(AERONDT_TEST_OUT_DIR) / name;
+  std::filesystem::remove_all(d);
+  return d.string();
+}
+
+struct Rig {
+  CallLog log;
+  FakeController* ctrl = nullptr;
+  FakePlatform* plat = nullptr;
+  std::unique_ptr<mission::VehicleRuntime> rt;
+  plugin::Registry reg;
+  Target target;
+
+  explicit Rig(const std::string& out, bool truth = true, double wall_x = 2.0) {
+    auto c = std::make_unique<FakeController>(&log);
+    c->wall_x_m = wall_x;
+    ctrl = c.get();
+    auto p = std::make_unique<FakePlatform>(&log, ctrl, truth);
+    plat = p.get();
+    mission::RuntimeConfig cfg;
+    cfg.out_dir = out;
+    rt = std::make_unique<mission::VehicleRuntime>(cfg, std::move(p), std::move(c),
+                                                   std::make_unique<FakeNdt>(), nullptr, nullptr);
+    mission::registerBuiltinSteps(reg);
+    target.id = "t0";
+    target.position = {2.0, 0.0, 1.4};
+    target.normal = {-1, 0, 0};
+  }
+  StepResult run(const std::string& element, ParamSet p = {}, double timeout_s = 120.0) {
+    auto step = reg.create<MissionStep>(element, p);
+    return rt->run(*step, timeout_s);
+  }
+};
+
+/// Counts ticks; succeeds after `n` (never if n < 0); records halt.
+class CountingStep final : public MissionStep {
+ public:
+  explicit CountingStep(int n) : n_(n) {}
+  void start(MissionContext& ctx) override { ctx.event("state", "Hover"); }
+  StepResult tick(MissionContext&) override {
+    ++ticks;
+    return n_ >= 0 && ticks >= n_ ? StepResult::success() : StepResult::running();
+  }
+  void halt(MissionContext&) override { ++halts; }
+  int ticks = 0, halts = 0;
+
+ private:
+  int n_;
+};
+
+std::vector<std::string> readLines(const std::string& path) {
+  std::vector<std::string> out;
+  std::ifstream f(path);
+  for (std::string l; std::getline(f, l);) out.push_back(l);
+  return out;
+}
+
+TEST(VehicleRuntime, RunsModulesInTheDocumentedOrderAndRates) {
+  Rig rig(outDir("order"));
+  rig.log.calls.clear();
+  CountingStep step(50);  // 50 ticks at 50 Hz = 1 s
+  const StepResult r = rig.rt->run(step, 10.0);
+  EXPECT_EQ(r.status, StepStatus::Success);
+  EXPECT_EQ(step.ticks, 50);
+  // 1 s at 1 kHz: platform every tick, estimator 100 Hz, reference 50 Hz,
+  // control 200 Hz (the step succeeds in the tick at t = 0.98 s).
+  EXPECT_EQ(rig.log.count('P'), 981);
+  EXPECT_EQ(rig.log.count('E'), 99);
+  EXPECT_EQ(rig.log.count('R'), 50);
+  EXPECT_EQ(rig.log.count('S'), 197);
+  EXPECT_EQ(rig.log.count('C'), 197);
+  // Order within the first tick: platform, estimator, reference, control.
+  std::string first;
+  for (const auto& [c, t] : rig.log.calls)
+    if (t == 0.0) first += c;
+  EXPECT_EQ(first, "PERSC");
+}
+
+TEST(VehicleRuntime, WritesFlightTruthAndEventLogs) {
+  const std::string dir = outDir("logs");
+  {
+    Rig rig(dir);
+    CountingStep step(25);
+    (void)rig.rt->run(step, 10.0);
+    rig.rt->flushLogs();
+  }
+  const auto flight = readLines(dir + "/flight.csv");
+  ASSERT_GT(flight.size(), 1u);
+  for (const char* col : {"t_s,", ",state,", ",pd_x,", ",pr_x,", ",fx,", ",bias_x,", ",sp_ax,",
+                          ",w1,", ",ndt_good_stable,", ",ndt_thickness_mm,", ",roll,"}) {
+    EXPECT_NE(flight[0].find(col), std::string::npos) << col;
+  }
+  // The 25th step tick is at t = 0.48 s: rows at 200 Hz for t = 0 .. 0.48 s.
+  EXPECT_EQ(flight.size() - 1, 97u);
+  const auto truth = readLines(dir + "/truth.csv");
+  EXPECT_EQ(truth.size(), flight.size());
+  EXPECT_NE(truth[0].find("magnet_attached"), std::string::npos);
+  const auto events = readLines(dir + "/events.jsonl");
+  std::set<std::string> kinds;
+  for (const auto& l : events) kinds.insert(nlohmann::json::parse(l).at("kind").get<std::string>());
+  EXPECT_TRUE(kinds.count("start") && kinds.count("state") && kinds.count("step"));
+}
+
+TEST(VehicleRuntime, NoTruthFileWithoutGroundTruth) {
+  const std::string dir = outDir("no_truth");
+  {
+    Rig rig(dir, /*truth=*/false);
+    rig.rt->idle(0.1);
+  }
+  EXPECT_TRUE(std::filesystem::exists(dir + "/flight.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/truth.csv"));
+}
+
+TEST(VehicleRuntime, TimeoutGuardAndStopHaltTheStep) {
+  Rig rig(outDir("halt"));
+  {
+    CountingStep step(-1);
+    const StepResult r = rig.rt->run(step, 0.5);
+    EXPECT_EQ(r.status, StepStatus::Failure);
+    EXPECT_EQ(r.reason.rfind("timeout", 0), 0u) << r.reason;
+    EXPECT_EQ(step.halts, 1);
+    EXPECT_NEAR(step.ticks, 25, 1);
+  }
+  {
+    const double t0 = rig.rt->now_s();
+    rig.rt->addGuard("geofence", [t0](const MissionContext& c) -> std::optional<std::string> {
+      if (c.now_s() - t0 > 0.2) return std::string("outside the box");
+      return std::nullopt;
+    });
+    CountingStep step(-1);
+    const StepResult r = rig.rt->run(step, 10.0);
+    EXPECT_EQ(r.reason, "guard geofence: outside the box");
+    EXPECT_EQ(step.halts, 1);
+  }
+}
+
+TEST(VehicleRuntime, StopRequestHaltsSafely) {
+  Rig rig(outDir("stop"));
+  CountingStep step(-1);
+  int polls = 0;
+  const StepResult r = rig.rt->run(step, 10.0, [&] { return ++polls > 100; });
+  EXPECT_EQ(r.reason, "stopped");
+  EXPECT_EQ(step.halts, 1);
+}
+
+TEST(BuiltinSteps, AreRegisteredWithTimeoutsAndUnits) {
+  plugin::Registry reg;
+  mission::registerBuiltinSteps(reg);
+  for (const char* name : {"Approach", "PrepareContact", "MoveForward", "Contact", "Measure",
+                           "Detach", "Hover", "Wait", "ReturnHome", "Land"}) {
+    const auto* info = reg.find<MissionStep>(name);
+    ASSERT_NE(info, nullptr) << name;
+    bool has_timeout = false;
+    for (const auto& d : info->params) {
+      has_timeout = has_timeout || d.name == "timeout_s";
+      if (d.type == ParamType::Double) {
+        // Units in the names: every numeric attribute ends with its unit.
+        const auto u = d.name.substr(d.name.rfind('_') + 1);
+        EXPECT_TRUE(std::set<std::string>({"s", "m", "n", "mps", "mps2", "deg", "ml"}).count(u))
+            << name << "." << d.name;
+        EXPECT_FALSE(d.help.empty());
+      }
+    }
+    EXPECT_TRUE(has_timeout) << name;
+  }
+}
+
+TEST(BuiltinSteps, FullInspectionOnAKinematicVehicle) {
+  Rig rig(outDir("kinematic"));
+  rig.rt->setCurrentTarget(&rig.target);
+  EXPECT_EQ(rig.run("Approach").status, StepStatus::Success);
+  // Standoff: tip 0.5 m off x = 2, facing +x.
+  EXPECT_NEAR(rig.rt->telemetry().pose.position.x() + 0.25, 1.5, 0.05);
+  EXPECT_EQ(rig.run("PrepareContact").status, StepStatus::Success);
+  EXPECT_EQ(rig.ctrl->bias_begin, 1);
+  EXPECT_EQ(rig.ctrl->bias_end, 1);
+  EXPECT_TRUE(rig.ctrl->state().admittance_enabled);
+  const StepResult mf = rig.run("MoveForward");
+  ASSERT_EQ(mf.status, StepStatus::Success) << mf.reason;
+  // Goal depth force_n / K = 2 / 30 m beyond the surface: the wall spring
+  // (30 N/m) then pushes 2 N.
+  EXPECT_NEAR(-rig.ctrl->state().force_estimate_world.x(), 2.0, 0.05);
+  const StepResult ms = rig.run("Measure");
+  ASSERT_EQ(ms.status, StepStatus::Success) << ms.reason;
+  EXPECT_EQ(rig.plat->couplant, 1);
+  // The detach twist ends back at the standoff with the yaw restored.
+  rig.ctrl->wall_x_m = 1e9;  // a kinematic vehicle has no magnet: release at once
+  const StepResult dt = rig.run("Detach");
+  ASSERT_EQ(dt.status, StepStatus::Success) << dt.reason;
+  EXPECT_NEAR(rig.rt->telemetry().pose.position.x() + 0.25, 1.5, 0.1);
+  EXPECT_FALSE(rig.ctrl->state().admittance_enabled);
+  const mission::TargetSummary s = rig.rt->takeTargetSummary();
+  EXPECT_TRUE(s.measured);
+  EXPECT_DOUBLE_EQ(s.thickness_mm, 3.0);
+  EXPECT_NEAR(s.force_mean_n, 2.0, 0.05);
+  EXPECT_LT(s.force_std_n, 0.05);
+  EXPECT_LT(s.contact_yz_error_m, 1e-3);
+  EXPECT_GT(s.good_stable_fraction, 0.8);
+  EXPECT_DOUBLE_EQ(s.thickness_truth_mm, 3.0);
+  EXPECT_EQ(rig.run("ReturnHome").status, StepStatus::Success);
+  EXPECT_NEAR((rig.rt->telemetry().pose.position - rig.rt->homePose().position).norm(), 0.0, 0.1);
+}
+
+TEST(BuiltinSteps, NoWallMeansNoContactAndABackOff) {
+  Rig rig(outDir("nowall"), true, /*wall_x=*/1e9);
+  rig.rt->setCurrentTarget(&rig.target);
+  ASSERT_EQ(rig.run("Approach").status, StepStatus::Success);
+  ASSERT_EQ(rig.run("PrepareContact").status, StepStatus::Success);
+  const StepResult r = rig.run("MoveForward");
+  EXPECT_EQ(r.status, StepStatus::Failure);
+  EXPECT_EQ(r.reason.rfind("no_contact", 0), 0u) << r.reason;
+  // Backed off: the probe tip at the standoff again.
+  EXPECT_NEAR(rig.rt->telemetry().pose.position.x() + 0.25, 1.5, 0.1);
+}
+
+TEST(BuiltinSteps, ExcessiveForceBacksOff) {
+  Rig rig(outDir("force"));
+  rig.rt->setCurrentTarget(&rig.target);
+  ASSERT_EQ(rig.run("Approach").status, StepStatus::Success);
+  ASSERT_EQ(rig.run("PrepareContact").status, StepStatus::Success);
+  ParamSet p;
+  p.set("force_n", 6.0);
+  p.set("max_force_n", 3.0);
+  const StepResult r = rig.run("MoveForward", p);
+  EXPECT_EQ(r.reason.rfind("force_limit", 0), 0u) << r.reason;
+  EXPECT_NEAR(rig.ctrl->state().force_estimate_world.x(), 0.0, 1e-9);  // off the wall
+  EXPECT_GT(rig.rt->takeTargetSummary().max_force_n, 3.0);
+}
+
+TEST(BuiltinSteps, StepsWithoutATargetFailCleanly) {
+  Rig rig(outDir("notarget"));
+  for (const char* e : {"Approach", "MoveForward", "Measure", "Detach"}) {
+    const StepResult r = rig.run(e);
+    EXPECT_EQ(r.status, StepStatus::Failure) << e;
+    EXPECT_EQ(r.reason.rfind("no_target", 0), 0u) << r.reason;
+  }
+}
+
+}  // namespace
+}  // namespace aerondt::test

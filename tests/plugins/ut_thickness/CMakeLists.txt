@@ -1,0 +1,4 @@
+add_executable(test_ut_thickness test_ut_thickness.cpp)
+target_link_libraries(test_ut_thickness PRIVATE aerondt_ut_thickness_static GTest::gtest_main)
+aerondt_warnings(test_ut_thickness)
+gtest_discover_tests(test_ut_thickness DISCOVERY_TIMEOUT 120 PROPERTIES LABELS controller)

@@ -1,0 +1,89 @@
+// The `sim` plugin: registration, parameters, the Platform contract.
+#include "aerondt/plugin/abi.hpp"
+#include "aerondt/plugin/registry.hpp"
+#include "aerondt/sim/sim_platform.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+extern "C" const aerondt_plugin_descriptor* aerondt_plugin_descriptor_sim();
+
+namespace aerondt::sim {
+namespace {
+
+std::unique_ptr<Platform> makeSim(const std::string& world, double added = 0.0) {
+  plugin::Registry reg;
+  aerondt_plugin_descriptor_sim()->register_components(&reg);
+  ParamSet p;
+  p.set("world", world);
+  p.set("added_mass_kg", added);
+  return reg.create<Platform>("sim", p);
+}
+
+TEST(SimPlatform, RegistersAsPlatformSim) {
+  plugin::Registry reg;
+  const auto* d = aerondt_plugin_descriptor_sim();
+  EXPECT_EQ(d->abi_version, AERONDT_PLUGIN_ABI_VERSION);
+  d->register_components(&reg);
+  const auto* info = reg.find<Platform>("sim");
+  ASSERT_NE(info, nullptr);
+  bool has_world = false;
+  for (const auto& pd : info->params) has_world = has_world || (pd.name == "world" && pd.required);
+  EXPECT_TRUE(has_world);
+  EXPECT_THROW((void)reg.create<Platform>("sim", ParamSet{}), std::runtime_error);
+}
+
+TEST(SimPlatform, FindsWorldsByBareNameAndHovers) {
+  auto p = makeSim("paper_duct");
+  EXPECT_TRUE(p->info().simulated);
+  EXPECT_DOUBLE_EQ(p->update_rate_hz(), 1000.0);
+  EXPECT_GT(p->info().thrust_coefficient, 0.0);
+  const Eigen::Vector3d start = p->groundTruth()->pose.position;
+  // Hover setpoint (g e3, no yaw rate) for 2 s: with the FC's 2 % c_f error
+  // the vehicle sinks slowly (a = -0.02 g -> ~0.4 m in 2 s; drag limits it).
+  Setpoint sp;
+  for (int k = 1; k <= 400; ++k) {
+    p->command(sp);
+    p->update(k * 0.005);
+  }
+  const auto g = p->groundTruth();
+  ASSERT_TRUE(g.has_value());
+  EXPECT_NEAR(g->t_s, 2.0, 1e-6);
+  EXPECT_LT((g->pose.position - start).head<2>().norm(), 0.05);
+  EXPECT_LT(std::abs(g->pose.position.z() - start.z()), 0.5);
+  // Telemetry is the (noisy, delayed) odometry, close to truth.
+  EXPECT_LT((p->telemetry().pose.position - g->pose.position).norm(), 0.05);
+  EXPECT_NEAR(p->telemetry().imu_specific_force_body.z(), kGravity, 0.6);
+  // A-scans arrive at the payload rate.
+  int n = 0;
+  for (int k = 401; k <= 600; ++k) {
+    p->command(sp);
+    p->update(k * 0.005);
+    if (p->takeNdtReading()) ++n;
+  }
+  EXPECT_NEAR(n, 20, 1);
+}
+
+TEST(SimPlatform, ExposesWorldForSetEnabled) {
+  auto p = makeSim("paper_duct");
+  auto* sp = dynamic_cast<SimPlatform*>(p.get());
+  ASSERT_NE(sp, nullptr);
+  EXPECT_TRUE(sp->world().setEnabled("duct", false));
+  EXPECT_FALSE(sp->world().setEnabled("no_such_thing", false));
+}
+
+TEST(SimPlatform, CouplantReservoirRunsOut) {
+  auto p = makeSim("plant");
+  std::string why;
+  EXPECT_FALSE(p->dispenseCouplant(-1.0, &why));
+  EXPECT_FALSE(why.empty());
+  int ok = 0;
+  for (int i = 0; i < 20 && p->dispenseCouplant(1.0, &why); ++i) ++ok;
+  EXPECT_EQ(ok, 10);  // 10 ml reservoir
+  EXPECT_FALSE(p->dispenseCouplant(1.0, &why));
+  EXPECT_NE(why.find("empty"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace aerondt::sim
