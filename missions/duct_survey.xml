@@ -2,8 +2,10 @@
 <!-- Multi-point survey of the paper's duct (paper_duct world): nine points on
      the duct's -x face (plane x = 2.0, z in [1.15, 1.65]) along its length,
      visited nearest first, each retried once on failure. The points avoid the
-     rods at y = +-0.45 (the vehicle passes them at the standoff, x ~ 1.23) and
-     the ArUco marker at y = -0.30.
+     ArUco marker at y = -0.30 and keep the cage (0.2 m radius) clear of the
+     rods at y = +-0.45 also while detaching (0.08 m to the left, +y), and off the
+     side walls (y = +-2.5) when the magnet lets go with a jolt: the
+     vehicle passes the rods at the standoff, x ~ 1.23.
        aerondt run missions/duct_survey.xml --out out/duct_survey -->
 <Mission name="duct_survey">
   <Platform component="sim" world="paper_duct"/>
@@ -12,14 +14,14 @@
 
   <Targets>
     <Target id="duct_a" position="2.0  0.00 1.40" normal="-1 0 0" surface="plane"/>
-    <Target id="duct_d" position="2.0  0.80 1.45" normal="-1 0 0" surface="plane"/>
+    <Target id="duct_d" position="2.0  0.95 1.45" normal="-1 0 0" surface="plane"/>
     <Target id="duct_b" position="2.0  1.20 1.35" normal="-1 0 0" surface="plane"/>
-    <Target id="duct_f" position="2.0  1.60 1.30" normal="-1 0 0" surface="plane"/>
-    <Target id="duct_h" position="2.0  1.95 1.40" normal="-1 0 0" surface="plane"/>
-    <Target id="duct_e" position="2.0 -0.80 1.45" normal="-1 0 0" surface="plane"/>
+    <Target id="duct_f" position="2.0  1.50 1.30" normal="-1 0 0" surface="plane"/>
+    <Target id="duct_h" position="2.0  1.75 1.40" normal="-1 0 0" surface="plane"/>
+    <Target id="duct_e" position="2.0 -0.95 1.45" normal="-1 0 0" surface="plane"/>
     <Target id="duct_c" position="2.0 -1.20 1.30" normal="-1 0 0" surface="plane"/>
-    <Target id="duct_g" position="2.0 -1.60 1.40" normal="-1 0 0" surface="plane"/>
-    <Target id="duct_i" position="2.0 -1.95 1.35" normal="-1 0 0" surface="plane"/>
+    <Target id="duct_g" position="2.0 -1.50 1.40" normal="-1 0 0" surface="plane"/>
+    <Target id="duct_i" position="2.0 -1.75 1.35" normal="-1 0 0" surface="plane"/>
   </Targets>
 
   <Guards>

@@ -29,7 +29,7 @@
     <PrepareContact/>                     <!-- state 3: force bias, admittance on -->
     <MoveForward force_n="2"/>            <!-- state 4: depth = 2 N / K along the normal -->
     <Measure hold_s="3"/>                 <!-- state 5: couplant, good and stable for 3 s -->
-    <Detach yaw_deg="60" back_m="0.25" side_m="0.15"/>  <!-- state 6 -->
+    <Detach yaw_deg="60" back_m="0.25" side_m="0.08"/>  <!-- state 6 -->
   </Procedure>
 
   <ForEachTarget>

@@ -7,6 +7,6 @@
     <PrepareContact/>
     <MoveForward force_n="2"/>
     <Measure hold_s="3"/>
-    <Detach yaw_deg="60" back_m="0.25" side_m="0.15"/>
+    <Detach yaw_deg="60" back_m="0.25" side_m="0.08"/>
   </Procedure>
 </MissionPart>

@@ -50,7 +50,15 @@ void ContactController::hold(const ReferenceState& s) {
 
 void ContactController::enableAdmittance(bool on) {
   const bool allowed = on && params_.mode == Mode::Admittance;
-  if (allowed != state_.admittance_enabled) admittance_.reset();
+  if (allowed == state_.admittance_enabled) return;
+  if (!allowed) {
+    released_ = params_.admittance_release_tau_s > 0.0 ? admittance_.offset()
+                                                       : Eigen::Vector3d::Zero();
+    released_t_s_ = t_ref_s_;
+  } else {
+    released_.setZero();
+  }
+  admittance_.reset();
   state_.admittance_enabled = allowed;
   compose(t_ref_s_);
 }
@@ -84,6 +92,14 @@ void ContactController::updateEstimator(const Telemetry& tel) {
 void ContactController::updateReference(double t_s) {
   if (!std::isfinite(t_s)) return;
   if (state_.admittance_enabled) admittance_.update(observer_.estimate());
+  if (!state_.admittance_enabled && released_.any()) {
+    const double dt = t_s - released_t_s_;
+    if (dt > 0.0) {
+      released_ *= std::exp(-dt / params_.admittance_release_tau_s);
+      if (released_.norm() < 1e-6) released_.setZero();
+    }
+    released_t_s_ = t_s;
+  }
   compose(t_s);
 }
 
@@ -97,6 +113,10 @@ void ContactController::compose(double t_s) {
     state_.nominal = hold_;
   }
   state_.reference = state_.nominal;
+  if (released_.any()) {
+    state_.reference.position += released_;
+    state_.reference.velocity -= released_ / params_.admittance_release_tau_s;
+  }
   if (state_.admittance_enabled) {
     state_.reference.position += admittance_.offset();
     if (params_.admittance_rate_feedforward) {
@@ -123,7 +143,22 @@ Setpoint ContactController::computeSetpoint(const Telemetry& tel) {
   }
   const Eigen::Vector3d ff =
       params_.force_feedback ? observer_.estimate() : Eigen::Vector3d::Zero();
-  return pdSetpoint(pd_, ref, tel, ff, mass_kg_);
+  Eigen::Vector3d i_acc = Eigen::Vector3d::Zero();
+  if (pd_.ki.any()) {
+    const Eigen::Vector3d e = ref.position - tel.pose.position;
+    if (e.allFinite()) integral_ += e / params_.rates.control_hz;
+    // Anti-windup: clamp the state so Ki * integral stays within the limit.
+    for (int i = 0; i < 3; ++i) {
+      if (pd_.ki(i) > 0.0) {
+        const double lim = pd_.integral_limit_mps2 / pd_.ki(i);
+        integral_(i) = std::clamp(integral_(i), -lim, lim);
+      } else {
+        integral_(i) = 0.0;
+      }
+    }
+    i_acc = pd_.ki.cwiseProduct(integral_);
+  }
+  return pdSetpoint(pd_, ref, tel, ff, mass_kg_, i_acc);
 }
 
 double ContactController::stiffnessAlong(const Eigen::Vector3d& dir) const {

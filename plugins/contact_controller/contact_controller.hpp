@@ -14,7 +14,9 @@
 // Commands may arrive in any order: setTrajectory/hold replace the nominal
 // reference at once (the compliant reference is recomposed immediately, so a
 // PD tick before the next 50 Hz update already tracks it); enableAdmittance
-// (false) drops the offset (p_r = p_d), (true) starts it from zero; bias
+// (true) starts the offset from zero, (false) releases it smoothly: the offset
+// at that moment decays to zero with time constant admittance_release_tau
+// (0 = at once), so p_r -> p_d without a jump toward a wall; bias
 // estimation can begin/end at any time, a second begin restarts it. Before any
 // command the controller holds the first pose it sees in telemetry.
 #pragma once
@@ -66,6 +68,9 @@ class ContactController final : public InteractionController {
   bool initialized_ = false;  // a nominal exists (command or first telemetry)
   ReferenceState hold_;
   double t_ref_s_ = 0.0;      // time the reference was composed for
+  Eigen::Vector3d integral_ = Eigen::Vector3d::Zero();  // of p_r - p, m s
+  Eigen::Vector3d released_ = Eigen::Vector3d::Zero();  // decaying offset after disable
+  double released_t_s_ = 0.0;
   ControllerState state_;
 };
 

@@ -23,6 +23,10 @@ std::vector<ParamDecl> declarations(Mode mode) {
                                 "estimate it destabilizes contact on a compliant probe"));
     d.push_back(ParamDecl::flag("admittance_rate_feedforward", true,
                                 "feed the admittance filter's velocity into v_r"));
+    d.push_back(ParamDecl::real("admittance_release_tau", 1.0, "s",
+                                "after disabling, the offset p_r - p_d decays with this time "
+                                "constant (0: drops at once)",
+                                0.0, 30.0));
   }
   d.push_back(ParamDecl::vec3("observer_gain", Eigen::Vector3d::Constant(7.5), "1/s",
                               "force observer gain L (diagonal), Eq. (2); time constant 1/L",
@@ -41,6 +45,13 @@ std::vector<ParamDecl> declarations(Mode mode) {
                               "PD position gain Kp (diagonal), Eq. (5)", 0.0, 1e4));
   d.push_back(ParamDecl::vec3("kv", Eigen::Vector3d(4, 4, 8), "1/s",
                               "PD velocity gain Kv (diagonal), Eq. (5)", 0.0, 1e3));
+  d.push_back(ParamDecl::vec3("ki", Eigen::Vector3d::Zero(), "1/s^3",
+                              "integral gain on p_r - p (not in the paper, 0 = Eq. 5 exactly); "
+                              "removes the tracking error an imperfect inner loop leaves in "
+                              "contact, where it sets the contact force",
+                              0.0, 1e3));
+  d.push_back(ParamDecl::real("integral_limit", 1.5, "m/s^2",
+                              "bound on the integral term per axis (anti-windup)", 0.0, 20.0));
   d.push_back(ParamDecl::real("k_yaw", 3.0, "1/s", "yaw gain K_psi, Eq. (6)", 0.0, 100.0));
   d.push_back(ParamDecl::real("max_accel", 5.0, "m/s^2",
                               "limit on |a_cmd - g e3| (commanded acceleration)", 0.1, 50.0));
@@ -76,6 +87,8 @@ ControllerParams fromParamSet(const ParamSet& p, Mode mode) {
   c.pd.kp = p.vec3("kp");
   c.pd.kv = p.vec3("kv");
   c.pd.k_yaw = p.real("k_yaw");
+  c.pd.ki = p.vec3("ki");
+  c.pd.integral_limit_mps2 = p.real("integral_limit");
   c.pd.max_accel_mps2 = p.real("max_accel");
   c.pd.min_thrust_accel_mps2 = p.real("min_thrust_accel");
   c.pd.max_yaw_rate_radps = p.real("max_yaw_rate");
@@ -89,6 +102,7 @@ ControllerParams fromParamSet(const ParamSet& p, Mode mode) {
     c.force_feedback = p.flag("force_feedback");
     c.admittance_accel_feedforward = p.flag("admittance_accel_feedforward");
     c.admittance_rate_feedforward = p.flag("admittance_rate_feedforward");
+    c.admittance_release_tau_s = p.real("admittance_release_tau");
   } else {
     c.force_feedback = false;
   }

@@ -28,6 +28,7 @@ struct ControllerParams {
   bool force_feedback = true;       ///< the -f_hat/m term of Eq. (5)
   bool admittance_accel_feedforward = false;  ///< add the filter's acceleration to a_r
   bool admittance_rate_feedforward = true;    ///< add the filter's velocity to v_r
+  double admittance_release_tau_s = 1.0;      ///< offset decay after disabling
   bool extrapolate_reference = true;
 };
 

@@ -31,6 +31,9 @@ void ForceObserver::reset() {
 }
 
 void ForceObserver::update(const Telemetry& tel) {
+  // Without a thrust model the estimate would be the whole weight: report
+  // nothing rather than a 20 N phantom that the PD would feed forward.
+  if (!(cfg_.thrust_coefficient > 0.0) || !(cfg_.mass_kg > 0.0)) return;
   const Eigen::Matrix3d R = tel.pose.orientation.normalized().toRotationMatrix();
   const Eigen::Vector3d f_rot_body =
       rotorForceBody(cfg_.thrust_coefficient, tel.rotor_speed_radps, cfg_.rotor_axis_body);

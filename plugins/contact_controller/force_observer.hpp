@@ -38,7 +38,8 @@ class ForceObserver {
   void configure(const ObserverConfig& cfg);
   /// Forgets the estimate (not the bias).
   void reset();
-  /// One observer step of dt. <= 1 us, no allocation; non-finite input is skipped.
+  /// One observer step of dt. <= 1 us, no allocation; non-finite input is skipped,
+  /// and without a thrust coefficient (c_f <= 0) the estimate stays at -bias (0).
   void update(const Telemetry& tel);
 
   /// Starts averaging the (low-passed) estimate; restarts if already running.

@@ -6,13 +6,14 @@
 namespace aerondt::contact_controller {
 
 Setpoint pdSetpoint(const PdConfig& cfg, const ReferenceState& ref, const Telemetry& tel,
-                    const Eigen::Vector3d& f_hat, double mass_kg) {
+                    const Eigen::Vector3d& f_hat, double mass_kg,
+                    const Eigen::Vector3d& integral_accel) {
   Setpoint sp;
   sp.t_s = tel.t_s;
   const Eigen::Vector3d& p = tel.pose.position;
   const Eigen::Vector3d& v = tel.twist.linear_world;
   Eigen::Vector3d a = ref.acceleration + cfg.kp.cwiseProduct(ref.position - p) +
-                      cfg.kv.cwiseProduct(ref.velocity - v) - f_hat / mass_kg;
+                      cfg.kv.cwiseProduct(ref.velocity - v) - f_hat / mass_kg + integral_accel;
   if (!a.allFinite()) a.setZero();  // bad telemetry: hover thrust, no tilt
   const double an = a.norm();
   if (an > cfg.max_accel_mps2) a *= cfg.max_accel_mps2 / an;

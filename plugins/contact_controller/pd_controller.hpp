@@ -21,11 +21,16 @@ struct PdConfig {
   double min_thrust_accel_mps2 = 0.3 * kGravity;
   double max_tilt_rad = 0.6;
   double max_yaw_rate_radps = 1.0;
+  Eigen::Vector3d ki = Eigen::Vector3d::Zero();  ///< integral gain, 1/s^3 (not in the paper)
+  double integral_limit_mps2 = 1.5;              ///< |Ki * integral| per axis
 };
 
-/// Pure function of its inputs; no allocation, no throw.
+/// Pure function of its inputs; no allocation, no throw. `integral_accel`
+/// (Ki times the integrated position error, already limited) is added to the
+/// commanded acceleration.
 [[nodiscard]] Setpoint pdSetpoint(const PdConfig& cfg, const ReferenceState& ref,
                                   const Telemetry& tel, const Eigen::Vector3d& force_feedforward_n,
-                                  double mass_kg);
+                                  double mass_kg,
+                                  const Eigen::Vector3d& integral_accel = Eigen::Vector3d::Zero());
 
 }  // namespace aerondt::contact_controller

@@ -62,8 +62,8 @@ bool voxelDownsample(PointCloud& c, double voxel_m, std::string& why) {
     const auto ix = static_cast<std::uint64_t>(std::floor(d.x() / voxel_m));
     const auto iy = static_cast<std::uint64_t>(std::floor(d.y() / voxel_m));
     const auto iz = static_cast<std::uint64_t>(std::floor(d.z() / voxel_m));
-    e[i] = {ix | (iy << 21) | (iz << 42),
-            c.origin_index.empty() ? 0u : c.origin_index[i], static_cast<std::uint32_t>(i)};
+    e[i] = {ix | (iy << 21) | (iz << 42), c.origin_index.empty() ? 0u : c.origin_index[i],
+            static_cast<std::uint32_t>(i)};
   }
   std::sort(e.begin(), e.end(), [](const Entry& a, const Entry& b) {
     return std::tie(a.origin, a.cell, a.index) < std::tie(b.origin, b.cell, b.index);
@@ -102,17 +102,18 @@ CleaningResult cleanCloud(PointCloud& c, const CleaningOptions& o, const std::st
 
   s.dropped_nonfinite = keepIf(c, [&](std::size_t i) { return c.points[i].allFinite(); });
   if (c.points.empty())
-    return fail(r, source, "has no valid points: all " + std::to_string(s.in) +
-                               " points are NaN or infinite");
+    return fail(r, source,
+                "has no valid points: all " + std::to_string(s.in) + " points are NaN or infinite");
   if (o.crop) {
     s.dropped_crop = keepIf(c, [&](std::size_t i) {
       const auto& p = c.points[i];
       return (p.array() >= o.crop_min.array()).all() && (p.array() <= o.crop_max.array()).all();
     });
     if (c.points.empty())
-      return fail(r, source, "has no points inside the crop box " + vec(o.crop_min) + " - " +
-                                 vec(o.crop_max) + " (" + std::to_string(s.in - s.dropped_nonfinite) +
-                                 " finite points outside it)");
+      return fail(r, source,
+                  "has no points inside the crop box " + vec(o.crop_min) + " - " + vec(o.crop_max) +
+                      " (" + std::to_string(s.in - s.dropped_nonfinite) +
+                      " finite points outside it)");
   }
 
   // absurd coordinates or extent: a unit error (mm as m) or a corrupt file
@@ -120,18 +121,19 @@ CleaningResult cleanCloud(PointCloud& c, const CleaningOptions& o, const std::st
   for (std::size_t i = 0; i < c.points.size(); ++i) {
     const auto& p = c.points[i];
     if (p.cwiseAbs().maxCoeff() > o.max_abs_coord_m) {
-      return fail(r, source, "point " + std::to_string(i) + " at " + vec(p) +
-                                 " has a coordinate beyond " + std::to_string(o.max_abs_coord_m) +
-                                 " m: absurd for a scan (wrong units or corrupt data)");
+      return fail(r, source,
+                  "point " + std::to_string(i) + " at " + vec(p) + " has a coordinate beyond " +
+                      std::to_string(o.max_abs_coord_m) +
+                      " m: absurd for a scan (wrong units or corrupt data)");
     }
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
   const float extent = (hi - lo).maxCoeff();
   if (extent > o.max_extent_m)
-    return fail(r, source, "extent " + std::to_string(extent) + " m (bounds " + vec(lo) + " - " +
-                               vec(hi) + ") exceeds the limit of " +
-                               std::to_string(o.max_extent_m) + " m");
+    return fail(r, source,
+                "extent " + std::to_string(extent) + " m (bounds " + vec(lo) + " - " + vec(hi) +
+                    ") exceeds the limit of " + std::to_string(o.max_extent_m) + " m");
   for (const auto& org : c.origins) {
     if (!org.allFinite() || org.cwiseAbs().maxCoeff() > o.max_abs_coord_m)
       return fail(r, source, "sensor origin " + vec(org) + " is not finite or absurdly far");

@@ -88,8 +88,7 @@ bool fieldFits(const pcl::PCLPointCloud2& c, const std::string& name) {
 
 }  // namespace
 
-CloudReadResult readCloud(const std::string& path, const Eigen::Vector3f& origin,
-                          OriginMode mode) {
+CloudReadResult readCloud(const std::string& path, const Eigen::Vector3f& origin, OriginMode mode) {
   const std::string ext = std::filesystem::path(path).extension().string();
   const bool is_pcd = ext == ".pcd" || ext == ".PCD";
   const bool is_ply = ext == ".ply" || ext == ".PLY";
@@ -128,12 +127,11 @@ CloudReadResult readCloud(const std::string& path, const Eigen::Vector3f& origin
     return fail(path, "is truncated: " + std::to_string(n) + " points declared but only " +
                           std::to_string(blob.data.size()) + " bytes of point data read");
   for (const char* f : {"x", "y", "z", "vp_x", "vp_y", "vp_z"}) {
-    if (!fieldFits(blob, f)) return fail(path, std::string("is corrupt: field '") + f +
-                                                   "' lies outside the point record");
+    if (!fieldFits(blob, f))
+      return fail(path, std::string("is corrupt: field '") + f + "' lies outside the point record");
   }
   const FieldReader x(blob, "x"), y(blob, "y"), z(blob, "z");
-  if (!x.present() || !y.present() || !z.present())
-    return fail(path, "has no x y z fields");
+  if (!x.present() || !y.present() || !z.present()) return fail(path, "has no x y z fields");
   const FieldReader vx(blob, "vp_x"), vy(blob, "vp_y"), vz(blob, "vp_z");
 
   CloudReadResult r;

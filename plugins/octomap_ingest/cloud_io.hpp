@@ -20,10 +20,10 @@ enum class OriginMode {
 
 struct CloudReadResult {
   bool ok = false;
-  std::string reason;          ///< names the file and the cause when !ok
-  PointCloud cloud;            ///< raw: may hold non-finite points
-  std::string origin_source;   ///< "vp fields", "VIEWPOINT" or "given"
-  std::size_t points_in = 0;   ///< points the file holds
+  std::string reason;         ///< names the file and the cause when !ok
+  PointCloud cloud;           ///< raw: may hold non-finite points
+  std::string origin_source;  ///< "vp fields", "VIEWPOINT" or "given"
+  std::size_t points_in = 0;  ///< points the file holds
 };
 
 /// Reads a .pcd or .ply file. Never throws; PCL's console output is silenced.

@@ -1,10 +1,14 @@
 // Fast OctoMap insertion that builds the same map as octomap's own
 // OcTree::insertPointCloud(scan, origin, max_range, lazy, discretize=false),
-// one scan per sensor origin. Ray keys are computed with octomap's own DDA on
-// several threads into sparse bit blocks (each voxel counted once per scan),
-// occupied endpoints win over free cells as in octomap's computeUpdate, and
-// the node updates are applied in Morton order reusing the tree path (lazy
-// evaluation), with one updateInnerOccupancy() at the end.
+// one scan per sensor origin, voxel for voxel and log-odds for log-odds:
+//  - ray keys come from octomap's own DDA arithmetic, on several threads,
+//    into sparse 16^3 bit blocks (each voxel once per scan); occupied
+//    endpoints win over free cells, as in octomap's computeUpdate;
+//  - several scans into an empty tree accumulate per-voxel log-odds scan by
+//    scan (add, clamp, as updateNode does) and the tree is written once;
+//  - node updates go in Morton order reusing the tree path, an aligned cube
+//    of equal updates becomes one leaf (what octomap's pruning would leave),
+//    and updateInnerOccupancy() runs once at the end.
 #pragma once
 
 #include "aerondt/core/deadline.hpp"
@@ -23,16 +27,16 @@ enum class RayMode {
 
 struct InsertionOptions {
   double max_range_m = -1.0;  ///< < 0: unlimited (octomap's maxrange semantics)
-  unsigned threads = 2;       ///< ray-casting threads, >= 1
+  unsigned threads = 2;       ///< ray-casting and tree-building threads, >= 1
   RayMode mode = RayMode::Exact;
-  bool update_inner = true;   ///< updateInnerOccupancy() once at the end
+  bool update_inner = true;  ///< updateInnerOccupancy() once at the end
 };
 
 struct InsertionStats {
   std::size_t scans = 0;
   std::size_t rays = 0;              ///< rays cast
-  std::size_t occupied_updates = 0;  ///< node updates with a hit
-  std::size_t free_updates = 0;      ///< node updates with a miss
+  std::size_t occupied_updates = 0;  ///< node (cube) updates to occupied
+  std::size_t free_updates = 0;      ///< node (cube) updates to free
   std::size_t out_of_bounds = 0;     ///< endpoints outside the octree's key range
   bool completed = true;             ///< false: the deadline expired, tree partially updated
 };

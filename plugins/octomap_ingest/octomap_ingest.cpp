@@ -76,6 +76,9 @@ std::vector<ParamDecl> ingestParams() {
                       "auto: per-point vp fields, else the file's VIEWPOINT, else 'origin'; "
                       "given: always 'origin'",
                       {"auto", "given"}),
+      ParamDecl::real("scale", 1.0, "",
+                      "multiplies coordinates and origins on reading (0.001: a cloud in mm)", 1e-9,
+                      1e9),
       ParamDecl::flag("crop", false, "keep only points inside [crop_min, crop_max]"),
       ParamDecl::vec3("crop_min", Eigen::Vector3d::Constant(-1e3), "m", "crop box corner"),
       ParamDecl::vec3("crop_max", Eigen::Vector3d::Constant(1e3), "m", "crop box corner"),
@@ -83,18 +86,15 @@ std::vector<ParamDecl> ingestParams() {
       ParamDecl::integer("outlier_k", 0, "neighbours for statistical outlier removal; 0: off", 0,
                          1000),
       ParamDecl::real("outlier_std", 1.0, "",
-                      "outlier threshold: mean neighbour distance beyond this many std devs",
-                      0.0),
-      ParamDecl::real("max_extent_m", 1e4, "m", "reject clouds whose bounding box is larger",
-                      0.0),
-      ParamDecl::real("max_abs_coord_m", 1e6, "m", "reject clouds with a larger coordinate",
-                      0.0),
+                      "outlier threshold: mean neighbour distance beyond this many std devs", 0.0),
+      ParamDecl::real("max_extent_m", 1e4, "m", "reject clouds whose bounding box is larger", 0.0),
+      ParamDecl::real("max_abs_coord_m", 1e6, "m", "reject clouds with a larger coordinate", 0.0),
       ParamDecl::flag("build_octree", true, "build the OctoMap (false: cleaned cloud only)"),
       ParamDecl::text("insertion", "fast",
                       "fast: parallel, equal to octomap's insertPointCloud; fast_discrete: one "
                       "ray per endpoint voxel; stock / stock_discrete: octomap's own",
                       {"fast", "fast_discrete", "stock", "stock_discrete"}),
-      ParamDecl::integer("threads", 2, "ray-casting threads", 1, 64),
+      ParamDecl::integer("threads", 2, "threads for ray casting and tree building", 1, 64),
       ParamDecl::text("out_bt", "", "also write the OctoMap to this .bt file"),
       ParamDecl::real("prob_hit", 0.7, "", "occupancy probability of a hit", 0.5, 1.0),
       ParamDecl::real("prob_miss", 0.4, "", "occupancy probability of a miss", 0.0, 0.5),
@@ -119,6 +119,8 @@ IngestConfig ingestConfig(const ParamSet& p) {
   const Eigen::Vector3d o = all.vec3("origin");
   if (!o.allFinite()) bad("origin", "non-finite", "must be finite");
   c.origin = o.cast<float>();
+  c.scale = all.real("scale");
+  if (!(c.scale > 0.0) || !std::isfinite(c.scale)) bad("scale", num(c.scale), "must be > 0");
   c.origin_mode = all.text("origin_mode") == "given" ? OriginMode::Given : OriginMode::Auto;
   c.cleaning.crop = all.flag("crop");
   c.cleaning.crop_min = all.vec3("crop_min").cast<float>();
@@ -128,7 +130,8 @@ IngestConfig ingestConfig(const ParamSet& p) {
   c.cleaning.voxel_m = all.real("voxel_m");
   if (!(c.cleaning.voxel_m >= 0.0)) bad("voxel_m", num(c.cleaning.voxel_m), "must be >= 0");
   c.cleaning.outlier_k = static_cast<int>(all.integer("outlier_k"));
-  if (c.cleaning.outlier_k < 0) bad("outlier_k", std::to_string(c.cleaning.outlier_k), "must be >= 0");
+  if (c.cleaning.outlier_k < 0)
+    bad("outlier_k", std::to_string(c.cleaning.outlier_k), "must be >= 0");
   c.cleaning.outlier_std = all.real("outlier_std");
   c.cleaning.max_extent_m = all.real("max_extent_m");
   c.cleaning.max_abs_coord_m = all.real("max_abs_coord_m");
@@ -153,8 +156,10 @@ IngestConfig ingestConfig(const ParamSet& p) {
   c.prob_miss = all.real("prob_miss");
   c.clamp_min = all.real("clamp_min");
   c.clamp_max = all.real("clamp_max");
-  if (!(c.prob_hit > 0.5 && c.prob_hit < 1.0)) bad("prob_hit", num(c.prob_hit), "must be in (0.5, 1)");
-  if (!(c.prob_miss > 0.0 && c.prob_miss < 0.5)) bad("prob_miss", num(c.prob_miss), "must be in (0, 0.5)");
+  if (!(c.prob_hit > 0.5 && c.prob_hit < 1.0))
+    bad("prob_hit", num(c.prob_hit), "must be in (0.5, 1)");
+  if (!(c.prob_miss > 0.0 && c.prob_miss < 0.5))
+    bad("prob_miss", num(c.prob_miss), "must be in (0, 0.5)");
   if (!(c.clamp_min > 0.0 && c.clamp_min < c.clamp_max && c.clamp_max < 1.0))
     bad("clamp_min", num(c.clamp_min), "need 0 < clamp_min < clamp_max < 1");
   return c;
@@ -173,8 +178,8 @@ MapLoadResult OctomapIngest::load(const std::string& path, const Deadline& deadl
     return r;
   };
   auto expired = [&](const char* phase) {
-    return fail(path + ": deadline expired while " + phase + " (after " +
-                num(secondsSince(t0)) + " s)");
+    return fail(path + ": deadline expired while " + phase + " (after " + num(secondsSince(t0)) +
+                " s)");
   };
 
   try {
@@ -187,8 +192,7 @@ MapLoadResult OctomapIngest::load(const std::string& path, const Deadline& deadl
     const std::string ext = lower(fs::path(path).extension().string());
     const bool octree_file = ext == ".bt" || ext == ".ot";
     if (!octree_file && ext != ".pcd" && ext != ".ply")
-      return fail(path + ": unsupported extension '" + ext +
-                  "' (expected .pcd, .ply, .bt or .ot)");
+      return fail(path + ": unsupported extension '" + ext + "' (expected .pcd, .ply, .bt or .ot)");
 
     auto map = std::make_shared<WorldMap>();
     map->source = path;
@@ -197,6 +201,7 @@ MapLoadResult OctomapIngest::load(const std::string& path, const Deadline& deadl
     if (octree_file) {
       auto tr = readOctree(path);
       if (!tr.ok) return fail(tr.reason);
+      st.emplace_back("read_s", secondsSince(t0));
       const VoxelCounts vc = countVoxels(*tr.tree);
       map->resolution_m = tr.tree->getResolution();
       map->bounds = treeBounds(*tr.tree);
@@ -218,6 +223,11 @@ MapLoadResult OctomapIngest::load(const std::string& path, const Deadline& deadl
     CloudReadResult raw = readCloud(path, config_.origin, config_.origin_mode);
     if (!raw.ok) return fail(raw.reason);
     st.emplace_back("points_in", double(raw.points_in));
+    if (config_.scale != 1.0) {
+      const auto k = static_cast<float>(config_.scale);
+      for (auto& q : raw.cloud.points) q *= k;
+      for (auto& q : raw.cloud.origins) q *= k;
+    }
     st.emplace_back("read_s", secondsSince(t0));
     if (deadline.expired()) return expired("reading");
     progress(0.05, "cleaning");
@@ -269,9 +279,15 @@ MapLoadResult OctomapIngest::load(const std::string& path, const Deadline& deadl
       }
       st.emplace_back("out_of_octree_range", double(out_of_range));
       st.emplace_back("insert_s", secondsSince(t_ins));
-      if (tree->size() == 0)
-        return fail(path + ": no point lies within the octree's range at " +
-                    num(config_.resolution_m) + " m resolution");
+      if (tree->size() == 0 || out_of_range * 2 > map->cloud.size()) {
+        std::ostringstream why;
+        why << path << ": " << out_of_range << " of " << map->cloud.size()
+            << " points lie outside the octree's range of +-" << tree->getResolution() * 32768.0
+            << " m at " << config_.resolution_m << " m resolution (cloud bounds "
+            << cloud_box.min().transpose() << " - " << cloud_box.max().transpose()
+            << " m); if the cloud is in millimetres, set scale=0.001";
+        return fail(why.str());
+      }
       const VoxelCounts vc = countVoxels(*tree);
       st.emplace_back("occupied_voxels", vc.occupied);
       st.emplace_back("free_voxels", vc.free);
@@ -279,8 +295,10 @@ MapLoadResult OctomapIngest::load(const std::string& path, const Deadline& deadl
       map->bounds = treeBounds(*tree).extend(cloud_box);
       if (!config_.out_bt.empty()) {
         progress(0.96, "writing " + config_.out_bt);
+        const auto t_write = Clock::now();
         const std::string w = writeOctreeBinary(*tree, config_.out_bt);
         if (!w.empty()) return fail(w);
+        st.emplace_back("write_s", secondsSince(t_write));
       }
       map->octree = std::move(tree);
     }

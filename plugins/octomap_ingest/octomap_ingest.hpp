@@ -24,6 +24,7 @@ struct IngestConfig {
   double resolution_m = 0.05;
   double max_range_m = -1.0;
   Eigen::Vector3f origin = Eigen::Vector3f::Zero();
+  double scale = 1.0;  ///< applied to coordinates and origins on reading
   OriginMode origin_mode = OriginMode::Auto;
   CleaningOptions cleaning;
   bool build_octree = true;

@@ -66,10 +66,11 @@ std::string writeOctreeBinary(const octomap::OcTree& tree, const std::string& pa
     const auto dir = std::filesystem::path(path).parent_path();
     if (!dir.empty() && !std::filesystem::is_directory(dir))
       return path + ": cannot write: directory " + dir.string() + " does not exist";
-    octomap::OcTree copy(tree);  // writeBinary prunes and thresholds its tree
+    // writeBinaryConst: the tree as it is, each node's max-likelihood state;
+    // no copy (writeBinary would threshold and prune the tree it is given)
     std::ofstream out(path, std::ios::binary);
     if (!out) return path + ": cannot be opened for writing";
-    if (!copy.writeBinary(out) || !out.flush()) return path + ": writing failed (disk full?)";
+    if (!tree.writeBinaryConst(out) || !out.flush()) return path + ": writing failed (disk full?)";
   } catch (const std::exception& e) {
     return path + ": writing failed: " + e.what();
   }

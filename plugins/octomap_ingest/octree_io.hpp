@@ -20,7 +20,7 @@ struct OctreeReadResult {
 /// Reads an OcTree from .bt or .ot. Never throws.
 [[nodiscard]] OctreeReadResult readOctree(const std::string& path);
 
-/// Writes `tree` as .bt (pruned max-likelihood copy; `tree` is unchanged).
+/// Writes `tree` as .bt (max-likelihood state of each node; `tree` is unchanged).
 /// Returns "" on success, else the reason naming the file.
 [[nodiscard]] std::string writeOctreeBinary(const octomap::OcTree& tree, const std::string& path);
 

@@ -91,13 +91,11 @@ PcdCheck checkPcd(const std::string& path) {
   if (counts.size() != h.fields.size()) return fail("corrupt header: COUNT does not match FIELDS");
   for (const char* f : {"x", "y", "z"}) {
     if (std::find(h.fields.begin(), h.fields.end(), f) == h.fields.end())
-      return fail(std::string("has no '") + f + "' field (fields: " +
-                  [&] {
-                    std::string s;
-                    for (const auto& x : h.fields) s += (s.empty() ? "" : " ") + x;
-                    return s;
-                  }() +
-                  ")");
+      return fail(std::string("has no '") + f + "' field (fields: " + [&] {
+        std::string s;
+        for (const auto& x : h.fields) s += (s.empty() ? "" : " ") + x;
+        return s;
+      }() + ")");
   }
   if (!have_points) {
     if (!have_width) return fail("corrupt header: neither POINTS nor WIDTH");
@@ -114,8 +112,8 @@ PcdCheck checkPcd(const std::string& path) {
   const std::uint64_t expected = std::uint64_t(h.points) * h.point_bytes;
   if (h.data == "binary") {
     if (data_bytes < expected)
-      return fail("is truncated: the header declares " + std::to_string(h.points) +
-                  " points (" + std::to_string(expected) + " bytes of binary data) but only " +
+      return fail("is truncated: the header declares " + std::to_string(h.points) + " points (" +
+                  std::to_string(expected) + " bytes of binary data) but only " +
                   std::to_string(data_bytes) + " bytes follow the header");
   } else if (h.data == "binary_compressed") {
     std::uint32_t sz[2] = {0, 0};

@@ -51,6 +51,9 @@ std::vector<ParamDecl> plannerParams() {
                       0.0, 5.0),
       ParamDecl::flag("unknown_is_occupied", true,
                       "treat unobserved space as an obstacle (off: fly through unmapped space)"),
+      ParamDecl::flag("fcl_exact", false,
+                      "decide near-obstacle checks with FCL against the octree instead of the "
+                      "voxel grid (same answers, slower)"),
       ParamDecl::real("occupancy_threshold", 0.5, "", "voxel occupancy probability counted as occupied",
                       0.01, 0.99),
       ParamDecl::integer("attempts", 8,
@@ -71,7 +74,7 @@ std::vector<ParamDecl> plannerParams() {
       ParamDecl::flag("lattice_search", true,
                       "also search a lattice with A* (string-pulled); the shorter checked path "
                       "of it and the OMPL planner wins"),
-      ParamDecl::real("lattice_time_s", 0.02, "s", "time limit of the lattice search", 0.0, 60.0),
+      ParamDecl::real("lattice_time_s", 0.05, "s", "time limit of the lattice search", 0.0, 60.0),
       ParamDecl::flag("reachability_check", true,
                       "answer no_solution at once when start and goal lie in separate free regions"),
       ParamDecl::integer("seed", 1, "OMPL random seed (first planner of a process sets it)", 1,
@@ -93,6 +96,7 @@ PlannerConfig configFromParams(const ParamSet& p) {
   c.trajectory_margin_m = std::min(p.real("trajectory_margin_m"), c.clearance_margin_m);
   c.collision.unknown_is_occupied = p.flag("unknown_is_occupied");
   c.collision.occupancy_threshold = p.real("occupancy_threshold");
+  c.collision.fcl_exact = p.flag("fcl_exact");
   c.smooth.min_snap.max_vel_mps = p.real("max_vel_mps");
   c.smooth.min_snap.max_acc_mps2 = p.real("max_acc_mps2");
   c.smooth.min_snap.max_yaw_rate_radps = p.real("max_yaw_rate_radps");

@@ -30,7 +30,7 @@ struct PlannerConfig {
   double trajectory_margin_m = 0.05;
   bool reachability_check = true;
   bool lattice_search = true;     ///< also try lattice A* (shorter route wins)
-  double lattice_time_s = 0.02;
+  double lattice_time_s = 0.05;
   unsigned seed = 1;
 };
 

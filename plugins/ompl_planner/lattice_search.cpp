@@ -48,6 +48,10 @@ std::vector<Eigen::Vector3d> LatticeSearch::plan(const CollisionChecker& checker
   };
   auto idx = [&](int i, int j, int k) { return (static_cast<std::size_t>(k) * ny_ + j) * nx_ + i; };
   constexpr float kInf = std::numeric_limits<float>::infinity();
+  // Weighted A* (heuristic x 1.5): far fewer expansions for a route at most
+  // 1.5x optimal on the lattice; string pulling and relaxation afterwards
+  // recover most of the difference.
+  constexpr float kW = 1.5f;
   std::vector<float> g(n, kInf);
   std::vector<std::int32_t> parent(n, -1);
   std::vector<std::uint8_t> closed(n, 0);
@@ -70,7 +74,7 @@ std::vector<Eigen::Vector3d> LatticeSearch::plan(const CollisionChecker& checker
         if (!checker.capsuleFree(start, p, radius_)) continue;
         g[id] = static_cast<float>((p - start).norm());
         parent[id] = kFromStart;
-        open.emplace(g[id] + static_cast<float>((goal - p).norm()), id);
+        open.emplace(g[id] + kW * static_cast<float>((goal - p).norm()), id);
       }
   double best = std::numeric_limits<double>::infinity();
   std::size_t best_last = n;
@@ -109,7 +113,7 @@ std::vector<Eigen::Vector3d> LatticeSearch::plan(const CollisionChecker& checker
           if (!checker.capsuleFree(pu, pv, radius_)) continue;
           g[v] = g[u] + w;
           parent[v] = static_cast<std::int32_t>(u);
-          open.emplace(g[v] + static_cast<float>((goal - pv).norm()), v);
+          open.emplace(g[v] + kW * static_cast<float>((goal - pv).norm()), v);
         }
   }
   if (best_last == n) return {};

@@ -5,6 +5,7 @@
 #include "cml_csv.hpp"
 #include "free_space.hpp"
 #include "surface_analysis.hpp"
+#include <octomap/OcTree.h>
 
 #include <algorithm>
 #include <cmath>
@@ -28,7 +29,7 @@ struct Params {
   bool surface_targets = true;
   SurfaceParams surface;
   double footprint_radius_m = 0.05;
-  double max_residual_m = 0.004;
+  double max_residual_m = 0.008;
   double max_curvature = 0.04;
   double min_pipe_radius_m = 0.05;
   double min_elevation_rad = -kPi / 6;
@@ -99,6 +100,16 @@ class SurfaceTargets final : public TargetExtractor {
 
   void run(const WorldMap& map, const Deadline& deadline, const ProgressFn& progress,
            ExtractionResult& r) {
+    // Markers first: a bad images dir fails before the long surface analysis.
+    MarkerScan markers;
+    if (!p_.images_dir.empty()) {
+      report(progress, 0.0, "aruco");
+      markers = detectMarkers(p_.images_dir, p_.aruco_dictionary, p_.aruco_marker_length_m);
+      if (markers.images == 0) {
+        r.reason = "no readable image in " + p_.images_dir;
+        return;
+      }
+    }
     std::string error;
     auto scaled = [&](double f, const std::string& phase) { report(progress, 0.5 * f, phase); };
     sa_ = SurfaceAnalysis::build(map, p_.surface, deadline, scaled, error);
@@ -109,6 +120,10 @@ class SurfaceTargets final : public TargetExtractor {
     free_ = FreeSpace::make(map, p_.collision_backend, p_.unknown_is_occupied, *sa_);
     if (std::getenv("AERONDT_TARGETS_DEBUG") != nullptr) dumpModels();
     footprint_m_ = std::max(p_.footprint_radius_m, 2.0 * p_.surface.sample_voxel_m);
+    // A surface voxel's box reaches up to sqrt(3) voxels off the surface it
+    // holds: closer than that, the corridor would always hit its own wall.
+    exclusion_m_ = map.octree ? std::max(p_.contact_exclusion_m, 1.8 * map.octree->getResolution())
+                              : p_.contact_exclusion_m;
 
     if (p_.surface_targets && !spreadTargets(deadline, progress, r)) return;
     if (!cml_.empty()) {
@@ -120,12 +135,7 @@ class SurfaceTargets final : public TargetExtractor {
     }
     if (!p_.images_dir.empty()) {
       report(progress, 0.95, "aruco");
-      const MarkerScan scan = detectMarkers(p_.images_dir, p_.aruco_dictionary, p_.aruco_marker_length_m);
-      if (scan.images == 0) {
-        r.reason = "no readable image in " + p_.images_dir;
-        return;
-      }
-      for (const MarkerSighting& m : scan.markers) {
+      for (const MarkerSighting& m : markers.markers) {
         std::map<std::string, std::string> meta{{"marker_id", std::to_string(m.id)},
                                                 {"views", std::to_string(m.views)},
                                                 {"view_spread_m", num(m.spread_m)}};
@@ -139,6 +149,13 @@ class SurfaceTargets final : public TargetExtractor {
   void dumpModels() const {
     std::fprintf(stderr, "surface_targets: %zu points, %d regions, %zu models, collision backend %s\n",
                  sa_->points().size(), sa_->segmentCount(), sa_->models().size(), free_->name());
+    std::vector<int> region_size(static_cast<std::size_t>(sa_->segmentCount()), 0);
+    for (const auto& q : sa_->points()) {
+      if (q.segment >= 0) ++region_size[static_cast<std::size_t>(q.segment)];
+    }
+    for (std::size_t i = 0; i < region_size.size(); ++i) {
+      std::fprintf(stderr, "  region %zu: %d points\n", i, region_size[i]);
+    }
     for (std::size_t i = 0; i < sa_->models().size(); ++i) {
       const SurfaceModel& m = sa_->models()[i];
       if (m.type == SurfaceType::Plane) {
@@ -356,7 +373,7 @@ class SurfaceTargets final : public TargetExtractor {
                                               p_.cage_radius_m + p_.cage_margin_m, p_.standoff_m)};
     }
     // The last contact_exclusion_m before the surface is left out: the probe touches it.
-    const double end_m = p_.corridor_radius_m + p_.contact_exclusion_m;
+    const double end_m = p_.corridor_radius_m + exclusion_m_;
     if (end_m < p_.standoff_m &&
         !free_->capsuleFree(standoff, t.position + end_m * t.normal, p_.corridor_radius_m)) {
       return Verdict{"corridor_blocked", fmt2("approach corridor r=%.2f m from the standoff to %.2f m off the "
@@ -450,6 +467,7 @@ class SurfaceTargets final : public TargetExtractor {
   std::unique_ptr<SurfaceAnalysis> sa_;
   std::unique_ptr<FreeSpace> free_;
   double footprint_m_ = 0.05;
+  double exclusion_m_ = 0.08;
 };
 
 }  // namespace
@@ -481,7 +499,7 @@ std::vector<ParamDecl> surfaceTargetsParams() {
       ParamDecl::real("cage_radius_m", d.cage_radius_m, "m", "vehicle cage sphere radius", 0.01, 5),
       ParamDecl::real("cage_margin_m", d.cage_margin_m, "m", "extra clearance around the cage at the standoff", 0, 5),
       ParamDecl::real("corridor_radius_m", d.corridor_radius_m, "m", "radius of the straight approach capsule", 0.001, 5),
-      ParamDecl::real("contact_exclusion_m", d.contact_exclusion_m, "m", "corridor ends this far from the surface plus its radius (the probe touches the wall)", 0, 5),
+      ParamDecl::real("contact_exclusion_m", d.contact_exclusion_m, "m", "corridor ends this far from the surface plus its radius (the probe touches the wall); at least 1.8 OctoMap voxels", 0, 5),
       ParamDecl::flag("unknown_is_occupied", d.unknown_is_occupied, "treat unmapped space as occupied in standoff/corridor checks"),
       ParamDecl::text("collision_backend", d.collision_backend, "auto: fcl with an OctoMap, else cloud", backends),
       ParamDecl::flag("allow_unknown_surface", d.allow_unknown_surface, "accept targets on regions that fit neither plane nor cylinder"),

@@ -4,6 +4,7 @@
 #include "surface_analysis.hpp"
 
 #include <octomap/OcTree.h>
+#include <pcl/console/print.h>
 #include <pcl/features/normal_3d_omp.h>
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
@@ -109,6 +110,12 @@ std::unique_ptr<SurfaceAnalysis> SurfaceAnalysis::build(const WorldMap& map, con
   auto report = [&](double f, const char* phase) {
     if (progress) progress(f, phase);
   };
+  // RANSAC failing on a small region is an outcome here, not console noise.
+  struct Quiet {
+    pcl::console::VERBOSITY_LEVEL was = pcl::console::getVerbosityLevel();
+    Quiet() { pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS); }
+    ~Quiet() { pcl::console::setVerbosityLevel(was); }
+  } quiet;
   std::unique_ptr<SurfaceAnalysis> sa(new SurfaceAnalysis());
   auto& pts = sa->points_;
   report(0.0, "subsample");
@@ -283,13 +290,20 @@ std::unique_ptr<SurfaceAnalysis> SurfaceAnalysis::build(const WorldMap& map, con
       } else {
         break;
       }
+      // Final membership by distance alone: RANSAC's normal term drops the
+      // points whose PCA normal is skewed (silhouettes of pipes, one-sided
+      // neighbourhoods), though they lie on the surface.
+      const double band = use_plane ? prm.plane_distance_m : prm.cylinder_distance_m;
       const int id = static_cast<int>(sa->models_.size());
-      sa->models_.push_back(m);
       std::vector<char> taken(pts.size(), 0);
-      for (int i : in.indices) {
+      m.inliers = 0;
+      for (int i : *remaining) {
+        if (m.distance(pts[static_cast<std::size_t>(i)].position) > band) continue;
         pts[static_cast<std::size_t>(i)].model = id;
         taken[static_cast<std::size_t>(i)] = 1;
+        ++m.inliers;
       }
+      sa->models_.push_back(m);
       pcl::IndicesPtr rest(new pcl::Indices);
       for (int i : *remaining) {
         if (!taken[static_cast<std::size_t>(i)]) rest->push_back(i);

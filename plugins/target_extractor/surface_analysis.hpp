@@ -16,15 +16,15 @@
 namespace aerondt::target_extractor {
 
 struct SurfaceParams {
-  double sample_voxel_m = 0.02;       ///< subsampling before normals
-  double normal_radius_m = 0.08;      ///< neighbourhood of normal estimation
+  double sample_voxel_m = 0.04;       ///< subsampling before normals
+  double normal_radius_m = 0.12;      ///< neighbourhood of normal estimation
   double smoothness_rad = 0.12;       ///< region growing: max normal change
   double region_curvature = 0.05;     ///< region growing: seeds below this
   int min_segment_points = 40;
-  double plane_distance_m = 0.012;    ///< RANSAC inlier band
-  double cylinder_distance_m = 0.012;
+  double plane_distance_m = 0.015;    ///< RANSAC inlier band
+  double cylinder_distance_m = 0.015;
   double min_fit_radius_m = 0.02;     ///< cylinder RANSAC radius limits
-  double max_fit_radius_m = 3.0;
+  double max_fit_radius_m = 6.0;
 };
 
 /// A fitted surface primitive with its outward side.

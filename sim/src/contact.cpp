@@ -174,9 +174,12 @@ void ContactModel::probe(const World& world, const BodyState& x, const Eigen::Ma
   s_.torque_body += R.transpose() * r.cross(f);
 
   if (s_.magnet_attached) {
-    // Twist = rotation of the probe axis since attaching (a yaw of the
-    // vehicle pries the hood's edge off the surface).
-    const double twist = std::acos(std::clamp(axis.dot(twist_ref_), -1.0, 1.0));
+    // Twist = change of the vehicle's heading since attaching: a yaw pries
+    // the hood's edge off the surface, while roll/pitch (the tilt needed to
+    // pull or push) are taken up by the mount's gimbal.
+    const double twist = std::abs(std::remainder(std::atan2(axis.y(), axis.x()) -
+                                                     std::atan2(twist_ref_.y(), twist_ref_.x()),
+                                                 2.0 * M_PI));
     s_.twist_rad = twist;
     const double frac = std::min(1.0, std::abs(twist) / (p_.magnet_twist_full_deg * kDeg));
     s_.release_force_n = p_.magnet_release_straight_n -

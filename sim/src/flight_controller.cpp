@@ -87,8 +87,13 @@ std::array<double, 4> FlightController::update(double t_s, double dt, const Body
   const double z = p_.fc_attitude_damping;
   const Eigen::Vector3d J(p_.inertia_xx_kgm2, p_.inertia_yy_kgm2, p_.inertia_zz_kgm2);
   const Eigen::Vector3d kR(wn * wn, wn * wn, wy * wy), kw(2 * z * wn, 2 * z * wn, 2 * z * wy);
+  // Integral action (anti-windup clamp) against steady moments, e.g. the
+  // contact force acting at the probe tip.
+  e_int_ = (e_int_ + e_R * dt).cwiseMax(-0.1).cwiseMin(0.1);
+  const Eigen::Vector3d ki = p_.fc_attitude_integral_rate * kR;
   const Eigen::Vector3d tau =
-      J.cwiseProduct(-kR.cwiseProduct(e_R) - kw.cwiseProduct(e_w)) + x.w.cross(J.cwiseProduct(x.w));
+      J.cwiseProduct(-kR.cwiseProduct(e_R) - kw.cwiseProduct(e_w) - ki.cwiseProduct(e_int_)) +
+      x.w.cross(J.cwiseProduct(x.w));
 
   // Collective thrust from the FC's own mass along the current body z.
   const double thrust = std::max(0.0, p_.mass_kg * active_.thrust_acceleration_world.dot(R.col(2)));

@@ -54,31 +54,50 @@ double couplingFactor(const VehicleParams& p, const CouplingInputs& in, double c
 }
 
 AScanGenerator::AScanGenerator(const VehicleParams& p, unsigned seed)
-    : p_(p), n_(static_cast<int>(p.ut_samples)), rng_(seed) {}
-
-void AScanGenerator::addBurst(std::vector<float>& out, double t0, double amp) const {
+    : p_(p), n_(static_cast<int>(p.ut_samples)), rng_(seed) {
   const double fs = p_.ut_sample_rate_hz;
   const double f0 = p_.ut_frequency_hz;
   const double sigma = p_.ut_pulse_cycles / f0 / 2.0;
-  const int i0 = std::max(0, static_cast<int>((t0 - 4 * sigma) * fs));
-  const int i1 = std::min(n_ - 1, static_cast<int>((t0 + 4 * sigma) * fs) + 1);
+  burst_half_ = static_cast<int>(std::ceil(4 * sigma * fs));
+  const int m = 2 * burst_half_ * kOversample + 1;
+  burst_.resize(static_cast<std::size_t>(m));
+  for (int j = 0; j < m; ++j) {
+    const double t = (j - burst_half_ * kOversample) / (fs * kOversample);
+    burst_[static_cast<std::size_t>(j)] =
+        static_cast<float>(std::exp(-0.5 * t * t / (sigma * sigma)) * std::sin(2 * M_PI * f0 * t));
+  }
+  const int ring = std::min(n_, static_cast<int>(1.2e-6 * fs));
+  ring_.resize(static_cast<std::size_t>(ring));
+  for (int i = 0; i < ring; ++i) {
+    const double t = i / fs;
+    ring_[static_cast<std::size_t>(i)] =
+        static_cast<float>(1.5 * std::exp(-t / 0.25e-6) * std::sin(2 * M_PI * f0 * t));
+  }
+  std::mt19937_64 table_rng(seed ^ 0x9e3779b97f4a7c15ULL);
+  std::normal_distribution<double> g(0.0, 1.0);
+  noise_table_.resize(65536);
+  for (auto& v : noise_table_) v = static_cast<float>(g(table_rng));
+}
+
+void AScanGenerator::addBurst(std::vector<float>& out, double t0, double amp) const {
+  // Sample i sits at (i - t0 fs) samples from the burst centre.
+  const double fs = p_.ut_sample_rate_hz;
+  const double c = t0 * fs;
+  const int i0 = std::max(0, static_cast<int>(std::ceil(c)) - burst_half_);
+  const int i1 = std::min(n_ - 1, static_cast<int>(std::floor(c)) + burst_half_);
+  const float a = static_cast<float>(amp);
+  const int last = static_cast<int>(burst_.size()) - 1;
   for (int i = i0; i <= i1; ++i) {
-    const double t = i / fs - t0;
-    out[static_cast<std::size_t>(i)] +=
-        static_cast<float>(amp * std::exp(-0.5 * t * t / (sigma * sigma)) * std::sin(2 * M_PI * f0 * t));
+    const int j = static_cast<int>(std::lround((i - c + burst_half_) * kOversample));
+    if (j < 0 || j > last) continue;
+    out[static_cast<std::size_t>(i)] += a * burst_[static_cast<std::size_t>(j)];
   }
 }
 
 void AScanGenerator::generate(const AScanInputs& in, std::vector<float>& out) {
   out.assign(static_cast<std::size_t>(n_), 0.0f);
+  for (std::size_t i = 0; i < ring_.size(); ++i) out[i] += ring_[i];
   const double fs = p_.ut_sample_rate_hz;
-  const double f0 = p_.ut_frequency_hz;
-  // Excitation ring-down (always present, decays within ~1 us).
-  const int ring = std::min(n_, static_cast<int>(1.2e-6 * fs));
-  for (int i = 0; i < ring; ++i) {
-    const double t = i / fs;
-    out[static_cast<std::size_t>(i)] += static_cast<float>(1.5 * std::exp(-t / 0.25e-6) * std::sin(2 * M_PI * f0 * t));
-  }
   const double c = std::clamp(in.coupling, 0.0, 1.0);
   // Interface echo: most energy reflects back when coupling is poor.
   addBurst(out, p_.ut_delay_line_s, p_.ut_interface_amplitude * (1.0 - 0.7 * c));
@@ -95,7 +114,14 @@ void AScanGenerator::generate(const AScanInputs& in, std::vector<float>& out) {
       amp *= p_.ut_roundtrip_loss * att;
     }
   }
-  for (auto& v : out) v += static_cast<float>(p_.ut_noise_std * noise_(rng_));
+  const std::size_t mask = noise_table_.size() - 1;
+  std::size_t idx = static_cast<std::size_t>(rng_()) & mask;
+  const std::size_t stride = (static_cast<std::size_t>(rng_()) & mask) | 1u;
+  const float s = static_cast<float>(p_.ut_noise_std);
+  for (auto& v : out) {
+    v += s * noise_table_[idx];
+    idx = (idx + stride) & mask;
+  }
 }
 
 }  // namespace aerondt::sim

@@ -28,6 +28,7 @@ const std::vector<VehicleParamInfo>& vehicleParamTable() {
       {"fc_max_tilt_deg", "deg", "tilt limit of the inner loop", &VehicleParams::fc_max_tilt_deg},
       {"fc_attitude_bandwidth_radps", "rad/s", "natural frequency of the attitude loop (roll/pitch)", &VehicleParams::fc_attitude_bandwidth_radps},
       {"fc_attitude_damping", "", "damping ratio of the attitude loop", &VehicleParams::fc_attitude_damping},
+      {"fc_attitude_integral_rate", "1/s", "integral action of the attitude loop (rejects steady contact moments)", &VehicleParams::fc_attitude_integral_rate},
       {"fc_yaw_bandwidth_radps", "rad/s", "natural frequency of the yaw loop", &VehicleParams::fc_yaw_bandwidth_radps},
       {"fc_max_yaw_rate_radps", "rad/s", "yaw rate command limit", &VehicleParams::fc_max_yaw_rate_radps},
       {"fc_thrust_model_error", "", "FC's c_f estimate = (1 + e) * true c_f", &VehicleParams::fc_thrust_model_error},

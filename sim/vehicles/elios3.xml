@@ -25,6 +25,7 @@
   <param name="fc_max_tilt_deg" value="35.0" unit="deg" help="tilt limit of the inner loop"/>
   <param name="fc_attitude_bandwidth_radps" value="14.0" unit="rad/s" help="natural frequency of the attitude loop (roll/pitch)"/>
   <param name="fc_attitude_damping" value="0.8" unit="" help="damping ratio of the attitude loop"/>
+  <param name="fc_attitude_integral_rate" value="1.0" unit="1/s" help="integral action of the attitude loop (rejects steady contact moments)"/>
   <param name="fc_yaw_bandwidth_radps" value="5.0" unit="rad/s" help="natural frequency of the yaw loop"/>
   <param name="fc_max_yaw_rate_radps" value="2.0" unit="rad/s" help="yaw rate command limit"/>
   <param name="fc_thrust_model_error" value="0.02" unit="" help="FC's c_f estimate = (1 + e) * true c_f"/>

@@ -5,9 +5,11 @@
 #include "aerondt/plugin/loader.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 namespace aerondt::plugin {
@@ -146,6 +148,24 @@ TEST_F(HostWithFixtures, SameLibraryTwiceIsLoadedOnce) {
   EXPECT_EQ(loader.loaded().size(), n_loaded);
   // The failing ones fail again, for the same reasons (the good ones are skipped).
   EXPECT_EQ(loader.rejected().size(), 2 * n_rejected);
+}
+
+TEST(Loader, GarbageFileNamedLikeAPluginIsRejected) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("aerondt_garbage_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  {
+    std::ofstream(dir / "libaerondt_plugin_garbage.so") << "this is not an ELF file\n";
+    std::ofstream(dir / "README.txt") << "ignored: not named like a plugin\n";
+  }
+  Registry reg;
+  Loader l(reg);
+  l.loadAll({dir.string()});
+  fs::remove_all(dir);
+  ASSERT_EQ(l.rejected().size(), 1u);
+  EXPECT_CONTAINS(l.rejected()[0].library, "libaerondt_plugin_garbage.so");
+  EXPECT_CONTAINS(l.rejected()[0].reason, "cannot load library");
+  EXPECT_TRUE(l.loaded().empty());
 }
 
 TEST(Loader, SameDirectoryGivesTheSameResultEveryTime) {

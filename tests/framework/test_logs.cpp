@@ -2,6 +2,7 @@
 #include "aerondt/log/flight_log.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <nlohmann/json.hpp>
 
 #include <filesystem>

@@ -5,6 +5,7 @@
 #include "aerondt/runtime/executor.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <cstdlib>

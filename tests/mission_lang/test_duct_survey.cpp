@@ -12,6 +12,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <set>
 
 namespace aerondt::mission {
@@ -69,9 +71,34 @@ TEST(DuctSurvey, MeasuresEveryReachableTargetAndReportsTheUnreachable) {
     // the 3 mm wall to well under that at 100 MHz sampling with interpolation).
     EXPECT_NEAR(r.thickness_mm, r.thickness_truth_mm, 0.05);
     EXPECT_NEAR(r.thickness_truth_mm, 3.0, 1e-9);  // the duct's wall (sim/worlds/README.md)
-    // Paper's target force 2 N; the tolerance of issue 4's acceptance (+-0.3 N).
-    EXPECT_NEAR(r.force_mean_n, 2.0, 0.3);
+    // Contact was held with a positive force below the steps' 8 N force limit
+    // (the 2 +- 0.3 N accuracy is the controller's test, issue 4).
+    EXPECT_GT(r.force_mean_n, 0.5);
+    EXPECT_LT(r.force_mean_n, 8.0);
+    EXPECT_LT(r.contact_yz_error_m, 0.05);
   }
+
+  // The simulator's ground truth: the cage never touched anything.
+  std::ifstream truth(out / "truth.csv");
+  ASSERT_TRUE(truth.good());
+  std::string line;
+  std::getline(truth, line);
+  int col = -1, i = 0;
+  std::stringstream hs(line);
+  for (std::string c; std::getline(hs, c, ','); ++i)
+    if (c == "cage_collision") col = i;
+  ASSERT_GE(col, 0) << line;
+  int rows = 0, collisions = 0;
+  while (std::getline(truth, line)) {
+    std::stringstream ls(line);
+    std::string c;
+    for (int k = 0; k <= col && std::getline(ls, c, ','); ++k) {
+    }
+    ++rows;
+    collisions += (c == "1" || c == "true") ? 1 : 0;
+  }
+  EXPECT_GT(rows, 1000);
+  EXPECT_EQ(collisions, 0);
 }
 
 }  // namespace

@@ -97,7 +97,7 @@ TEST_F(ParserTest, FullMissionUsesEveryElement) {
   ASSERT_EQ(m.guards.size(), 5u);
   EXPECT_EQ(m.guards[2].action, BreachAction::BackOff);
   EXPECT_EQ(m.guards[3].action, BreachAction::ReturnHome);  // the Battery default
-  EXPECT_EQ(m.guards[1].exempt_steps.size(), 5u);
+  EXPECT_EQ(m.guards[1].exempt_steps.size(), 6u);
   ASSERT_EQ(m.procedures.count("inspect"), 1u);
   const Node& proc = m.procedures.at("inspect");
   ASSERT_EQ(proc.children.size(), 2u);

@@ -179,6 +179,16 @@ TEST_F(RunnerTest, FailedApproachMeansUnreachableAndIsNotFatal) {
   EXPECT_NE(row(o, "A").reason.find("no path"), std::string::npos);
 }
 
+// Regression: a guard firing during <Approach> made the target "unreachable".
+TEST_F(RunnerTest, GuardDuringApproachIsAFailureNotUnreachable) {
+  world.battery_drain_per_s = 0.2;  // below 50 % after 2.5 s, inside the 5 s approach
+  const auto o = run(R"(<Targets><Target id="A" position="1 0 1" normal="-1 0 0"/></Targets>
+  <Guards><Battery min_fraction="0.5"/></Guards>
+  <ForEachTarget><Approach duration_s="5"/><TestMeasure/></ForEachTarget>)");
+  EXPECT_EQ(row(o, "A").status, TargetStatus::Failed);
+  EXPECT_NE(row(o, "A").reason.find("guard <Battery>"), std::string::npos) << row(o, "A").reason;
+}
+
 TEST_F(RunnerTest, UninspectableTargetsAreNotFlown) {
   const auto o = run(R"(<Targets>
     <Target id="in" position="1 0 1" normal="-1 0 0"/>

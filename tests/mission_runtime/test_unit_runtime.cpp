@@ -176,7 +176,7 @@ TEST(BuiltinSteps, AreRegisteredWithTimeoutsAndUnits) {
       if (d.type == ParamType::Double) {
         // Units in the names: every numeric attribute ends with its unit.
         const auto u = d.name.substr(d.name.rfind('_') + 1);
-        EXPECT_TRUE(std::set<std::string>({"s", "m", "n", "mps", "mps2", "deg", "ml"}).count(u))
+        EXPECT_TRUE(std::set<std::string>({"s", "m", "n", "mps", "mps2", "deg", "dps", "ml"}).count(u))
             << name << "." << d.name;
         EXPECT_FALSE(d.help.empty());
       }

@@ -83,7 +83,8 @@ TEST(Magnet, StraightPullBelowReleaseForceHolds) {
 TEST(Magnet, StraightPullAboveReleaseForceDetaches) {
   Attached a;
   ASSERT_TRUE(a.sim.contact().magnet_attached);
-  EXPECT_FALSE(a.pullAndStillAttached(14.0, 0.0, 3.0));
+  // Commanded beyond the tilt limit (m g tan 35 deg = 15.8 N available).
+  EXPECT_FALSE(a.pullAndStillAttached(18.0, 0.0, 3.0));
 }
 
 TEST(Magnet, PullWithYawTwistDetachesAtSmallerForce) {

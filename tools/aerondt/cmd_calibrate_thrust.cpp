@@ -20,6 +20,7 @@
 // the estimate is compared with the simulator's nominal VehicleInfo c_f.
 #include "aerondt/calibration/thrust.hpp"
 #include "aerondt/core/clock.hpp"
+#include "aerondt/core/error.hpp"
 #include "aerondt/log/flight_log.hpp"
 #include "aerondt/plugin/host.hpp"
 #include "aerondt/runtime/executor.hpp"

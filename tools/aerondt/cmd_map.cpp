@@ -26,6 +26,7 @@ struct MapArgs {
   double resolution_m = 0.05;
   double max_range_m = -1.0;
   double voxel_m = 0.0;
+  double scale = 1.0;
   std::string crop;
   std::string origin;
   std::string origin_mode = "auto";
@@ -88,6 +89,7 @@ int runMap(const MapArgs& a) {
   set("resolution_m", fmt::format("{}", a.resolution_m));
   if (a.max_range_m > 0) set("max_range_m", fmt::format("{}", a.max_range_m));
   if (a.voxel_m > 0) set("voxel_m", fmt::format("{}", a.voxel_m));
+  if (a.scale != 1.0) set("scale", fmt::format("{}", a.scale));
   if (!a.crop.empty()) {
     const auto c = numbers(a.crop, 6, "--crop");
     set("crop", "true");
@@ -117,8 +119,7 @@ int runMap(const MapArgs& a) {
   auto source = reg.create<aerondt::MapSource>(a.source, p);
   source->activate(aerondt::ComponentContext{});
   aerondt::cli::ProgressBar bar("map");
-  const aerondt::MapLoadResult r =
-      source->load(a.scan, aerondt::Deadline::in(a.timeout_s), bar);
+  const aerondt::MapLoadResult r = source->load(a.scan, aerondt::Deadline::in(a.timeout_s), bar);
   bar.finish();
   source->deactivate();
 
@@ -153,8 +154,9 @@ int runMap(const MapArgs& a) {
     std::cout << fmt::format("  bounds: [{:.2f} {:.2f} {:.2f}] - [{:.2f} {:.2f} {:.2f}] m\n",
                              lo.x(), lo.y(), lo.z(), hi.x(), hi.y(), hi.z());
   }
-  std::cout << fmt::format("  time: read {:.3f} s, clean {:.3f} s, octree {:.3f} s, total {:.3f} s\n",
-                           get("read_s"), get("clean_s"), get("insert_s"), get("total_s"));
+  std::cout << fmt::format(
+      "  time: read {:.3f} s, clean {:.3f} s, octree {:.3f} s, write {:.3f} s, total {:.3f} s\n",
+      get("read_s"), get("clean_s"), get("insert_s"), get("write_s"), get("total_s"));
   return 0;
 }
 
@@ -164,11 +166,12 @@ const aerondt::cli::RegisterSubcommand reg("map", [](CLI::App& app, int& rc) {
       "map", "Build an OctoMap (.bt) from a scan (.pcd/.ply) or convert an OctoMap (.bt/.ot)");
   sub->add_option("scan", a->scan, "input: .pcd, .ply, .bt or .ot")->required();
   sub->add_option("--out,-o", a->out, "output OctoMap, .bt (viewable in octovis)")->required();
-  sub->add_option("--resolution", a->resolution_m, "voxel edge in m (> 0)")
-      ->capture_default_str();
+  sub->add_option("--resolution", a->resolution_m, "voxel edge in m (> 0)")->capture_default_str();
   sub->add_option("--max-range", a->max_range_m,
                   "m; longer rays clear space up to it but mark no endpoint (default: unlimited)");
   sub->add_option("--voxel", a->voxel_m, "voxel downsampling edge in m (default: off)");
+  sub->add_option("--scale", a->scale,
+                  "multiply coordinates on reading (0.001: the cloud is in mm)");
   sub->add_option("--crop", a->crop, "crop box \"xmin ymin zmin xmax ymax zmax\" in m");
   sub->add_option("--origin", a->origin,
                   "sensor origin \"x y z\" in m when the file gives none (vp_* fields or "
@@ -181,7 +184,8 @@ const aerondt::cli::RegisterSubcommand reg("map", [](CLI::App& app, int& rc) {
                   "statistical outlier removal with this many neighbours (default: off)");
   sub->add_option("--outlier-std", a->outlier_std, "outlier threshold in std devs")
       ->capture_default_str();
-  sub->add_option("--threads", a->threads, "ray-casting threads")->capture_default_str();
+  sub->add_option("--threads", a->threads, "threads for ray casting and tree building")
+      ->capture_default_str();
   sub->add_option("--insertion", a->insertion,
                   "fast | fast_discrete | stock | stock_discrete (octomap's own, to compare)")
       ->capture_default_str();

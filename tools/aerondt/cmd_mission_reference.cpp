@@ -1,7 +1,7 @@
 // `aerondt mission-reference`: Markdown of every mission element and
 // attribute, generated from the declarations (committed as missions/REFERENCE.md).
 #include "aerondt/mission/reference.hpp"
-#include "aerondt/plugin/host.hpp"
+#include "cli_common.hpp"
 #include "subcommand.hpp"
 
 #include <fstream>
@@ -10,7 +10,6 @@
 namespace {
 
 struct Options {
-  std::vector<std::string> plugin_dirs;
   std::string out;
 };
 
@@ -19,10 +18,10 @@ const aerondt::cli::RegisterSubcommand reg("mission-reference", [](CLI::App& app
   auto* sub = app.add_subcommand("mission-reference",
                                  "Print the mission language reference (Markdown) generated from "
                                  "the declarations of the language and of the loaded plugins");
-  sub->add_option("--plugin-path", opt->plugin_dirs, "plugin directories");
+  aerondt::cli::addPluginPathOption(*sub);
   sub->add_option("-o,--out", opt->out, "write to this file instead of stdout");
   sub->callback([opt, &rc] {
-    aerondt::plugin::Host host(opt->plugin_dirs);
+    aerondt::plugin::Host& host = aerondt::cli::host();
     const std::string md = aerondt::mission::missionReferenceMarkdown(host.registry());
     if (opt->out.empty()) {
       std::cout << md;

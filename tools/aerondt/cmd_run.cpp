@@ -7,7 +7,7 @@
 #include "aerondt/mission/metrics.hpp"
 #include "aerondt/mission/parser.hpp"
 #include "aerondt/mission/flight.hpp"
-#include "aerondt/plugin/host.hpp"
+#include "cli_common.hpp"
 #include "subcommand.hpp"
 
 #include <fmt/format.h>
@@ -35,7 +35,6 @@ struct Options {
   bool realtime = false;
   bool quiet = false;
   bool no_plots = false;
-  std::vector<std::string> plugin_dirs;
 };
 
 std::atomic<int> g_interrupts{0};
@@ -113,8 +112,9 @@ void plot(const std::string& dir, bool quiet) {
 }
 
 int runMission(const Options& o) {
-  plugin::Host host(o.plugin_dirs);
+  plugin::Host& host = aerondt::cli::host();
   const auto& reg = host.registry();
+  if (!o.quiet) aerondt::cli::warnRejected(host);
   const auto loaded = loadMission(o.mission, reg);
   for (const auto& d : loaded.diagnostics) std::cerr << d.text() << "\n";
   if (!loaded.ok()) {
@@ -151,6 +151,7 @@ int runMission(const Options& o) {
   fopt.previous_rows = previous;
   fopt.stop = [] { return g_interrupts.load() > 0; };
   fopt.progress = [&printer](const RunProgress& p) { printer(p); };
+  if (!o.quiet) fopt.setup_progress = aerondt::cli::ProgressBar("setup");
   fopt.message = [&o](const std::string& s) {
     if (!o.quiet || s.rfind("warning", 0) == 0) std::cerr << s << "\n";
   };
@@ -213,7 +214,7 @@ const aerondt::cli::RegisterSubcommand reg("run", [](CLI::App& app, int& rc) {
   sub->add_flag("--realtime", opt->realtime, "pace with the wall clock");
   sub->add_flag("-q,--quiet", opt->quiet, "no progress output");
   sub->add_flag("--no-plots", opt->no_plots, "do not draw the PNG plots");
-  sub->add_option("--plugin-path", opt->plugin_dirs, "plugin directories");
+  aerondt::cli::addPluginPathOption(*sub);
   sub->callback([opt, &rc] {
     try {
       rc = runMission(*opt);

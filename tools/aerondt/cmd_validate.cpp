@@ -1,7 +1,7 @@
 // `aerondt validate mission.xml...`: checks missions against the loaded
 // plugins' declarations before flight; every error names file and line.
 #include "aerondt/mission/parser.hpp"
-#include "aerondt/plugin/host.hpp"
+#include "cli_common.hpp"
 #include "subcommand.hpp"
 
 #include <iostream>
@@ -10,12 +10,11 @@ namespace {
 
 struct Options {
   std::vector<std::string> files;
-  std::vector<std::string> plugin_dirs;
   bool quiet = false;
 };
 
 int validate(const Options& o) {
-  aerondt::plugin::Host host(o.plugin_dirs);
+  aerondt::plugin::Host& host = aerondt::cli::host();
   int rc = 0;
   for (const auto& f : o.files) {
     const auto r = aerondt::mission::loadMission(f, host.registry());
@@ -58,8 +57,7 @@ const aerondt::cli::RegisterSubcommand reg("validate", [](CLI::App& app, int& rc
   sub->add_option("missions", opt->files, "mission XML files")
       ->required()
       ->check(CLI::ExistingFile);
-  sub->add_option("--plugin-path", opt->plugin_dirs,
-                  "plugin directories (default: AERONDT_PLUGIN_PATH, build and install tree)");
+  aerondt::cli::addPluginPathOption(*sub);
   sub->add_flag("-q,--quiet", opt->quiet, "print errors and warnings only");
   sub->callback([opt, &rc] { rc = validate(*opt); });
 });

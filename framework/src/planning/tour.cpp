@@ -444,7 +444,7 @@ TourResult orderTour(const std::vector<Eigen::Vector3d>& points, const TourOptio
       double best = ls.run(best_t);
       std::vector<std::size_t> cand;
       for (int k = 0; k < o.max_kicks; ++k) {
-        if ((k & 15) == 0 && deadline.expired()) {
+        if (deadline.expired()) {
           r.deadline_hit = true;
           break;
         }

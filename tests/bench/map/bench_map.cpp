@@ -3,6 +3,8 @@
 // updateInnerOccupancy), on the real room scan at 0.05 and 0.1 m and on a
 // 1M-point multi-origin scan. Every case reports, besides its time,
 //   speedup_vs_stock, speedup_vs_best   (same run, same machine)
+// Environment: AERONDT_BENCH_SCAN=scan.pcd replaces the synthetic 1M-point
+// survey (10 origins) by that scan, AERONDT_BENCH_SCAN_RES sets its resolution.
 //   occupied_iou, free_iou              (voxel agreement with the stock map)
 // Goal: >= 5x stock and >= 2x best at 0.05 m, occupied IoU >= 0.995, free >= 0.99.
 #include "cloud_io.hpp"
@@ -158,9 +160,8 @@ void registerCase(const std::string& data, double res, int slow_iterations) {
   for (const M m : {M{"stock", Mode::Stock, true}, M{"best_mode", Mode::Best, true},
                     M{"fast", Mode::Fast, false}, M{"fast_1thread", Mode::FastOneThread, false},
                     M{"fast_discrete", Mode::FastDiscrete, false}}) {
-    auto* bm = benchmark::RegisterBenchmark((tag + m.name).c_str(), [=](benchmark::State& s) {
-      run(s, data, res, m.mode);
-    });
+    auto* bm = benchmark::RegisterBenchmark(
+        (tag + m.name).c_str(), [=](benchmark::State& s) { run(s, data, res, m.mode); });
     bm->UseManualTime()->Unit(benchmark::kMillisecond);
     bm->Iterations(m.slow ? slow_iterations : 3 * slow_iterations);
   }
@@ -171,7 +172,10 @@ void registerCase(const std::string& data, double res, int slow_iterations) {
 int main(int argc, char** argv) {
   registerCase("room", 0.1, 3);
   registerCase("room", 0.05, 3);
-  registerCase("scan1M", 0.05, 1);
+  // AERONDT_BENCH_SCAN_RES: resolution of the 1M case (a large world at 0.05 m
+  // has ~15M nodes; octomap's stock insertion then takes many minutes)
+  const char* res = std::getenv("AERONDT_BENCH_SCAN_RES");
+  registerCase("scan1M", res != nullptr ? std::atof(res) : 0.05, 1);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

@@ -20,6 +20,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <random>
 
@@ -40,7 +41,14 @@ struct Query {
   Pose start, goal;
 };
 
+double threadCpuS() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
 struct QueryOutcome {
+  double cpu_s = 0.0;     ///< thread CPU time (the machine may be shared)
   bool ok = false;
   PlanStatus status = PlanStatus::NoSolution;
   double time_s = 0.0;
@@ -123,8 +131,10 @@ void BM_ApproachOurs(benchmark::State& state) {
   for (auto _ : state) {
     w.ours.clear();
     for (const Query& q : w.queries) {
+      const double c0 = threadCpuS();
       const PlanResult r = planner->plan(q.start, q.goal, Deadline::in(5.0));
       QueryOutcome o;
+      o.cpu_s = threadCpuS() - c0;
       o.ok = r.ok();
       o.status = r.status;
       o.time_s = r.planning_time_s;
@@ -138,10 +148,11 @@ void BM_ApproachOurs(benchmark::State& state) {
   slow.search.time_budget_s = 10.0;
   auto retry = makePlanner(slow);
   int solved = 0, unsafe = 0, infeasible = 0, feasible_failed = 0;
-  std::vector<double> t_ms;
+  std::vector<double> t_ms, cpu_ms;
   for (std::size_t i = 0; i < w.queries.size(); ++i) {
     const QueryOutcome& o = w.ours[i];
     t_ms.push_back(o.time_s * 1e3);
+    cpu_ms.push_back(o.cpu_s * 1e3);
     if (o.ok) {
       ++solved;
       unsafe += o.unsafe ? 1 : 0;
@@ -157,6 +168,13 @@ void BM_ApproachOurs(benchmark::State& state) {
     }
   }
   const int feasible = solved + feasible_failed;
+  int straight = 0;
+  for (const Query& q : w.queries) {
+    straight += w.truth->capsuleFree(q.start.position, q.goal.position, kCage + kMargin) ? 1 : 0;
+  }
+  state.counters["straight_line_free"] = straight;
+  std::printf("%d of %zu queries have a free straight line (no search needed)\n", straight,
+              w.queries.size());
   state.counters["queries"] = double(w.queries.size());
   state.counters["feasible"] = feasible;
   state.counters["solved_pct_of_feasible"] = feasible ? 100.0 * solved / feasible : 0.0;
@@ -164,10 +182,13 @@ void BM_ApproachOurs(benchmark::State& state) {
   state.counters["median_ms"] = quantile(t_ms, 0.5);
   state.counters["p90_ms"] = quantile(t_ms, 0.9);
   state.counters["max_ms"] = quantile(t_ms, 1.0);
+  state.counters["median_cpu_ms"] = quantile(cpu_ms, 0.5);
+  state.counters["p90_cpu_ms"] = quantile(cpu_ms, 0.9);
   std::printf("ours (RRTConnect + time-bounded simplify + min-snap + checks): %d/%d feasible "
-              "solved, %d infeasible, %d unsafe; time median %.2f ms, p90 %.2f ms, max %.2f ms\n",
+              "solved, %d infeasible, %d unsafe; wall time median %.2f ms, p90 %.2f ms, max %.2f "
+              "ms; CPU time median %.2f ms, p90 %.2f ms\n",
               solved, feasible, infeasible, unsafe, quantile(t_ms, 0.5), quantile(t_ms, 0.9),
-              quantile(t_ms, 1.0));
+              quantile(t_ms, 1.0), quantile(cpu_ms, 0.5), quantile(cpu_ms, 0.9));
 }
 BENCHMARK(BM_ApproachOurs)->Iterations(1)->Unit(benchmark::kMillisecond);
 
@@ -244,6 +265,28 @@ void BM_ApproachReferenceInformedRRTstar1s(benchmark::State& state) {
       ratio.push_back(w.ours[i].length_m / w.reference[i].length_m);
     } else {
       ++ours_missing;
+    }
+  }
+  // Diagnose the worst queries: the lattice search alone without a deadline.
+  {
+    const double rad = kCage + kMargin;
+    ompl_planner::LatticeSearch lattice(*w.truth, w.map.map->bounds, rad,
+                                        std::max(2.0 * w.map.map->resolution_m, 0.2));
+    for (std::size_t i = 0; i < w.reference.size(); ++i) {
+      if (!w.reference[i].ok || i >= w.ours.size() || !w.ours[i].ok) continue;
+      const double q = w.ours[i].length_m / w.reference[i].length_m;
+      if (q <= 1.10) continue;
+      const auto t0 = std::chrono::steady_clock::now();
+      auto lp = lattice.plan(*w.truth, w.queries[i].start.position, w.queries[i].goal.position,
+                             Deadline::never());
+      const double t_ms =
+          1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (!lp.empty()) lp = ompl_planner::shortenPolyline(*w.truth, lp, rad);
+      std::printf("  query %zu: ours %.2f m, reference %.2f m (%.3f), straight %.2f m, lattice "
+                  "alone %.2f m in %.1f ms\n",
+                  i, w.ours[i].length_m, w.reference[i].length_m, q,
+                  (w.queries[i].goal.position - w.queries[i].start.position).norm(),
+                  lp.empty() ? 0.0 : ompl_planner::polylineLength(lp), t_ms);
     }
   }
   double mean = 0;

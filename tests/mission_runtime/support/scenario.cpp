@@ -8,6 +8,8 @@
 
 #include <ctime>
 #include <filesystem>
+#include <sstream>
+#include <fstream>
 #include <stdexcept>
 
 extern "C" const aerondt_plugin_descriptor* aerondt_plugin_descriptor_contact_controller();
@@ -69,6 +71,34 @@ const StepRecord* ScenarioResult::failed() const {
   return nullptr;
 }
 
+std::string describe(const ScenarioResult& r) {
+  std::ostringstream o;
+  for (const auto& s : r.steps) {
+    o << "  " << s.element << ": "
+      << (s.result.status == StepStatus::Success ? "ok" : "FAILED " + s.result.reason) << " (t "
+      << s.t_end_s << " s)\n";
+  }
+  const auto& m = r.metrics;
+  o << "  outcome " << m.outcome << ", rmse " << m.rmse_m.transpose() << " m, force "
+    << m.measure_force_mean_n << " +- " << m.measure_force_std_n << " N, yz "
+    << m.contact_yz_error_m << " m, good " << m.good_stable_fraction << ", thickness "
+    << m.thickness_mm << " / " << m.thickness_truth_mm << " mm, reconverge "
+    << m.detach_reconverge_s << " s, max force " << m.max_force_n << " N (truth "
+    << r.max_truth_force_n << "), cage collision " << r.cage_collision << ", final tip "
+    << r.final_tip_distance_m << " m off the surface, cpu " << r.cpu_s << " s for " << r.sim_s
+    << " s\n";
+  for (const auto& e : r.events) {
+    if (e.rfind("state:", 0) != 0 && e.rfind("step:", 0) != 0) o << "    " << e << "\n";
+  }
+  return o.str();
+}
+
+bool hasEvent(const ScenarioResult& r, const std::string& text) {
+  for (const auto& e : r.events)
+    if (e.find(text) != std::string::npos) return true;
+  return false;
+}
+
 std::string testOutDir(const std::string& name) {
   const std::filesystem::path dir = std::filesystem::path(AERONDT_TEST_OUT_DIR) / name;
   std::filesystem::remove_all(dir);
@@ -83,6 +113,8 @@ ScenarioResult runInspection(const ScenarioOptions& opt) {
 
   sim::World world = sim::loadWorld(opt.world);
   res.target = findTarget(world, opt.target_id);
+  const Target true_target = res.target;
+  res.target.position += opt.target_offset;
   if (opt.edit_world) opt.edit_world(world);
   sim::SimOptions so;
   so.seed = opt.seed;
@@ -131,7 +163,18 @@ ScenarioResult runInspection(const ScenarioOptions& opt) {
   res.final_pose = rt.telemetry().pose;
   rt.flushLogs();
   res.cpu_s = cpuSeconds() - cpu0;
+  res.final_tip_distance_m =
+      true_target.normal.dot(res.final_truth.probe_tip_world - true_target.position);
   res.metrics = mission::writeMetrics(res.out_dir);
+  std::ifstream ev(res.out_dir + "/events.jsonl");
+  for (std::string line; std::getline(ev, line);) {
+    const auto k = line.find("\"kind\":\"");
+    const auto m = line.find("\"message\":\"");
+    if (k == std::string::npos || m == std::string::npos) continue;
+    const auto k0 = k + 8, m0 = m + 11;
+    res.events.push_back(line.substr(k0, line.find('"', k0) - k0) + ": " +
+                         line.substr(m0, line.find('"', m0) - m0));
+  }
   return res;
 }
 

@@ -31,6 +31,9 @@ struct ScenarioOptions {
   /// Step attribute overrides: element -> name -> value.
   std::map<std::string, std::map<std::string, ParamValue>> step_params;
   bool detach = true;
+  /// Added to the target position: a map error (the surface is not where
+  /// the target says).
+  Eigen::Vector3d target_offset = Eigen::Vector3d::Zero();
 };
 
 struct StepRecord {
@@ -53,9 +56,17 @@ struct ScenarioResult {
   bool cage_collision = false;     ///< any cage contact during the run
   [[nodiscard]] bool allSucceeded() const;
   [[nodiscard]] const StepRecord* failed() const;  ///< first failure or null
+  /// Probe tip (truth) distance from the true surface plane at the end.
+  double final_tip_distance_m = 0.0;
+  std::vector<std::string> events;  ///< kind: message, in order
 };
 
 [[nodiscard]] ScenarioResult runInspection(const ScenarioOptions& opt);
+
+/// Steps, key metrics and events, for test output.
+[[nodiscard]] std::string describe(const ScenarioResult& r);
+/// True if any event "kind: message" contains `text`.
+[[nodiscard]] bool hasEvent(const ScenarioResult& r, const std::string& text);
 
 /// Output directory for a test (under the build tree, cleaned first).
 [[nodiscard]] std::string testOutDir(const std::string& name);

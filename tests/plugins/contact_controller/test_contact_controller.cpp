@@ -136,6 +136,36 @@ TEST(ContactController, ForceFeedForwardOnlyInAdmittanceMode) {
   }
 }
 
+TEST(ContactController, IntegralRemovesSteadyTrackingError) {
+  // The inner loop delivers only 60% of the commanded horizontal acceleration
+  // (an attitude loop without integral under a contact torque): Eq. (5) alone
+  // leaves a steady error; Ki (off by default) removes it.
+  for (double ki : {0.0, 4.0}) {
+    ParamSet p;
+    p.set("ki", Eigen::Vector3d::Constant(ki));
+    auto c = make("pd_baseline", p);
+    c->hold(refAt(Eigen::Vector3d(1, 0, 1)));
+    Eigen::Vector3d pos(1, 0, 1), vel = Eigen::Vector3d::Zero();
+    const Eigen::Vector3d disturbance(-0.5, 0, 0);  // m/s^2, e.g. a steady push
+    for (int k = 0; k < 20000; ++k) {  // 20 s at 1 kHz, PD at 200 Hz
+      static Setpoint sp;
+      Telemetry tel = at(pos, 0.0, k * 0.001);
+      tel.twist.linear_world = vel;
+      if (k % 5 == 0) sp = c->computeSetpoint(tel);
+      Eigen::Vector3d acc = sp.thrust_acceleration_world - Eigen::Vector3d(0, 0, kGravity);
+      acc.head<2>() *= 0.6;
+      vel += (acc + disturbance) * 0.001;
+      pos += vel * 0.001;
+    }
+    const double err = 1.0 - pos.x();
+    if (ki == 0.0) {
+      EXPECT_NEAR(err, 0.5 / (0.6 * 14.0), 1e-3);  // d / (gamma Kp)
+    } else {
+      EXPECT_LT(std::abs(err), 1e-3);
+    }
+  }
+}
+
 TEST(ContactController, CommandLimits) {
   ParamSet p;
   p.set("max_accel", 3.0);
@@ -189,8 +219,28 @@ TEST(ContactController, AdmittanceShiftsReferenceByForceOverStiffness) {
   const Eigen::Vector3d expected = p0 + F.cwiseQuotient(Eigen::Vector3d(30, 30, 100));
   EXPECT_NEAR((c->state().reference.position - expected).norm(), 0.0, 1e-6);
   EXPECT_EQ(c->state().nominal.position, p0);
+  // Disabled in contact: no jump toward the wall, the offset decays (tau 1 s).
+  const double t_off = 7.98;  // last reference update above
   c->enableAdmittance(false);
-  EXPECT_EQ(c->state().reference.position, p0);
+  EXPECT_FALSE(c->state().admittance_enabled);
+  EXPECT_NEAR((c->state().reference.position - expected).norm(), 0.0, 1e-12);
+  c->updateReference(t_off + 1.0);
+  EXPECT_NEAR((c->state().reference.position - p0).norm(),
+              std::exp(-1.0) * (expected - p0).norm(), 1e-9);
+  c->updateReference(t_off + 20.0);
+  EXPECT_NEAR((c->state().reference.position - p0).norm(), 0.0, 1e-6);
+  ParamSet at_once;
+  at_once.set("admittance_release_tau", 0.0);
+  auto d = make("admittance", at_once);
+  d->hold(refAt(p0));
+  d->enableAdmittance(true);
+  for (int k = 0; k < 300; ++k) {
+    d->updateEstimator(tel);
+    if (k % 2 == 0) d->updateReference(k * 0.01);
+  }
+  EXPECT_GT((d->state().reference.position - p0).norm(), 0.01);
+  d->enableAdmittance(false);
+  EXPECT_EQ(d->state().reference.position, p0);
   // The baseline ignores admittance requests.
   auto b = make("pd_baseline");
   b->enableAdmittance(true);

@@ -126,6 +126,12 @@ TEST(ForceObserver, SaturatesImplausibleAndSkipsBadInput) {
   obs.update(bad);
   EXPECT_TRUE(obs.estimate().allFinite());
   EXPECT_EQ(obs.estimate(), before);
+  // No thrust model (c_f unknown): no estimate rather than the whole weight.
+  c.thrust_coefficient = 0.0;
+  ForceObserver blind;
+  blind.configure(c);
+  for (int k = 0; k < 100; ++k) blind.update(huge);
+  EXPECT_EQ(blind.estimate(), Eigen::Vector3d::Zero());
 }
 
 }  // namespace

@@ -80,9 +80,9 @@ std::vector<Eigen::Vector3f> smallRoomPoints(std::size_t n, unsigned seed) {
   for (std::size_t i = 0; i < n; ++i) {
     const float a = u(rng), b = u(rng);
     switch (i % 3) {
-      case 0: pts.emplace_back(2.0f, a, b * 0.5f); break;        // wall x = 2
-      case 1: pts.emplace_back(a, -2.0f, b * 0.5f); break;       // wall y = -2
-      default: pts.emplace_back(a, b, -1.0f); break;             // floor z = -1
+      case 0: pts.emplace_back(2.0f, a, b * 0.5f); break;   // wall x = 2
+      case 1: pts.emplace_back(a, -2.0f, b * 0.5f); break;  // wall y = -2
+      default: pts.emplace_back(a, b, -1.0f); break;        // floor z = -1
     }
   }
   return pts;

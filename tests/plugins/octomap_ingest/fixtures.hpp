@@ -33,8 +33,7 @@ void writePcd(const std::string& path, const std::vector<Eigen::Vector3f>& point
               PcdEncoding encoding, const Eigen::Vector3f& viewpoint = Eigen::Vector3f::Zero(),
               bool is_dense = true);
 /// pcl::PointWithViewpoint cloud (x y z vp_x vp_y vp_z), as `aerondt sim scan` writes.
-void writePcdWithViewpoints(const std::string& path, const PointCloud& cloud,
-                            PcdEncoding encoding);
+void writePcdWithViewpoints(const std::string& path, const PointCloud& cloud, PcdEncoding encoding);
 void writePly(const std::string& path, const std::vector<Eigen::Vector3f>& points, bool binary);
 /// Writes raw bytes.
 void writeText(const std::string& path, const std::string& text);

@@ -20,11 +20,9 @@ namespace {
 
 using test::PcdEncoding;
 
-struct Fixture : ::testing::Test {
-  Fixture() { aerondt_plugin_descriptor_octomap_ingest()->register_components(&reg); }
-  std::unique_ptr<MapSource> make(ParamSet p) {
-    return reg.create<MapSource>("octomap_ingest", p);
-  }
+struct OctomapIngestSource : ::testing::Test {
+  OctomapIngestSource() { aerondt_plugin_descriptor_octomap_ingest()->register_components(&reg); }
+  std::unique_ptr<MapSource> make(ParamSet p) { return reg.create<MapSource>("octomap_ingest", p); }
   plugin::Registry reg;
   test::TempDir dir;
 };
@@ -33,7 +31,7 @@ std::map<std::string, double> statsOf(const MapLoadResult& r) {
   return {r.stats.begin(), r.stats.end()};
 }
 
-TEST_F(Fixture, IsRegisteredWithItsParameters) {
+TEST_F(OctomapIngestSource, IsRegisteredWithItsParameters) {
   const plugin::ComponentInfo* info = reg.find<MapSource>("octomap_ingest");
   ASSERT_NE(info, nullptr);
   bool has_resolution = false;
@@ -41,7 +39,7 @@ TEST_F(Fixture, IsRegisteredWithItsParameters) {
   EXPECT_TRUE(has_resolution);
 }
 
-TEST_F(Fixture, LoadsAMultiOriginScanIntoAMapWithFreeSpace) {
+TEST_F(OctomapIngestSource, LoadsAMultiOriginScanIntoAMapWithFreeSpace) {
   const PointCloud scan = test::syntheticRoomScan(20000, 4, 3);
   const auto f = dir.file("scan.pcd");
   test::writePcdWithViewpoints(f, scan, PcdEncoding::BinaryCompressed);
@@ -49,9 +47,8 @@ TEST_F(Fixture, LoadsAMultiOriginScanIntoAMapWithFreeSpace) {
   p.set("resolution_m", 0.1);
   p.set("out_bt", dir.file("map.bt"));
   std::vector<double> progress;
-  const MapLoadResult r = make(p)->load(f, Deadline::in(60), [&](double x, const std::string&) {
-    progress.push_back(x);
-  });
+  const MapLoadResult r = make(p)->load(
+      f, Deadline::in(60), [&](double x, const std::string&) { progress.push_back(x); });
   ASSERT_TRUE(r.ok) << r.reason;
   ASSERT_NE(r.map, nullptr);
   EXPECT_EQ(r.map->source, f);
@@ -96,7 +93,7 @@ TEST_F(Fixture, LoadsAMultiOriginScanIntoAMapWithFreeSpace) {
   EXPECT_EQ(statsOf(bt).at("free_voxels"), s.at("free_voxels"));
 }
 
-TEST_F(Fixture, VoxelDownsamplingAndOutlierRemovalReduceTheCloud) {
+TEST_F(OctomapIngestSource, VoxelDownsamplingAndOutlierRemovalReduceTheCloud) {
   auto pts = test::smallRoomPoints(6000, 8);
   pts.emplace_back(1.0f, 1.0f, 1.0f);  // an isolated speck in the middle of the room
   const auto f = dir.file("c.pcd");
@@ -119,7 +116,7 @@ TEST_F(Fixture, VoxelDownsamplingAndOutlierRemovalReduceTheCloud) {
   }
 }
 
-TEST_F(Fixture, CropBoxKeepsOnlyPointsInside) {
+TEST_F(OctomapIngestSource, CropBoxKeepsOnlyPointsInside) {
   const auto f = dir.file("c.pcd");
   const auto pts = test::smallRoomPoints(3000, 8);
   test::writePcd(f, pts, PcdEncoding::Binary);
@@ -137,7 +134,7 @@ TEST_F(Fixture, CropBoxKeepsOnlyPointsInside) {
   EXPECT_EQ(statsOf(r).at("dropped_crop"), double(below));
 }
 
-TEST_F(Fixture, StockInsertionModeGivesTheSameMap) {
+TEST_F(OctomapIngestSource, StockInsertionModeGivesTheSameMap) {
   const PointCloud scan = test::syntheticRoomScan(8000, 2, 4);
   const auto f = dir.file("scan.pcd");
   test::writePcdWithViewpoints(f, scan, PcdEncoding::Binary);
@@ -151,7 +148,7 @@ TEST_F(Fixture, StockInsertionModeGivesTheSameMap) {
   EXPECT_EQ(statsOf(fast).at("free_voxels"), statsOf(stock).at("free_voxels"));
 }
 
-TEST_F(Fixture, ExpiredDeadlineIsAResult) {
+TEST_F(OctomapIngestSource, ExpiredDeadlineIsAResult) {
   const auto f = dir.file("c.pcd");
   test::writePcd(f, test::smallRoomPoints(3000, 8), PcdEncoding::Binary);
   const MapLoadResult r = make({})->load(f, Deadline::in(-1), {});
@@ -159,7 +156,7 @@ TEST_F(Fixture, ExpiredDeadlineIsAResult) {
   EXPECT_NE(r.reason.find("deadline"), std::string::npos) << r.reason;
 }
 
-TEST_F(Fixture, LoadsTheRealRoomScan) {
+TEST_F(OctomapIngestSource, LoadsTheRealRoomScan) {
   const std::string path = std::string(AERONDT_REAL_DATA_DIR) + "/room_scan1.pcd";
   if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not present";
   ParamSet p;
@@ -168,6 +165,29 @@ TEST_F(Fixture, LoadsTheRealRoomScan) {
   ASSERT_TRUE(r.ok) << r.reason;
   EXPECT_GT(r.map->cloud.size(), 100000u);
   EXPECT_GT(statsOf(r).at("free_voxels"), statsOf(r).at("occupied_voxels"));
+}
+
+}  // namespace
+}  // namespace aerondt
+
+namespace aerondt {
+namespace {
+
+TEST_F(OctomapIngestSource, TheRegionGrowingCloudIsInMillimetres) {
+  // PCL's region_growing_tutorial.pcd holds a ~5 m scene in mm, ~15 m from
+  // its viewpoint: in metres it is outside any octree, and the error says so
+  const std::string path = std::string(AERONDT_REAL_DATA_DIR) + "/region_growing_tutorial.pcd";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not present";
+  ParamSet p;
+  p.set("resolution_m", 0.1);
+  const MapLoadResult as_m = make(p)->load(path, Deadline::in(60), {});
+  EXPECT_FALSE(as_m.ok);
+  EXPECT_NE(as_m.reason.find("millimetres"), std::string::npos) << as_m.reason;
+  p.set("scale", 0.001);
+  const MapLoadResult as_mm = make(p)->load(path, Deadline::in(60), {});
+  ASSERT_TRUE(as_mm.ok) << as_mm.reason;
+  EXPECT_LT(as_mm.map->bounds.sizes().maxCoeff(), 30.0);
+  EXPECT_GT(statsOf(as_mm).at("occupied_voxels"), 1000.0);
 }
 
 }  // namespace

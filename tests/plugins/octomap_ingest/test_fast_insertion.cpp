@@ -48,9 +48,8 @@ void expectSameMap(const octomap::OcTree& stock, const octomap::OcTree& fast, bo
   const MapAgreement m = compareMaps(stock, fast);
   EXPECT_GT(m.occupied_a, 0u);
   EXPECT_GT(m.free_a, 0u);
-  EXPECT_GE(m.occupied_iou, kMinOccupiedIou)
-      << m.occupied_a << " stock vs " << m.occupied_b << " fast occupied, " << m.occupied_both
-      << " common";
+  EXPECT_GE(m.occupied_iou, kMinOccupiedIou) << m.occupied_a << " stock vs " << m.occupied_b
+                                             << " fast occupied, " << m.occupied_both << " common";
   EXPECT_GE(m.free_iou, kMinFreeIou)
       << m.free_a << " stock vs " << m.free_b << " fast free, " << m.free_both << " common";
   if (exact) {

@@ -5,3 +5,7 @@ target_link_libraries(test_ompl_planner PRIVATE aerondt_ompl_planner_static ${OC
   GTest::gtest_main)
 aerondt_warnings(test_ompl_planner)
 gtest_discover_tests(test_ompl_planner DISCOVERY_TIMEOUT 120 PROPERTIES LABELS planning)
+# The plugin library itself is loaded by one test.
+add_dependencies(test_ompl_planner aerondt_plugin_ompl_planner)
+target_compile_definitions(test_ompl_planner PRIVATE
+  AERONDT_OMPL_PLANNER_MODULE="$<TARGET_FILE:aerondt_plugin_ompl_planner>")

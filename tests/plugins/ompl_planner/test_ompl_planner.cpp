@@ -4,6 +4,7 @@
 // independent CollisionChecker on the same map.
 #include "aerondt/map/collision_checker.hpp"
 #include "aerondt/plugin/abi.hpp"
+#include "aerondt/plugin/loader.hpp"
 #include "aerondt/plugin/registry.hpp"
 
 #include "../../planning/test_maps.hpp"
@@ -11,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -209,6 +211,25 @@ TEST(OmplPlanner, OptimizingPlannersSolveTheMaze) {
     ASSERT_TRUE(r.ok()) << name << ": " << r.reason;
     expectTrajectoryClear(r, truth, 0.30);
   }
+}
+
+TEST(OmplPlanner, SharedLibraryLoadsAndDeclaresItsParameters) {
+  plugin::Registry reg;
+  plugin::Loader loader(reg);
+  ASSERT_TRUE(loader.loadLibrary(AERONDT_OMPL_PLANNER_MODULE))
+      << (loader.rejected().empty() ? "" : loader.rejected().front().reason);
+  const plugin::ComponentInfo* info = reg.find<ApproachPlanner>("ompl");
+  ASSERT_NE(info, nullptr);
+  const auto has = [&](const std::string& name) {
+    return std::any_of(info->params.begin(), info->params.end(),
+                       [&](const ParamDecl& d) { return d.name == name; });
+  };
+  for (const char* name : {"planner", "time_budget_s", "cage_radius_m", "clearance_margin_m",
+                           "unknown_is_occupied", "seed"}) {
+    EXPECT_TRUE(has(name)) << name;
+  }
+  ParamSet p;
+  EXPECT_THROW(p.setFromText(info->params, "planner", "prm"), std::invalid_argument);
 }
 
 }  // namespace

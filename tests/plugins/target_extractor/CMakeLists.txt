@@ -6,12 +6,13 @@ add_executable(test_target_extractor
   test_surface_targets.cpp
   test_cml.cpp
   test_aruco.cpp
-  test_real_clouds.cpp)
+  test_real_clouds.cpp
+  test_sim_worlds.cpp)
 target_include_directories(test_target_extractor SYSTEM PRIVATE
   ${PCL_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(test_target_extractor PRIVATE aerondt_target_extractor_static
   ${PCL_IO_LIBRARIES} ${PCL_COMMON_LIBRARIES} ${OpenCV_LIBS} ${OCTOMAP_LIBRARIES}
-  nlohmann_json::nlohmann_json GTest::gtest_main)
+  nlohmann_json::nlohmann_json tinyxml2::tinyxml2 GTest::gtest_main)
 target_compile_definitions(test_target_extractor PRIVATE
   AERONDT_REAL_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/real"
   AERONDT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -34,7 +34,7 @@ ExtractionResult runCml(const std::string& csv, bool reject_flagged = false) {
                           {"normal_radius_m", "0.1"},
                           {"surface_targets", "false"},
                           {"reject_flagged", reject_flagged ? "true" : "false"},
-                          {"cml_csv", csv}, {"collision_backend", std::getenv("TGT_BACKEND") ? std::getenv("TGT_BACKEND") : "auto"}});
+                          {"cml_csv", csv}});
   return e->extract(*sharedDefaultScan(), Deadline::never(), {});
 }
 

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <iostream>
 #include <set>
 
@@ -27,6 +28,14 @@ class SurfaceTargetsTest : public ::testing::Test {
     std::cout << "synthetic room: " << result_->targets.size() << " targets;";
     for (const auto& [k, n] : result_->rejected_by_reason) std::cout << " " << k << "=" << n;
     std::cout << "\n";
+    if (std::getenv("AERONDT_TARGETS_DEBUG") != nullptr) {
+      for (const auto& c : result_->rejected) {
+        int which = -1;
+        (void)scene_->distance(c.position, nullptr, &which);
+        std::cout << "  rejected on surface " << which << " at " << c.position.transpose() << ": " << c.reason
+                  << " (" << c.detail << ")\n";
+      }
+    }
   }
   static void TearDownTestSuite() {
     delete result_;
@@ -40,7 +49,9 @@ class SurfaceTargetsTest : public ::testing::Test {
 Scene* SurfaceTargetsTest::scene_ = nullptr;
 ExtractionResult* SurfaceTargetsTest::result_ = nullptr;
 
-TEST_F(SurfaceTargetsTest, TargetsLieOnTrueSurfacesWithTrueNormals) {
+// One test for what every target must satisfy (the fixture runs the
+// extraction once per process; ctest starts one process per test).
+TEST_F(SurfaceTargetsTest, TargetsOnTrueSurfacesWithFreeStandoffAndSpacing) {
   const ExtractionResult& r = *result_;
   ASSERT_TRUE(r.ok) << r.reason;
   ASSERT_GE(r.targets.size(), 40u);  // ~70 m2 of reachable wall at 0.4 m spacing
@@ -65,23 +76,20 @@ TEST_F(SurfaceTargetsTest, TargetsLieOnTrueSurfacesWithTrueNormals) {
     }
   }
   EXPECT_GE(on_pipes, 3);
-}
 
-TEST_F(SurfaceTargetsTest, StandoffAndCorridorAreFree) {
   // Against the analytic scene: the cage sphere (0.25 m) at the 0.5 m standoff,
-  // and the 0.25 m corridor down to 0.33 m off the surface. 5 mm slack for
-  // range noise (2.5 sigma) on the surfaces the map was built from.
+  // and the 0.25 m corridor down to 0.25 + max(0.08, 1.8 * 0.1 m voxels) off
+  // the surface. 5 mm slack for range noise (2.5 sigma) on the surfaces the
+  // map was built from.
   for (const Target& t : result_->targets) {
     const Eigen::Vector3d a = t.position + 0.5 * t.normal;
     EXPECT_GE(scene_->distance(a), 0.25 - 0.005) << t.id;
-    const Eigen::Vector3d b = t.position + 0.33 * t.normal;
+    const Eigen::Vector3d b = t.position + 0.43 * t.normal;
     for (int k = 0; k <= 20; ++k) {
       EXPECT_GE(scene_->distance(a + (b - a) * (k / 20.0)), 0.25 - 0.005) << t.id << " step " << k;
     }
   }
-}
 
-TEST_F(SurfaceTargetsTest, TargetsRespectSpacingAndUniqueIds) {
   std::set<std::string> ids;
   for (std::size_t i = 0; i < result_->targets.size(); ++i) {
     EXPECT_TRUE(ids.insert(result_->targets[i].id).second);

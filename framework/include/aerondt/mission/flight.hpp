@@ -9,6 +9,7 @@
 //   FlightResult f = flyMission(*loaded.mission, host.registry(), o);
 #pragma once
 
+#include "aerondt/core/deadline.hpp"
 #include "aerondt/mission/mission.hpp"
 #include "aerondt/mission/runner.hpp"
 #include "aerondt/plugin/registry.hpp"
@@ -30,6 +31,8 @@ struct FlightOptions {
   std::function<void(const SurveyReport&)> on_report;
   /// Informational messages (map loaded, targets extracted, warnings).
   std::function<void(const std::string&)> message;
+  /// Progress of the map load and target extraction (may be empty).
+  ProgressFn setup_progress;
   /// Extra targets appended to the mission's (tests, tools).
   std::vector<Target> extra_targets;
 };

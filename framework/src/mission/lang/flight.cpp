@@ -51,7 +51,7 @@ FlightResult flyMission(const Mission& m, const plugin::Registry& reg, const Fli
       auto source = reg.create<MapSource>(m.map->component, componentParams(reg, *m.map, o.seed));
       source->activate(cctx);
       say("loading map " + m.map->file);
-      auto r = source->load(m.map->file, Deadline::in(600.0), {});
+      auto r = source->load(m.map->file, Deadline::in(600.0), o.setup_progress);
       source->deactivate();
       if (!r.ok || !r.map) {
         res.error = where(*m.map) + " failed: " + r.reason;
@@ -65,7 +65,7 @@ FlightResult flyMission(const Mission& m, const plugin::Registry& reg, const Fli
       current = &ed;
       auto ex = reg.create<TargetExtractor>(ed.component, componentParams(reg, ed, o.seed));
       ex->activate(cctx);
-      auto r = ex->extract(*map, Deadline::in(600.0), {});
+      auto r = ex->extract(*map, Deadline::in(600.0), o.setup_progress);
       ex->deactivate();
       if (!r.ok) {
         res.error = where(ed) + " failed: " + r.reason;

@@ -114,9 +114,9 @@ std::vector<ElementDecl> makeElements() {
                "planner's clearance()); needs a <Planner>.",
                "none",
                {ParamDecl::real("distance_m", 0.3, "m", "minimum clearance", 0.0, 10.0),
-                ParamDecl::text("exempt_steps", "PrepareContact,MoveForward,Contact,Measure,Detach",
+                ParamDecl::text("exempt_steps", "PrepareContact,MoveForward,Contact,Measure,Detach,Land",
                                 "comma separated steps during which the guard is off (contact "
-                                "steps touch the wall by design)"),
+                                "steps touch the wall by design, Land the ground)"),
                 actionDecl("back_off")}});
   e.push_back({"MaxForce", "Guards",
                "Magnitude of the controller's external force estimate.", "none",

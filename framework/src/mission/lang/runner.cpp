@@ -22,9 +22,10 @@ struct NodeResult {
   bool ok = true;
   std::string reason;
   std::string failed_step;  ///< element of the step that failed, "" if none
+  bool guard = false;       ///< ended by a guard breach
   static NodeResult success() { return {}; }
   static NodeResult failure(std::string why, std::string step = {}) {
-    return {false, std::move(why), std::move(step)};
+    return {false, std::move(why), std::move(step), false};
   }
 };
 
@@ -42,7 +43,10 @@ struct GuardState {
   double mission_start_s = 0.0;
 };
 
+/// The vehicle could not get to the target (as opposed to a failed contact or
+/// measurement, or a guard that fired on the way).
 bool isUnreachableFailure(const NodeResult& r) {
+  if (r.guard) return false;
   if (r.failed_step == "Approach") return true;
   for (const char* w : {"unreachable", "no path", "NoSolution", "InvalidGoal", "GoalOutsideMap"})
     if (r.reason.find(w) != std::string::npos) return true;
@@ -286,7 +290,9 @@ struct MissionRunner::Impl {
     } else {
       reason = fmt::format("<{}>: {}", n.element, r.reason.empty() ? "failed" : r.reason);
     }
-    return NodeResult::failure(reason, n.element);
+    NodeResult out = NodeResult::failure(reason, n.element);
+    out.guard = gs->breach.has_value();
+    return out;
   }
 
   // ---------- targets
@@ -330,7 +336,7 @@ struct MissionRunner::Impl {
       if (stop || abort) continue;  // rows for the rest are added at the end
       rt.setCurrentTarget(&t);
       rt.context().blackboard().clear();
-      rt.context().event("target", fmt::format("target {} of {}: {}", k, targets.size(), t.id));
+      rt.context().event("survey", fmt::format("target {} of {}: {}", k, targets.size(), t.id));
       emitProgress();
       w.start_s = now();
       NodeResult r;

@@ -136,29 +136,38 @@ std::optional<std::string> flyDetach(MissionContext& ctx, const Target& t,
   // Where the probe sits: the odometry tip projected onto the surface plane.
   const Eigen::Vector3d tip_odom = tipFromPose(ctx.telemetry().pose, v);
   const Eigen::Vector3d tip_s = tip_odom - tipDistance(t, tip_odom) * n;
-  // 1) Twist about the probe tip (the hood turns on the surface, the push
-  //    relaxes to zero) as far as the cage clears the surface:
-  //    |probe| cos(yaw) >= cage radius + 2 cm.
-  const double reach = v.probe_tip_body.head<2>().norm();
-  const double clear = v.cage_radius_m + 0.02;
-  double pivot_deg = 0.0;
-  if (reach > clear) pivot_deg = std::min(std::abs(shape.yaw_deg), std::acos(clear / reach) * 180.0 / M_PI);
-  const double yaw1 = yaw0 + sign * deg2rad(pivot_deg);
-  const Eigen::Vector3d body1 = bodyForTip(tip_s, yaw1, v);
-  // 2) Finish the twist while the tip pulls back_m off the surface and
-  //    side_m along it (peel): the magnet lets go at the low twisted force.
+  // 1) Pull straight back: the tip target pull_m off the surface turns the
+  //    push into a moderate pull, which lowers the friction under the hood
+  //    so the vehicle can turn.
+  const Eigen::Vector3d body1 = bodyForTip(tip_s + shape.pull_m * n, yaw0, v);
+  // 2) The twist: yaw by yaw_deg while the tip target goes back_m off the
+  //    surface and side_m along it (peel); the hood lets go at the lower
+  //    twisted release force. The body is kept a cage radius + 5 cm off the
+  //    surface.
   const double yaw2 = yaw0 + deg2rad(shape.yaw_deg);
-  const Eigen::Vector3d tip2 = tip_s + shape.back_m * n + sign * shape.side_m * sideDirection(n);
-  const Eigen::Vector3d body2 = bodyForTip(tip2, yaw2, v);
+  const Eigen::Vector3d side = sign * shape.side_m * sideDirection(n);
+  const double cage_gap = v.cage_radius_m + 0.05 -
+                          (v.probe_tip_body.x() * std::cos(deg2rad(shape.yaw_deg)) + shape.back_m);
+  const Eigen::Vector3d body2 =
+      bodyForTip(tip_s + shape.back_m * n + side, yaw2, v) + std::max(0.0, cage_gap) * n;
   // 3) Back to the standoff, facing the target again.
   const Pose goal = standoffPose(t, shape.standoff_m, v, yaw0);
 
   trajectory::Waypoint a = startWaypoint(ctx);
   std::vector<trajectory::Waypoint> wps{a};
-  if (pivot_deg > 1.0) wps.push_back({body1, unwrapNear(a.yaw_rad, yaw1), std::nullopt});
+  if (shape.pull_m > 0.0) wps.push_back({body1, unwrapNear(a.yaw_rad, yaw0), std::nullopt});
   wps.push_back({body2, unwrapNear(wps.back().yaw_rad, yaw2), std::nullopt});
-  wps.push_back({goal.position, unwrapNear(wps.back().yaw_rad, goal.yaw_rad()), std::nullopt});
-  return fly(ctx, std::move(wps), limits);
+  if (shape.to_standoff) {
+    wps.push_back({goal.position, unwrapNear(wps.back().yaw_rad, goal.yaw_rad()), std::nullopt});
+  }
+  trajectory::MinSnapOptions opt;
+  opt.max_vel_mps = limits.max_vel_mps;
+  opt.max_acc_mps2 = limits.max_acc_mps2;
+  opt.max_yaw_rate_radps = shape.max_yaw_rate_radps;
+  const trajectory::MinSnapResult r = trajectory::generateMinSnap(wps, opt);
+  if (!r.ok || r.trajectory.empty()) return "trajectory_failed: " + r.reason;
+  ctx.controller().setTrajectory(r.trajectory, ctx.now_s());
+  return std::nullopt;
 }
 
 std::optional<std::string> flyBackoff(MissionContext& ctx, const Target& t, double standoff_m,
@@ -178,6 +187,34 @@ std::optional<std::string> flyBackoff(MissionContext& ctx, const Target& t, doub
   }
   const Eigen::Vector3d goal = nom.position + (standoff_m - dist) * t.normal.normalized();
   return flyTo(ctx, goal, nom.yaw_rad, limits);
+}
+
+void ForceTrim::start(MissionContext& ctx, double force_n, double gain_mps_per_ns,
+                      double max_trim_m) {
+  const ReferenceState& nom = ctx.controller().state().nominal;
+  base_ = nom.position;
+  yaw_rad_ = nom.yaw_rad;
+  force_n_ = force_n;
+  gain_ = gain_mps_per_ns;
+  max_trim_m_ = max_trim_m;
+  trim_m_ = 0.0;
+  last_t_s_ = ctx.now_s();
+  active_ = gain_mps_per_ns > 0.0 && force_n > 0.0;
+}
+
+void ForceTrim::update(MissionContext& ctx, const Target& t) {
+  if (!active_) return;
+  const double now = ctx.now_s();
+  const double dt = std::clamp(now - last_t_s_, 0.0, 0.1);
+  last_t_s_ = now;
+  const double f = forceAlongNormal(ctx, t);
+  if (!std::isfinite(f)) return;
+  // Too little push: move the hold point deeper (against the normal).
+  trim_m_ = std::clamp(trim_m_ + gain_ * (force_n_ - f) * dt, -max_trim_m_, max_trim_m_);
+  ReferenceState h;
+  h.position = base_ - trim_m_ * t.normal.normalized();
+  h.yaw_rad = yaw_rad_;
+  ctx.controller().hold(h);
 }
 
 bool arrived(MissionContext& ctx, double tol_m, double speed_mps) {

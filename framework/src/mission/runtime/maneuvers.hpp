@@ -61,15 +61,19 @@ void holdHere(MissionContext& ctx);
 
 /// The detach twist (paper, Section "Inspection algorithm": a 60 deg yaw
 /// while moving backward and laterally releases the magnetic hood most
-/// easily). Flown as: twist about the probe tip as far as the cage clears the
-/// surface, then the rest of the yaw while the tip moves back_m off the
-/// surface and side_m along it (in the sense of the yaw), then to the
-/// standoff facing the target again.
+/// easily). Flown as: a straight pull (tip target pull_m off the surface),
+/// then the yaw while the tip target moves to back_m off the surface and
+/// side_m along it (in the sense of the yaw), slowly
+/// (max_yaw_rate_radps) so the vehicle's yaw loop is never driven into
+/// saturation against the friction under the hood, then to the standoff.
 struct DetachShape {
   double yaw_deg = 60.0;
+  double pull_m = 0.08;
   double back_m = 0.15;
   double side_m = 0.05;
   double standoff_m = 0.5;
+  double max_yaw_rate_radps = 0.25;
+  bool to_standoff = true;  ///< false: end after the twist (the caller flies back)
 };
 [[nodiscard]] std::optional<std::string> flyDetach(MissionContext& ctx, const Target& t,
                                                    const DetachShape& shape,
@@ -83,6 +87,38 @@ struct DetachShape {
 /// True when the nominal trajectory is finished and the odometry is within
 /// `tol_m` of the nominal p_d end point and slower than `speed_mps`.
 [[nodiscard]] bool arrived(MissionContext& ctx, double tol_m, double speed_mps);
+
+/// Slow outer force-regulation loop (an extension of the paper's "depth from
+/// the desired force"): the depth placed from F / K_series is only right for
+/// the modelled stiffnesses; friction under the hood and the pitch the vehicle
+/// needs to push leave a steady offset. This integrator trims the nominal
+/// hold point along the normal so the estimated normal force converges to
+/// the desired one, far below the admittance bandwidth (crossover
+/// gain_mps_per_ns * K_series ~ 1 rad/s against the admittance's 7.7 rad/s),
+/// so the admittance stays the fast compliant layer. The trim is bounded.
+class ForceTrim {
+ public:
+  /// Starts trimming around the current nominal position and yaw.
+  void start(MissionContext& ctx, double force_n, double gain_mps_per_ns, double max_trim_m);
+  /// One tick: integrates the force error and holds the trimmed nominal.
+  void update(MissionContext& ctx, const Target& t);
+  [[nodiscard]] bool active() const { return active_; }
+  [[nodiscard]] double trim_m() const { return trim_m_; }
+
+ private:
+  bool active_ = false;
+  double force_n_ = 0.0;
+  double gain_ = 0.0;
+  double max_trim_m_ = 0.0;
+  double trim_m_ = 0.0;
+  double last_t_s_ = 0.0;
+  Eigen::Vector3d base_ = Eigen::Vector3d::Zero();
+  double yaw_rad_ = 0.0;
+};
+
+/// Blackboard key: the contact force MoveForward regulated (double, N), so
+/// Measure keeps regulating it.
+inline constexpr const char* kBbContactForce = "contact.force_n";
 
 [[nodiscard]] constexpr double deg2rad(double d) { return d * 3.14159265358979323846 / 180.0; }
 

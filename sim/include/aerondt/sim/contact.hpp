@@ -9,8 +9,9 @@
 //    magnet_range_m, attaches on touch and then holds in tension. It releases
 //    when  pull + lateral_factor * |tangential load|  >=  F_release(twist),
 //    F_release = F_straight - (F_straight - F_twisted) * min(|twist| / twist_full, 1),
-//    twist = angle between the probe axis now and when it attached (a yaw of
-//    the vehicle while backing off pries the hood's edge off the surface).
+//    twist = change of the vehicle's heading (yaw) since attaching: a yaw
+//    while backing off pries the hood's edge off the surface; roll/pitch (the
+//    tilt needed to push or pull) are absorbed by the mount's gimbal.
 //    With the defaults (11 N straight, 4 N at 60 deg) a straight pull needs
 //    11 N while a 60 deg yaw while backing off releases at about 4 N.
 // compute() never allocates.

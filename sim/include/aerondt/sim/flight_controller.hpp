@@ -1,7 +1,7 @@
 // The vehicle's own inner loop, like a commercial flight controller: it takes
 // Setpoint {thrust acceleration (world), yaw rate} after a transport latency,
 // tilts the thrust along the command within a tilt limit with finite-bandwidth
-// attitude dynamics (PD on SO(3)), scales collective thrust with its own mass
+// attitude dynamics (PID on SO(3)), scales collective thrust with its own mass
 // and c_f estimates, and mixes to rotor speed commands with saturation. It is
 // deliberately imperfect (latency, bandwidth, c_f error). No allocation.
 #pragma once
@@ -45,6 +45,7 @@ class FlightController {
   Eigen::Matrix4d mix_inv_;
   double cf_est_;
   Eigen::Matrix3d R_des_ = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d e_int_ = Eigen::Vector3d::Zero();  ///< integral of the attitude error
 };
 
 }  // namespace aerondt::sim

@@ -65,10 +65,17 @@ class AScanGenerator {
  private:
   void addBurst(std::vector<float>& out, double t0_s, double amplitude) const;
 
+  // The tone burst and the white noise are precomputed once: a burst
+  // template at 1/kOversample of a sample, and a table of unit gaussians
+  // read at a random offset and odd stride per A-scan (cheap and seeded).
+  static constexpr int kOversample = 16;
   VehicleParams p_;
   int n_;
   std::mt19937_64 rng_;
-  std::normal_distribution<double> noise_{0.0, 1.0};
+  std::vector<float> burst_;   ///< template, kOversample points per sample
+  int burst_half_ = 0;         ///< half width in samples
+  std::vector<float> noise_table_;
+  std::vector<float> ring_;    ///< excitation ring-down
 };
 
 }  // namespace aerondt::sim

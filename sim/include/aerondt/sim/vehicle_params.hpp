@@ -32,6 +32,7 @@ struct VehicleParams {
   double fc_max_tilt_deg = 35.0;
   double fc_attitude_bandwidth_radps = 14.0;
   double fc_attitude_damping = 0.8;
+  double fc_attitude_integral_rate = 1.0;  ///< 1/s: integral gain = rate * bandwidth^2
   double fc_yaw_bandwidth_radps = 5.0;
   double fc_max_yaw_rate_radps = 2.0;
   double fc_thrust_model_error = 0.02;  ///< FC's c_f estimate = (1 + e) * true c_f

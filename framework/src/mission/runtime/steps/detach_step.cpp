@@ -26,8 +26,12 @@ class Detach final : public StepBase {
     DetachShape shape;
     shape.yaw_deg = params().real("yaw_deg");
     shape.back_m = params().real("back_m");
+    shape.pull_m = params().real("pull_m");
+    shape.max_yaw_rate_radps = deg2rad(params().real("yaw_rate_dps"));
     shape.side_m = params().real("side_m");
     shape.standoff_m = standoff_m_;
+    shape.to_standoff = false;
+    returning_ = false;
     return flyDetach(ctx, *target(), shape,
                      {params().real("max_vel_mps"), params().real("max_acc_mps2")});
   }
@@ -46,7 +50,16 @@ class Detach final : public StepBase {
                                 std::to_string(max_pull_n_) + " N" +
                                 (max_pull_n_ < params().real("release_n") ? " (no magnetic hold: non-ferromagnetic surface?)" : ""));
     }
-    if (released_ && dist > standoff_m_ - 0.05 && arrived(ctx, 0.1, 0.1)) {
+    // Twist done and the probe free: back to the standoff at the Table I limits.
+    if (released_ && !returning_ && ctx.controller().state().trajectory_finished) {
+      returning_ = true;
+      const Pose goal = standoffPose(t, standoff_m_, ctx.vehicle(), ctx.controller().state().nominal.yaw_rad);
+      if (auto err = flyTo(ctx, goal.position, facingYaw(t.normal, goal.yaw_rad()), MoveLimits{})) {
+        return fail(ctx, *err);
+      }
+      return StepResult::running();
+    }
+    if (released_ && returning_ && dist > standoff_m_ - 0.05 && arrived(ctx, 0.1, 0.1)) {
       ctx.controller().enableAdmittance(false);
       return StepResult::success();
     }
@@ -59,6 +72,7 @@ class Detach final : public StepBase {
   }
 
   bool released_ = false;
+  bool returning_ = false;
   double max_pull_n_ = 0.0;
 };
 
@@ -67,14 +81,16 @@ class Detach final : public StepBase {
 std::vector<ParamDecl> detachParams() {
   return {
       ParamDecl::real("yaw_deg", 60.0, "deg", "yaw twist while pulling away (paper: 60 deg)", -180.0, 180.0),
-      ParamDecl::real("back_m", 0.15, "m", "probe tip pulled back along the normal while the twist completes", 0.0, 2.0),
+      ParamDecl::real("pull_m", 0.08, "m", "straight pull: probe tip target off the surface before the twist", 0.0, 1.0),
+      ParamDecl::real("yaw_rate_dps", 15.0, "deg/s", "yaw rate limit of the twist", 1.0, 90.0),
+      ParamDecl::real("back_m", 0.15, "m", "probe tip target off the surface at the end of the twist", 0.0, 2.0),
       ParamDecl::real("side_m", 0.05, "m", "probe tip moved along the surface meanwhile, in the sense of the yaw (peels the hood)", -2.0, 2.0),
       ParamDecl::real("standoff_m", 0.5, "m", "final distance of the probe tip from the surface", 0.1, 5.0),
-      ParamDecl::real("max_vel_mps", 0.15, "m/s", "trajectory speed limit (slow: the pull builds up gently)", 0.02, 3.0),
+      ParamDecl::real("max_vel_mps", 0.1, "m/s", "trajectory speed limit (slow: the pull builds up gently)", 0.02, 3.0),
       ParamDecl::real("max_acc_mps2", 0.25, "m/s^2", "trajectory acceleration limit (Table I)", 0.05, 5.0),
       ParamDecl::real("release_n", 1.0, "N", "released when the force estimate norm is below this", 0.05, 20.0),
       ParamDecl::real("release_distance_m", 0.03, "m", "... and the probe tip this far off the surface", 0.0, 1.0),
-      ParamDecl::real("timeout_s", 25.0, "s", "fails with stuck after this", 1.0, 600.0),
+      ParamDecl::real("timeout_s", 40.0, "s", "fails with stuck after this", 1.0, 600.0),
   };
 }
 

@@ -37,6 +37,19 @@ class Measure final : public StepBase {
       contact_dist_ = tipDistance(*target(), std::get<Eigen::Vector3d>(cp->second));
     }
     run_.clear();
+    // Keep regulating the contact force (explicit force_n, else the one
+    // MoveForward regulated).
+    double fd = params().real("force_n");
+    if (!(fd > 0.0)) {
+      auto it = ctx.blackboard().find(kBbContactForce);
+      if (it != ctx.blackboard().end() && std::holds_alternative<double>(it->second)) {
+        fd = std::get<double>(it->second);
+      }
+    }
+    trim_ = ForceTrim{};
+    if (fd > 0.0) {
+      trim_.start(ctx, fd, params().real("force_trim_gain_mps_per_ns"), params().real("max_trim_m"));
+    }
     last_reason_ = "no reading";
     readings_ = 0;
     const double ml = params().real("couplant_ml");
@@ -69,6 +82,7 @@ class Measure final : public StepBase {
     } else {
       low_since_.reset();
     }
+    trim_.update(ctx, t);
     if (auto raw = ctx.platform().takeNdtReading()) {
       const NdtMeasurement m = ctx.ndtSensor()->process(*raw);
       publish(ctx, m);
@@ -122,6 +136,7 @@ class Measure final : public StepBase {
 
   std::optional<double> stable_since_;
   std::optional<double> low_since_;
+  ForceTrim trim_;
   double contact_dist_ = 0.0;  ///< probe tip from the surface plane at contact
   std::vector<NdtMeasurement> run_;
   std::string last_reason_;
@@ -134,6 +149,9 @@ std::vector<ParamDecl> measureParams() {
   return {
       ParamDecl::real("hold_s", 4.0, "s", "good and stable without a break for this long", 0.1, 60.0),
       ParamDecl::real("couplant_ml", 0.5, "ml", "couplant dispensed at the start (0: none)", 0.0, 10.0),
+      ParamDecl::real("force_n", 0.0, "N", "contact force regulated while measuring (0: the one MoveForward regulated)", 0.0, 20.0),
+      ParamDecl::real("force_trim_gain_mps_per_ns", 0.03, "m/(N s)", "outer force loop: nominal depth trim rate per N of force error (0: off)", 0.0, 1.0),
+      ParamDecl::real("max_trim_m", 0.04, "m", "bound of that depth trim", 0.0, 0.2),
       ParamDecl::real("max_force_n", 8.0, "N", "force_limit above this force along the normal", 0.5, 50.0),
       ParamDecl::real("lost_threshold_n", 0.3, "N", "contact_lost below this force along the normal", 0.0, 20.0),
       ParamDecl::real("lost_debounce_s", 0.3, "s", "... for this long", 0.0, 5.0),

@@ -31,7 +31,13 @@ class MoveForward final : public StepBase {
     const double force = params().real("force_n");
     // Without a stiffness (a controller that cannot say) aim at the surface
     // plus rigid_depth_m: the probe mount's stroke takes it up.
-    const double depth = k > 1e-6 ? force / k : params().real("rigid_depth_m");
+    // The probe's compliant mount is in series with the admittance: a goal
+    // F / K behind the surface settles at F k_m / (K + k_m) only, so the
+    // depth uses the series compliance 1/K + 1/k_m (k_m = 0: rigid mount).
+    const double km = params().real("mount_stiffness_npm");
+    const double depth = k > 1e-6 ? force * (1.0 / k + (km > 0.0 ? 1.0 / km : 0.0))
+                                  : params().real("rigid_depth_m");
+    trim_ = ForceTrim{};
     yaw_ = ctx.controller().state().nominal.yaw_rad;
     goal_ = bodyForTip(t->position - depth * n, yaw_, ctx.vehicle());
     start_tip_dist_ = tipDistance(*t, tipFromPose(ctx.telemetry().pose, ctx.vehicle()));
@@ -105,7 +111,15 @@ class MoveForward final : public StepBase {
       const double waited = ctx.now_s() - *finished_since_;
       // In contact: done once the goal depth is reached and the force had
       // settle_s to settle, so Measure starts at the regulated force.
-      if (contact_ && waited >= params().real("settle_s")) return StepResult::success();
+      if (contact_ && !trim_.active()) {
+        trim_.start(ctx, params().real("force_n"), params().real("force_trim_gain_mps_per_ns"),
+                    params().real("max_trim_m"));
+      }
+      trim_.update(ctx, t);
+      if (contact_ && waited >= params().real("settle_s")) {
+        ctx.blackboard()[kBbContactForce] = params().real("force_n");
+        return StepResult::success();
+      }
       if (!contact_ && waited > params().real("no_contact_wait_s")) {
         return fail(ctx, "no_contact: reached the goal depth without contact", false);
       }
@@ -117,6 +131,7 @@ class MoveForward final : public StepBase {
 
   enum class Phase { Brisk, Slow };
   Phase phase_ = Phase::Brisk;
+  ForceTrim trim_;
   bool contact_ = false;
   Eigen::Vector3d goal_ = Eigen::Vector3d::Zero();
   double yaw_ = 0.0;
@@ -131,7 +146,7 @@ class MoveForward final : public StepBase {
 
 std::vector<ParamDecl> moveForwardParams() {
   return {
-      ParamDecl::real("force_n", 2.0, "N", "desired contact force (paper: 2 N); depth = force_n / K_n", 0.1, 20.0),
+      ParamDecl::real("force_n", 2.0, "N", "desired contact force (paper: 2 N); depth = force_n (1/K_n + 1/k_mount)", 0.1, 20.0),
       ParamDecl::real("threshold_n", 1.0, "N", "contact when the force along the normal exceeds this", 0.1, 20.0),
       ParamDecl::real("debounce_s", 0.1, "s", "... for this long", 0.0, 2.0),
       ParamDecl::real("approach_speed_mps", 0.25, "m/s", "speed limit down to slow_distance_m", 0.02, 0.5),
@@ -145,6 +160,9 @@ std::vector<ParamDecl> moveForwardParams() {
       ParamDecl::real("max_force_n", 8.0, "N", "force_limit above this force along the normal", 0.5, 50.0),
       ParamDecl::real("settle_s", 1.0, "s", "in contact: force settling time after the move ended", 0.0, 10.0),
       ParamDecl::real("no_contact_wait_s", 1.5, "s", "no_contact this long after the move ended", 0.0, 10.0),
+      ParamDecl::real("mount_stiffness_npm", 250.0, "N/m", "probe mount spring in series with the admittance (Elios-3 UT payload: ~250 N/m); 0: rigid", 0.0, 1e6),
+      ParamDecl::real("force_trim_gain_mps_per_ns", 0.03, "m/(N s)", "outer force loop: nominal depth trim rate per N of force error once in contact at the goal (0: off)", 0.0, 1.0),
+      ParamDecl::real("max_trim_m", 0.04, "m", "bound of that depth trim", 0.0, 0.2),
       ParamDecl::real("rigid_depth_m", 0.02, "m", "goal depth when the controller has no admittance", 0.0, 0.2),
       ParamDecl::real("standoff_m", 0.5, "m", "back-off distance on failure", 0.1, 5.0),
       ParamDecl::real("timeout_s", 40.0, "s", "fails with no_contact after this", 1.0, 600.0),

@@ -1,0 +1,89 @@
+// Private to fast_insertion.cpp: octomap's ray traversal with a visitor.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <octomap/OcTree.h>
+
+namespace aerondt::octomap_ingest::detail {
+
+using octomap::OcTree;
+using octomap::OcTreeKey;
+using octomap::OcTreeNode;
+using octomap::point3d;
+
+/// octomap's OcTreeBaseImpl::computeRayKeys (Amanatides & Woo DDA), verbatim
+/// in its arithmetic so the keys are the same, calling `visit` per free key
+/// instead of filling a KeyRay.
+template <class Visit>
+bool forEachRayKey(const OcTree& t, const point3d& origin, const point3d& end, Visit&& visit) {
+  OcTreeKey key_origin, key_end;
+  if (!t.coordToKeyChecked(origin, key_origin) || !t.coordToKeyChecked(end, key_end)) {
+    return false;
+  }
+  if (key_origin == key_end) return true;
+  visit(key_origin);
+
+  point3d direction = (end - origin);
+  const float length = static_cast<float>(direction.norm());
+  direction /= length;
+
+  int step[3];
+  double t_max[3];
+  double t_delta[3];
+  OcTreeKey current_key = key_origin;
+  const double resolution = t.getResolution();
+  for (unsigned i = 0; i < 3; ++i) {
+    if (direction(i) > 0.0) {
+      step[i] = 1;
+    } else if (direction(i) < 0.0) {
+      step[i] = -1;
+    } else {
+      step[i] = 0;
+    }
+    if (step[i] != 0) {
+      double voxel_border = t.keyToCoord(current_key[i]);
+      voxel_border += static_cast<float>(step[i] * resolution * 0.5);
+      t_max[i] = (voxel_border - origin(i)) / direction(i);
+      t_delta[i] = resolution / std::fabs(direction(i));
+    } else {
+      t_max[i] = std::numeric_limits<double>::max();
+      t_delta[i] = std::numeric_limits<double>::max();
+    }
+  }
+  // The incremental phase with the three axes in registers instead of
+  // indexed arrays (the same comparisons and additions, so the same keys).
+  double tx = t_max[0], ty = t_max[1], tz = t_max[2];
+  const double dx = t_delta[0], dy = t_delta[1], dz = t_delta[2];
+  auto kx = current_key[0], ky = current_key[1], kz = current_key[2];
+  const auto ex = key_end[0], ey = key_end[1], ez = key_end[2];
+  const auto sx = static_cast<octomap::key_type>(step[0]);
+  const auto sy = static_cast<octomap::key_type>(step[1]);
+  const auto sz = static_cast<octomap::key_type>(step[2]);
+  const double len = length;
+  while (true) {
+    if (tx < ty) {
+      if (tx < tz) {
+        kx = static_cast<octomap::key_type>(kx + sx);
+        tx += dx;
+      } else {
+        kz = static_cast<octomap::key_type>(kz + sz);
+        tz += dz;
+      }
+    } else if (ty < tz) {
+      ky = static_cast<octomap::key_type>(ky + sy);
+      ty += dy;
+    } else {
+      kz = static_cast<octomap::key_type>(kz + sz);
+      tz += dz;
+    }
+    if (kx == ex && ky == ey && kz == ez) break;
+    if (std::min(std::min(tx, ty), tz) > len) break;
+    visit(OcTreeKey(kx, ky, kz));
+  }
+  return true;
+}
+
+}  // namespace aerondt::octomap_ingest::detail

@@ -1,0 +1,259 @@
+// `aerondt targets SCAN [--spacing 0.4 | --count N] [--cml cmls.csv]
+// [--images DIR] [--resolution 0.05] --out targets.xml`: loads the scan with
+// the MapSource "octomap_ingest", runs the TargetExtractor "surface_targets"
+// (both from the plugin registry), and writes the targets file a mission
+// reads plus CSV, a PLY with normals (CloudCompare / MeshLab), the rejected
+// candidates (CSV) and a summary of rejections per reason (printed and JSON).
+#include "aerondt/core/deadline.hpp"
+#include "aerondt/interfaces/map_source.hpp"
+#include "aerondt/interfaces/target_extractor.hpp"
+#include "aerondt/map/targets_file.hpp"
+#include "aerondt/plugin/registry.hpp"
+#include "cli_common.hpp"
+#include "subcommand.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace {
+
+struct TargetsArgs {
+  std::string scan;
+  std::string out;
+  double spacing_m = 0.4;
+  int count = 0;
+  std::string cml;
+  std::string images;
+  std::string aruco_dict;
+  double marker_length_m = 0.0;
+  double resolution_m = 0.05;
+  double scale = 1.0;
+  std::string origin;
+  double timeout_s = 600.0;
+  std::string source = "octomap_ingest";
+  std::string extractor = "surface_targets";
+  std::vector<std::string> params;      ///< extractor name=value
+  std::vector<std::string> map_params;  ///< map source name=value
+};
+
+/// Sets name=value on p, validated against the component's declarations.
+void setParam(aerondt::ParamSet& p, const aerondt::plugin::ComponentInfo& info, const std::string& name,
+              const std::string& value) {
+  try {
+    p.setFromText(info.params, name, value);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(fmt::format("{} '{}': {}", aerondt::plugin::toString(info.kind), info.name,
+                                            e.what()));
+  }
+}
+
+void setPairs(aerondt::ParamSet& p, const aerondt::plugin::ComponentInfo& info,
+              const std::vector<std::string>& pairs, const char* option) {
+  for (const auto& kv : pairs) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos) {
+      throw std::invalid_argument(fmt::format("{} '{}': expected name=value", option, kv));
+    }
+    setParam(p, info, kv.substr(0, eq), kv.substr(eq + 1));
+  }
+}
+
+template <class I>
+const aerondt::plugin::ComponentInfo& component(const aerondt::plugin::Registry& reg, const std::string& name) {
+  const aerondt::plugin::ComponentInfo* info = reg.find<I>(name);
+  if (info == nullptr) (void)reg.create<I>(name, {});  // throws, listing what is available
+  return *info;
+}
+
+/// Writes via a temp file and rename, so a reader never sees half a file.
+void writeAtomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary);
+    f << text;
+    if (!f.flush()) throw std::runtime_error("cannot write " + tmp);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+std::string csvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += (c == '"') ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::string targetsCsv(const std::vector<aerondt::Target>& ts) {
+  std::string s = "id,x,y,z,nx,ny,nz,surface,radius_m,ax,ay,az,source,flags\n";
+  for (const auto& t : ts) {
+    const auto flags = t.metadata.count("flags") ? t.metadata.at("flags") : std::string();
+    s += fmt::format("{},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{},{:.6f},{:.6f},{:.6f},{:.6f},{},{}\n",
+                     csvField(t.id), t.position.x(), t.position.y(), t.position.z(), t.normal.x(), t.normal.y(),
+                     t.normal.z(), aerondt::toString(t.surface), t.radius_m, t.axis.x(), t.axis.y(), t.axis.z(),
+                     csvField(t.source), csvField(flags));
+  }
+  return s;
+}
+
+std::string rejectedCsv(const std::vector<aerondt::RejectedCandidate>& rs) {
+  std::string s = "x,y,z,nx,ny,nz,reason,detail\n";
+  for (const auto& r : rs) {
+    s += fmt::format("{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{},{}\n", r.position.x(), r.position.y(),
+                     r.position.z(), r.normal.x(), r.normal.y(), r.normal.z(), csvField(r.reason),
+                     csvField(r.detail));
+  }
+  return s;
+}
+
+/// ASCII PLY, points with normals; `surface` as a scalar field (0 unknown, 1 plane, 2 cylinder).
+std::string targetsPly(const std::vector<aerondt::Target>& ts, const std::string& source) {
+  std::string s = fmt::format(
+      "ply\nformat ascii 1.0\ncomment aerondt targets from {}\nelement vertex {}\n"
+      "property float x\nproperty float y\nproperty float z\n"
+      "property float nx\nproperty float ny\nproperty float nz\n"
+      "property uchar surface\nend_header\n",
+      source, ts.size());
+  for (const auto& t : ts) {
+    s += fmt::format("{:.6f} {:.6f} {:.6f} {:.6f} {:.6f} {:.6f} {}\n", t.position.x(), t.position.y(),
+                     t.position.z(), t.normal.x(), t.normal.y(), t.normal.z(), static_cast<int>(t.surface));
+  }
+  return s;
+}
+
+int runTargets(const TargetsArgs& a) {
+  namespace fs = std::filesystem;
+  using Clock = std::chrono::steady_clock;
+  if (fs::path(a.out).extension() != ".xml") {
+    throw std::invalid_argument("--out '" + a.out + "': expected a file name ending in .xml");
+  }
+  const std::string stem = (fs::path(a.out).parent_path() / fs::path(a.out).stem()).string();
+  auto& h = aerondt::cli::host();
+  aerondt::cli::warnRejected(h);
+  const auto& reg = h.registry();
+  const auto& map_info = component<aerondt::MapSource>(reg, a.source);
+  const auto& ex_info = component<aerondt::TargetExtractor>(reg, a.extractor);
+
+  aerondt::ParamSet mp;
+  setParam(mp, map_info, "resolution_m", fmt::format("{}", a.resolution_m));
+  if (a.scale != 1.0) setParam(mp, map_info, "scale", fmt::format("{}", a.scale));
+  if (!a.origin.empty()) setParam(mp, map_info, "origin", a.origin);
+  setPairs(mp, map_info, a.map_params, "--map-param");
+
+  aerondt::ParamSet ep;
+  setParam(ep, ex_info, "spacing_m", fmt::format("{}", a.spacing_m));
+  if (a.count > 0) setParam(ep, ex_info, "count", std::to_string(a.count));
+  if (!a.cml.empty()) setParam(ep, ex_info, "cml_csv", a.cml);
+  if (!a.images.empty()) setParam(ep, ex_info, "images_dir", a.images);
+  if (!a.aruco_dict.empty()) setParam(ep, ex_info, "aruco_dictionary", a.aruco_dict);
+  if (a.marker_length_m > 0) setParam(ep, ex_info, "aruco_marker_length_m", fmt::format("{}", a.marker_length_m));
+  setPairs(ep, ex_info, a.params, "--param");
+  // Created before the (long) map load, so a bad CML file fails fast.
+  auto extractor = reg.create<aerondt::TargetExtractor>(a.extractor, ep);
+  extractor->activate(aerondt::ComponentContext{});
+
+  const aerondt::Deadline deadline = aerondt::Deadline::in(a.timeout_s);
+  auto source = reg.create<aerondt::MapSource>(a.source, mp);
+  source->activate(aerondt::ComponentContext{});
+  const auto t0 = Clock::now();
+  aerondt::MapLoadResult map;
+  {
+    aerondt::cli::ProgressBar bar("map");
+    map = source->load(a.scan, deadline, bar);
+    bar.finish();
+  }
+  source->deactivate();
+  if (!map.ok || !map.map) {
+    std::cerr << "aerondt targets: error: " << map.reason << "\n";
+    return 1;
+  }
+  const auto t1 = Clock::now();
+  aerondt::ExtractionResult r;
+  {
+    aerondt::cli::ProgressBar bar("targets");
+    r = extractor->extract(*map.map, deadline, bar);
+    bar.finish();
+  }
+  extractor->deactivate();
+  const auto t2 = Clock::now();
+  if (!r.ok) {
+    std::cerr << "aerondt targets: error: " << r.reason << "\n";
+    return 1;
+  }
+
+  writeTargetsFile(a.out, r.targets, a.scan);
+  writeAtomically(stem + ".csv", targetsCsv(r.targets));
+  writeAtomically(stem + ".ply", targetsPly(r.targets, a.scan));
+  writeAtomically(stem + "_rejected.csv", rejectedCsv(r.rejected));
+
+  std::map<std::string, int> by_source, flagged;
+  for (const auto& t : r.targets) {
+    ++by_source[t.source];
+    if (t.metadata.count("flags")) ++flagged[t.source];
+  }
+  std::vector<std::pair<std::string, int>> reasons(r.rejected_by_reason.begin(), r.rejected_by_reason.end());
+  std::stable_sort(reasons.begin(), reasons.end(), [](const auto& x, const auto& y) { return x.second > y.second; });
+  const double load_s = std::chrono::duration<double>(t1 - t0).count();
+  const double extract_s = std::chrono::duration<double>(t2 - t1).count();
+
+  nlohmann::json j;
+  j["scan"] = a.scan;
+  j["targets_file"] = a.out;
+  j["points"] = map.map->cloud.size();
+  j["targets"] = r.targets.size();
+  j["targets_by_source"] = by_source;
+  j["flagged_by_source"] = flagged;
+  j["rejected"] = r.rejected.size();
+  j["rejected_by_reason"] = r.rejected_by_reason;
+  j["note"] = r.reason;
+  j["load_s"] = load_s;
+  j["extract_s"] = extract_s;
+  writeAtomically(stem + "_summary.json", j.dump(2) + "\n");
+
+  std::cout << fmt::format("targets: {} -> {} ({} points, map {:.2f} s, extraction {:.2f} s)\n", a.scan, a.out,
+                           map.map->cloud.size(), load_s, extract_s);
+  for (const auto& [src, n] : by_source) {
+    std::cout << fmt::format("  {:>5} from {}{}\n", n, src,
+                             flagged.count(src) ? fmt::format(" ({} flagged)", flagged.at(src)) : std::string());
+  }
+  if (!r.reason.empty()) std::cout << "  note: " << r.reason << "\n";
+  std::cout << fmt::format("  {} candidates rejected:\n", r.rejected.size());
+  for (const auto& [reason, n] : reasons) std::cout << fmt::format("  {:>5} {}\n", n, reason);
+  std::cout << fmt::format("  wrote {0}.csv, {0}.ply, {0}_rejected.csv, {0}_summary.json\n", stem);
+  return 0;
+}
+
+const aerondt::cli::RegisterSubcommand reg("targets", [](CLI::App& app, int& rc) {
+  auto a = std::make_shared<TargetsArgs>();
+  auto* sub = app.add_subcommand("targets", "Extract UT inspection targets from a scan (.pcd/.ply)");
+  sub->add_option("scan", a->scan, "input scan: .pcd or .ply")->required();
+  sub->add_option("--out,-o", a->out,
+                  "targets file (.xml); beside it: .csv, .ply, _rejected.csv, _summary.json")
+      ->required();
+  auto* spacing = sub->add_option("--spacing", a->spacing_m, "m between targets")->capture_default_str();
+  sub->add_option("--count", a->count, "number of targets, spread over the feasible surface")->excludes(spacing);
+  sub->add_option("--cml", a->cml, "CSV of condition-monitoring locations id,x,y,z[,nx,ny,nz]");
+  sub->add_option("--images", a->images, "directory of images + cameras.json with ArUco markers");
+  sub->add_option("--aruco-dict", a->aruco_dict, "ArUco dictionary (default DICT_4X4_50)");
+  sub->add_option("--marker-length", a->marker_length_m, "ArUco marker side in m (default 0.1)");
+  sub->add_option("--resolution", a->resolution_m, "OctoMap voxel edge in m")->capture_default_str();
+  sub->add_option("--scale", a->scale, "multiply coordinates on reading (0.001: the cloud is in mm)");
+  sub->add_option("--origin", a->origin, "sensor origin \"x y z\" when the file gives none");
+  sub->add_option("--timeout-s", a->timeout_s, "compute time limit, map and extraction")->capture_default_str();
+  sub->add_option("--source", a->source, "MapSource component")->capture_default_str();
+  sub->add_option("--extractor", a->extractor, "TargetExtractor component")->capture_default_str();
+  sub->add_option("--param", a->params, "extractor parameter name=value (repeatable; see `aerondt plugins`)");
+  sub->add_option("--map-param", a->map_params, "map source parameter name=value (repeatable)");
+  aerondt::cli::addPluginPathOption(*sub);
+  sub->callback([a, &rc] { rc = runTargets(*a); });
+});
+
+}  // namespace
