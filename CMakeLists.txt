@@ -16,7 +16,7 @@ option(AERONDT_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
 option(AERONDT_WERROR "Treat warnings in project code as errors" OFF)
 
 include(GNUInstallDirs)
-list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/framework/cmake)
 
 # Build-tree layout mirrors the install tree: lib/libaerondt_framework.so and
 # lib/aerondt/plugins/*.so, so the loader finds plugins relative to itself.
@@ -56,12 +56,12 @@ if(AERONDT_BUILD_TESTS)
 endif()
 
 include(CMakePackageConfigHelpers)
-configure_package_config_file(cmake/aerondtConfig.cmake.in
+configure_package_config_file(framework/cmake/aerondtConfig.cmake.in
   ${CMAKE_BINARY_DIR}/aerondtConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/aerondt)
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/aerondtConfigVersion.cmake
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_BINARY_DIR}/aerondtConfig.cmake ${CMAKE_BINARY_DIR}/aerondtConfigVersion.cmake
-  cmake/AerondtPlugin.cmake cmake/AerondtWarnings.cmake
+  framework/cmake/AerondtPlugin.cmake framework/cmake/AerondtWarnings.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/aerondt)
 install(EXPORT aerondtTargets NAMESPACE aerondt:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/aerondt)

@@ -10,6 +10,7 @@
 #include <tinyxml2.h>
 
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <limits>
 #include <random>
@@ -32,8 +33,14 @@ struct Primitive {
   double radius = 0, half_length = 0;
 };
 
+struct Hint {
+  std::string id;
+  Eigen::Vector3d position, normal;
+};
+
 struct World {
   std::vector<Primitive> prims;
+  std::vector<Hint> hints;  ///< <inspection_point>: on the surface, outward normal
   std::vector<Eigen::Vector3d> scan_poses;
 
   /// Distance from p to the primitive's surface and its outward normal.
@@ -121,6 +128,9 @@ World loadWorld(const std::string& path) {
       q.n = vec(e, "axis").normalized();
       q.radius = e->DoubleAttribute("radius");
       q.half_length = 0.5 * e->DoubleAttribute("length");
+    } else if (tag == "inspection_point") {
+      w.hints.push_back({e->Attribute("id"), vec(e, "position"), vec(e, "normal").normalized()});
+      continue;
     } else if (tag == "scan_pose") {
       w.scan_poses.push_back(vec(e, "position"));
       continue;
@@ -155,14 +165,37 @@ void runWorld(const std::string& name, int rays, std::size_t max_poses, std::siz
     }
   }
   buildOctree(*map, 0.1);
-  const ExtractionResult r = makeExtractor({{"spacing_m", "0.5"}})->extract(*map, Deadline::in(120), {});
+  // The world's inspection hints as condition-monitoring locations, given
+  // 3 cm off the surface and 2 cm sideways (as an inspection database would).
+  const std::string csv = (std::filesystem::temp_directory_path() / ("aerondt_hints_" + name + ".csv")).string();
+  {
+    std::ofstream f(csv);
+    f << "id,x,y,z\n";
+    for (const Hint& h : w.hints) {
+      const Eigen::Vector3d p = h.position + 0.03 * h.normal + 0.02 * h.normal.unitOrthogonal();
+      f << h.id << "," << p.x() << "," << p.y() << "," << p.z() << "\n";
+    }
+  }
+  const ExtractionResult r =
+      makeExtractor({{"spacing_m", "0.5"}, {"cml_csv", csv}})->extract(*map, Deadline::in(120), {});
+  std::filesystem::remove(csv);
   ASSERT_TRUE(r.ok) << r.reason;
   std::cout << name << ": " << map->cloud.size() << " points, " << r.targets.size() << " targets;";
   for (const auto& [k, n] : r.rejected_by_reason) std::cout << " " << k << "=" << n;
   std::cout << "\n";
   EXPECT_GE(r.targets.size(), min_targets);
   int on_pipes = 0;
+  std::size_t hints_found = 0;
   for (const Target& t : r.targets) {
+    if (t.source == "cml") {
+      for (const Hint& h : w.hints) {
+        if (h.id != t.id) continue;
+        // The foot of the given point on the fitted surface: the 3 cm normal
+        // offset is removed, the 2 cm sideways one stays (by design).
+        const Eigen::Vector3d expect = h.position + 0.02 * h.normal.unitOrthogonal();
+        if ((t.position - expect).norm() < 0.01 && angleDeg(t.normal, h.normal) < 5.0) ++hints_found;
+      }
+    }
     Eigen::Vector3d n_true = Eigen::Vector3d::Zero();
     const Primitive* q = nullptr;
     EXPECT_LT(w.nearest(t.position, &n_true, &q), 0.01) << t.id << " at " << t.position.transpose();
@@ -180,6 +213,9 @@ void runWorld(const std::string& name, int rays, std::size_t max_poses, std::siz
     EXPECT_GE(w.nearest(a), 0.25 - 0.005) << t.id;
     for (int k = 0; k <= 10; ++k) EXPECT_GE(w.nearest(a + (b - a) * (k / 10.0)), 0.245) << t.id;
   }
+  // Hints on surfaces the few scan poses used here saw; the rest are occluded.
+  EXPECT_GE(hints_found, w.hints.size() * 6 / 10) << hints_found << " of " << w.hints.size();
+  std::cout << "  " << hints_found << " of " << w.hints.size() << " hints snapped within 1 cm / 5 deg\n";
   if (name == "plant") {
     EXPECT_GE(on_pipes, 4) << "targets on the pipe rack and the tank";
   }

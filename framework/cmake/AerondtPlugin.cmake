@@ -20,7 +20,9 @@ function(aerondt_add_plugin name)
   if(P_SOURCES)
     add_library(aerondt_${name}_obj OBJECT ${P_SOURCES})
     target_link_libraries(aerondt_${name}_obj PUBLIC ${_sdk} ${P_LIBS})
-    set_target_properties(aerondt_${name}_obj PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    # Hidden like the module itself: the only symbol a plugin exports is its entry point.
+    set_target_properties(aerondt_${name}_obj PROPERTIES POSITION_INDEPENDENT_CODE ON
+      CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
     if(COMMAND aerondt_warnings)
       aerondt_warnings(aerondt_${name}_obj)
     endif()
