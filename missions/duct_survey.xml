@@ -3,7 +3,7 @@
      the duct's -x face (plane x = 2.0, z in [1.15, 1.65]) along its length,
      visited nearest first, each retried once on failure. The points avoid the
      ArUco marker at y = -0.30 and keep the cage (0.2 m radius) clear of the
-     rods at y = +-0.45 also while detaching (0.08 m to the left, +y), and off the
+     rods at y = +-0.45 also while detaching (see procedures/inspect.xml), and off the
      side walls (y = +-2.5) when the magnet lets go with a jolt: the
      vehicle passes the rods at the standoff, x ~ 1.23.
        aerondt run missions/duct_survey.xml --out out/duct_survey -->
