@@ -15,7 +15,7 @@
   <Platform component="sim" world="plant" vehicle_overrides="battery_hover_minutes=30"/>
   <Controller component="admittance"/>
   <NdtSensor component="ut_multi_echo"/>
-  <Map component="octomap_ingest" file="../maps/plant.pcd"/>
+  <Map component="octomap_ingest" file="../maps/plant.pcd" resolution_m="0.1"/>
   <Planner component="ompl"/>
 
   <Targets>

@@ -4,15 +4,23 @@
 //
 // Two tests per seed:
 //  - MeetsThePaperTargets: all targets of issue 4 as assertions. DISABLED
-//    while the simulated vehicle misses some of them (measured 2026-12-13 with
-//    the sim's PID inner loop: force 1.41-1.77 N, std 0.23-0.31 N, RMSE y
-//    0.035-0.045 m, detach re-convergence 3.5-4.3 s; everything else met).
-//    The cause is the contact physics, not the test: with the hood clamped
-//    the probe's stick friction 0.27 m ahead of the centre of mass resists
-//    the pitch the vehicle needs to push, and the release of the magnet at
-//    ~7 N pull throws the vehicle sideways. Enable it when they are fixed.
-//  - HoldsTodaysFigures: the targets that are met, at the issue's bounds, and
-//    regression bounds (NOT the targets) at today's level for the others.
+//    while the simulated vehicle misses two of them (measured 2026-12-13,
+//    seeds 1-3: force std 0.26-0.33 N against < 0.2 N, detach re-convergence
+//    2.4-3.3 s against <= 1 s; everything else met). The force std is that
+//    of the observer's estimate, which carries the world's wall turbulence
+//    (0.35 N std, tau 0.15 s, inside the observer's 31.42 rad/s band) on top
+//    of the contact force. The re-convergence is limited by the release
+//    itself: with the hood clamped, the pull of ~7 N needed at the twist the
+//    yaw loop reaches (~10-20 deg, the tip's stick friction 0.27 m ahead of
+//    the centre of mass resists it) saturates the rotors, the vehicle climbs
+//    and drifts sideways on the wall, and the release throws it; the return
+//    re-planned from the actual state at the release keeps the reference on
+//    the vehicle, but braking the throw still takes ~2 s above 5 cm.
+//  - HoldsTodaysFigures: the targets that are met, at the issue's bounds
+//    (now including the force mean, with the depth from the series
+//    stiffness of admittance and probe mount plus the outer force trim, and
+//    RMSE y, with the re-planned return), and regression bounds (NOT the
+//    targets) at today's level for the other two.
 #include "scenario.hpp"
 
 #include <gtest/gtest.h>
@@ -54,9 +62,14 @@ void expectMetTargets(const Flight& run) {
   ASSERT_TRUE(r.allSucceeded()) << (r.failed() ? r.failed()->element + ": " + r.failed()->result.reason : "");
   EXPECT_EQ(m.outcome, "success");
   ASSERT_EQ(m.targets.size(), 1u);
-  // Tracking over the whole procedure no worse than the paper's flight 1 (x, z).
+  // Tracking over the whole procedure no worse than the paper's flight 1.
   EXPECT_LE(m.rmse_m.x(), 0.031);
+  EXPECT_LE(m.rmse_m.y(), 0.026);
   EXPECT_LE(m.rmse_m.z(), 0.051);
+  // Force during measurement: 2 +/- 0.3 N (issue 4). The mean over the
+  // ~4 s window of an estimate with 0.3 N std and ~0.15 s correlation has a
+  // standard error of ~0.06 N, so 0.3 N is a real bound.
+  EXPECT_NEAR(m.measure_force_mean_n, 2.0, 0.3);
   // Probe tip vs target in the duct face plane (odometry), paper: 3-5 cm.
   EXPECT_LT(m.contact_yz_error_m, 0.03);
   // Thickness: the paper's 3 +/- 0.04 mm spread.
@@ -86,11 +99,9 @@ TEST_P(PaperExperiment, HoldsTodaysFigures) {
   expectMetTargets(run);
   const auto& m = run.m();
   // Regression bounds at today's level (see the file comment), not targets.
-  EXPECT_NEAR(m.measure_force_mean_n, 2.0, 0.75);
   EXPECT_LT(m.measure_force_std_n, 0.40);
-  EXPECT_LE(m.rmse_m.y(), 0.06);
   ASSERT_TRUE(std::isfinite(m.detach_reconverge_s)) << "no magnet release seen in truth.csv";
-  EXPECT_LE(m.detach_reconverge_s, 6.0);
+  EXPECT_LE(m.detach_reconverge_s, 4.5);
   EXPECT_LT(run.r.max_truth_force_n, 15.0);  // no impact: the release stays gentle
 }
 
@@ -102,9 +113,7 @@ TEST_P(PaperExperiment, DISABLED_MeetsThePaperTargets) {
   // observer's own noise after its 31.42 rad/s low-pass is a few 0.01 N; the
   // world's wall turbulence (0.35 N std, tau 0.15 s) is what the admittance
   // sees, so 0.2 N is a real bound, not a formality.
-  EXPECT_NEAR(m.measure_force_mean_n, 2.0, 0.3);
   EXPECT_LT(m.measure_force_std_n, 0.2);
-  EXPECT_LE(m.rmse_m.y(), 0.026);
   // Detach: back under 5 cm tracking error within 1 s of the release (truth).
   ASSERT_TRUE(std::isfinite(m.detach_reconverge_s)) << "no magnet release seen in truth.csv";
   EXPECT_LE(m.detach_reconverge_s, 1.0);

@@ -176,7 +176,7 @@ TEST(BuiltinSteps, AreRegisteredWithTimeoutsAndUnits) {
       if (d.type == ParamType::Double) {
         // Units in the names: every numeric attribute ends with its unit.
         const auto u = d.name.substr(d.name.rfind('_') + 1);
-        EXPECT_TRUE(std::set<std::string>({"s", "m", "n", "mps", "mps2", "deg", "dps", "ml"}).count(u))
+        EXPECT_TRUE(std::set<std::string>({"s", "m", "n", "mps", "mps2", "deg", "dps", "ml", "npm", "mpns"}).count(u))
             << name << "." << d.name;
         EXPECT_FALSE(d.help.empty());
       }
@@ -195,7 +195,10 @@ TEST(BuiltinSteps, FullInspectionOnAKinematicVehicle) {
   EXPECT_EQ(rig.ctrl->bias_begin, 1);
   EXPECT_EQ(rig.ctrl->bias_end, 1);
   EXPECT_TRUE(rig.ctrl->state().admittance_enabled);
-  const StepResult mf = rig.run("MoveForward");
+  // The kinematic vehicle's probe is rigid (no mount spring in series).
+  ParamSet rigid;
+  rigid.set("mount_stiffness_npm", 0.0);
+  const StepResult mf = rig.run("MoveForward", rigid);
   ASSERT_EQ(mf.status, StepStatus::Success) << mf.reason;
   // Goal depth force_n / K = 2 / 30 m beyond the surface: the wall spring
   // (30 N/m) then pushes 2 N.

@@ -22,6 +22,10 @@ namespace aerondt::mission::detail {
 
 namespace {
 
+/// Released once the pull falls below this share of its maximum: the hold
+/// gives way at once (the observer's 31 rad/s low-pass halves a step in ~25 ms).
+constexpr double kReleaseShare = 0.5;
+
 class Detach final : public StepBase {
  public:
   explicit Detach(const ParamSet& p) : StepBase("Detach", p, false) {}
@@ -55,14 +59,14 @@ class Detach final : public StepBase {
     const double pull = -forceAlongNormal(ctx, t);
     max_pull_n_ = std::max(max_pull_n_, pull);
     const bool collapsed = max_pull_n_ > params().real("min_hold_pull_n") &&
-                           pull < params().real("release_fraction") * max_pull_n_;
+                           pull < kReleaseShare * max_pull_n_;
     if (!released_ && (collapsed || (dist > params().real("release_distance_m") &&
                                      f < params().real("release_n")))) {
       released_ = true;
       ctx.event("released", "probe free " + std::to_string(dist) + " m from the surface after a pull of " +
                                 std::to_string(max_pull_n_) + " N" +
                                 (max_pull_n_ < params().real("release_n") ? " (no magnetic hold: non-ferromagnetic surface?)" : ""));
-      if (params().real("replan_at_release") > 0.5) {
+      if (params().flag("replan_at_release")) {
         if (auto err = recover(ctx, t)) return fail(ctx, *err);
         returning_ = true;
         return StepResult::running();
@@ -88,28 +92,32 @@ class Detach final : public StepBase {
   std::optional<std::string> recover(MissionContext& ctx, const Target& t) {
     const ControllerState& s = ctx.controller().state();
     const Telemetry& tel = ctx.telemetry();
+    // Start the nominal where the vehicle is, minus the admittance offset, so
+    // p_r = p at the release. It starts at rest: the release throws the
+    // vehicle up and sideways (the hood slid on the wall while the pull
+    // exceeded its clamp) towards the rods around the duct face; a reference
+    // that followed that velocity would carry it into them, one at rest
+    // brakes it at once (measured: no cage contact on three seeds, while
+    // following the velocity touched rod_left and rod_top).
     const Eigen::Vector3d off = s.reference.position - s.nominal.position;
-    const Eigen::Vector3d off_v = s.reference.velocity - s.nominal.velocity;
     trajectory::Waypoint a;
     a.position = tel.pose.position - off;
     a.yaw_rad = s.nominal.yaw_rad;
-    Eigen::Vector3d v0 = tel.twist.linear_world - off_v;
-    // Start from the vehicle's velocity, but never plan beyond Table I's speed.
-    if (v0.norm() > 0.5) v0 *= 0.5 / v0.norm();
-    if (v0.allFinite() && v0.norm() > 1e-3) a.velocity = v0;
     const Pose goal = standoffPose(t, standoff_m_, ctx.vehicle(), yaw0_);
     trajectory::Waypoint b;
     b.position = goal.position;
     b.yaw_rad = a.yaw_rad + std::remainder(goal.yaw_rad() - a.yaw_rad, 2.0 * M_PI);
     trajectory::MinSnapOptions opt;
-    opt.max_vel_mps = 0.5;
-    opt.max_acc_mps2 = params().real("recover_acc_mps2");
+    opt.max_vel_mps = 0.5;  // Table I
+    opt.max_acc_mps2 = std::max(0.25, params().real("recover_acc_mps2"));
     opt.max_yaw_rate_radps = deg2rad(params().real("yaw_rate_dps"));
     const trajectory::MinSnapResult r = trajectory::generateMinSnap({a, b}, opt);
     if (r.ok && !r.trajectory.empty()) {
       ctx.controller().setTrajectory(r.trajectory, ctx.now_s());
       return std::nullopt;
     }
+    ctx.event("warning", "Detach: re-planning from the actual state failed (" + r.reason +
+                             "), returning from the nominal");
     return flyTo(ctx, goal.position, goal.yaw_rad(), MoveLimits{});
   }
 
@@ -138,10 +146,9 @@ std::vector<ParamDecl> detachParams() {
       ParamDecl::real("max_acc_mps2", 0.25, "m/s^2", "trajectory acceleration limit (Table I)", 0.05, 5.0),
       ParamDecl::real("release_n", 1.0, "N", "released when the force estimate norm is below this", 0.05, 20.0),
       ParamDecl::real("release_distance_m", 0.03, "m", "... and the probe tip this far off the surface", 0.0, 1.0),
-      ParamDecl::real("min_hold_pull_n", 2.0, "N", "a pull above this is a magnetic hold ...", 0.1, 20.0),
-      ParamDecl::real("release_fraction", 0.5, "", "... released when the pull falls below this share of its maximum", 0.05, 0.95),
-      ParamDecl::real("replan_at_release", 1.0, "", "1: re-plan the return from the actual state at the release; 0: finish the twist first", 0.0, 1.0),
-      ParamDecl::real("recover_acc_mps2", 1.0, "m/s^2", "acceleration limit of that re-planned return", 0.1, 5.0),
+      ParamDecl::real("min_hold_pull_n", 2.0, "N", "a pull above this is a magnetic hold, released once it falls below half its maximum", 0.1, 20.0),
+      ParamDecl::flag("replan_at_release", true, "re-plan the return from the actual state at the release (false: finish the twist first)"),
+      ParamDecl::real("recover_acc_mps2", 0.25, "m/s^2", "acceleration limit of that re-planned return (at least Table I's 0.25)", 0.25, 5.0),
       ParamDecl::real("timeout_s", 40.0, "s", "fails with stuck after this", 1.0, 600.0),
   };
 }

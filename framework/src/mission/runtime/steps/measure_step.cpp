@@ -48,7 +48,7 @@ class Measure final : public StepBase {
     }
     trim_ = ForceTrim{};
     if (fd > 0.0) {
-      trim_.start(ctx, fd, params().real("force_trim_gain_mps_per_ns"), params().real("max_trim_m"));
+      trim_.start(ctx, fd, params().real("force_trim_mpns"), params().real("max_trim_m"));
     }
     last_reason_ = "no reading";
     readings_ = 0;
@@ -150,7 +150,7 @@ std::vector<ParamDecl> measureParams() {
       ParamDecl::real("hold_s", 4.0, "s", "good and stable without a break for this long", 0.1, 60.0),
       ParamDecl::real("couplant_ml", 0.5, "ml", "couplant dispensed at the start (0: none)", 0.0, 10.0),
       ParamDecl::real("force_n", 0.0, "N", "contact force regulated while measuring (0: the one MoveForward regulated)", 0.0, 20.0),
-      ParamDecl::real("force_trim_gain_mps_per_ns", 0.03, "m/(N s)", "outer force loop: nominal depth trim rate per N of force error (0: off)", 0.0, 1.0),
+      ParamDecl::real("force_trim_mpns", 0.03, "m/(N s)", "outer force loop: nominal depth trim rate per N of force error (0: off)", 0.0, 1.0),
       ParamDecl::real("max_trim_m", 0.04, "m", "bound of that depth trim", 0.0, 0.2),
       ParamDecl::real("max_force_n", 8.0, "N", "force_limit above this force along the normal", 0.5, 50.0),
       ParamDecl::real("lost_threshold_n", 0.3, "N", "contact_lost below this force along the normal", 0.0, 20.0),

@@ -112,7 +112,7 @@ class MoveForward final : public StepBase {
       // In contact: done once the goal depth is reached and the force had
       // settle_s to settle, so Measure starts at the regulated force.
       if (contact_ && !trim_.active()) {
-        trim_.start(ctx, params().real("force_n"), params().real("force_trim_gain_mps_per_ns"),
+        trim_.start(ctx, params().real("force_n"), params().real("force_trim_mpns"),
                     params().real("max_trim_m"));
       }
       trim_.update(ctx, t);
@@ -161,7 +161,7 @@ std::vector<ParamDecl> moveForwardParams() {
       ParamDecl::real("settle_s", 1.0, "s", "in contact: force settling time after the move ended", 0.0, 10.0),
       ParamDecl::real("no_contact_wait_s", 1.5, "s", "no_contact this long after the move ended", 0.0, 10.0),
       ParamDecl::real("mount_stiffness_npm", 250.0, "N/m", "probe mount spring in series with the admittance (Elios-3 UT payload: ~250 N/m); 0: rigid", 0.0, 1e6),
-      ParamDecl::real("force_trim_gain_mps_per_ns", 0.03, "m/(N s)", "outer force loop: nominal depth trim rate per N of force error once in contact at the goal (0: off)", 0.0, 1.0),
+      ParamDecl::real("force_trim_mpns", 0.03, "m/(N s)", "outer force loop: nominal depth trim rate per N of force error once in contact at the goal (0: off)", 0.0, 1.0),
       ParamDecl::real("max_trim_m", 0.04, "m", "bound of that depth trim", 0.0, 0.2),
       ParamDecl::real("rigid_depth_m", 0.02, "m", "goal depth when the controller has no admittance", 0.0, 0.2),
       ParamDecl::real("standoff_m", 0.5, "m", "back-off distance on failure", 0.1, 5.0),
