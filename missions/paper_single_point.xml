@@ -27,7 +27,7 @@
   <Procedure name="inspect">
     <Approach standoff_m="0.5"/>          <!-- state 2: pre-contact waypoint 0.5 m off the surface -->
     <PrepareContact/>                     <!-- state 3: force bias, admittance on -->
-    <MoveForward force_n="2"/>            <!-- state 4: depth = 2 N / K along the normal -->
+    <MoveForward force_n="2"/>            <!-- state 4: depth = 2 N (1/K + 1/k_mount) along the normal, then a slow force trim -->
     <Measure hold_s="3"/>                 <!-- state 5: couplant, good and stable for 3 s -->
     <Detach yaw_deg="60" back_m="0.25" side_m="0.08"/>  <!-- state 6 -->
   </Procedure>

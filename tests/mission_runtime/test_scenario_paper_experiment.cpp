@@ -6,7 +6,7 @@
 //  - MeetsThePaperTargets: all targets of issue 4 as assertions. DISABLED
 //    while the simulated vehicle misses two of them (measured 2026-12-13,
 //    seeds 1-3: force std 0.26-0.33 N against < 0.2 N, detach re-convergence
-//    2.4-3.3 s against <= 1 s; everything else met). The force std is that
+//    2.3-2.4 s against <= 1 s; everything else met). The force std is that
 //    of the observer's estimate, which carries the world's wall turbulence
 //    (0.35 N std, tau 0.15 s, inside the observer's 31.42 rad/s band) on top
 //    of the contact force. The re-convergence is limited by the release
@@ -15,7 +15,9 @@
 //    the centre of mass resists it) saturates the rotors, the vehicle climbs
 //    and drifts sideways on the wall, and the release throws it; the return
 //    re-planned from the actual state at the release keeps the reference on
-//    the vehicle, but braking the throw still takes ~2 s above 5 cm.
+//    the vehicle, but the throw (~0.9 m/s up, ~0.4 m/s sideways) still
+//    overshoots it by ~15 cm and the lateral loop needs ~2 s to settle
+//    under 5 cm.
 //  - HoldsTodaysFigures: the targets that are met, at the issue's bounds
 //    (now including the force mean, with the depth from the series
 //    stiffness of admittance and probe mount plus the outer force trim, and
@@ -101,7 +103,7 @@ TEST_P(PaperExperiment, HoldsTodaysFigures) {
   // Regression bounds at today's level (see the file comment), not targets.
   EXPECT_LT(m.measure_force_std_n, 0.40);
   ASSERT_TRUE(std::isfinite(m.detach_reconverge_s)) << "no magnet release seen in truth.csv";
-  EXPECT_LE(m.detach_reconverge_s, 4.5);
+  EXPECT_LE(m.detach_reconverge_s, 3.5);
   EXPECT_LT(run.r.max_truth_force_n, 15.0);  // no impact: the release stays gentle
 }
 

@@ -1,15 +1,15 @@
 // Detach (paper state 6): yaw by yaw_deg while moving back_m away from the
 // surface and side_m sideways (the paper found this releases the Elios-3's
 // magnetic hood most easily), then to the standoff facing the target again.
-// At the release (the pull estimate collapses, or the probe is off the
-// surface with no force left) the return to the standoff is re-planned from
-// the ACTUAL state: position and velocity minus the admittance offset, so
-// the compliant reference p_r starts on the vehicle instead of where the
-// nominal went while the magnet held it (the vehicle is thrown a little by
-// the release; chasing the old reference is what made the re-convergence
-// slow). Success when released and back at the standoff; "stuck" if that
-// does not happen within timeout_s (the vehicle then keeps pulling gently at
-// the standoff reference, never pushing).
+// At the release (the pull estimate collapses to half its maximum, or the
+// probe is off the surface with no force left) the return to the standoff
+// is re-planned from the ACTUAL position (minus the admittance offset, so
+// the compliant reference p_r starts on the vehicle) instead of chasing the
+// nominal the vehicle left while the magnet held it and the release threw
+// it; the admittance is switched off then (the probe is free). Success when
+// released and back at the standoff; "stuck" if that does not happen within
+// timeout_s (the vehicle then keeps pulling gently at the standoff
+// reference, never pushing).
 #include "step_base.hpp"
 #include "steps.hpp"
 
@@ -113,6 +113,12 @@ class Detach final : public StepBase {
     opt.max_yaw_rate_radps = deg2rad(params().real("yaw_rate_dps"));
     const trajectory::MinSnapResult r = trajectory::generateMinSnap({a, b}, opt);
     if (r.ok && !r.trajectory.empty()) {
+      // The probe is free: no contact to be compliant with. Without this the
+      // observer's transient after the throw (a few N while the vehicle
+      // tilts hard) would keep moving p_r. The controller hands the offset
+      // over smoothly (it decays with admittance_release_tau_s), so p_r
+      // still starts on the vehicle.
+      if (params().flag("admittance_off_at_release")) ctx.controller().enableAdmittance(false);
       ctx.controller().setTrajectory(r.trajectory, ctx.now_s());
       return std::nullopt;
     }
@@ -148,6 +154,7 @@ std::vector<ParamDecl> detachParams() {
       ParamDecl::real("release_distance_m", 0.03, "m", "... and the probe tip this far off the surface", 0.0, 1.0),
       ParamDecl::real("min_hold_pull_n", 2.0, "N", "a pull above this is a magnetic hold, released once it falls below half its maximum", 0.1, 20.0),
       ParamDecl::flag("replan_at_release", true, "re-plan the return from the actual state at the release (false: finish the twist first)"),
+      ParamDecl::flag("admittance_off_at_release", true, "switch the admittance off at the release (the probe is free)"),
       ParamDecl::real("recover_acc_mps2", 0.25, "m/s^2", "acceleration limit of that re-planned return (at least Table I's 0.25)", 0.25, 5.0),
       ParamDecl::real("timeout_s", 40.0, "s", "fails with stuck after this", 1.0, 600.0),
   };

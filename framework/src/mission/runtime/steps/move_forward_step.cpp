@@ -1,7 +1,13 @@
 // Move Forward / Contact (paper state 4): a slow minimum-snap move along the
-// inward normal to a goal depth beyond the surface of force_n / K_n, K_n the
-// admittance stiffness along the normal, so that the steady-state contact
-// force is the desired one (paper, "System Evaluation"). Contact is detected
+// inward normal to a goal depth beyond the surface of force_n (1/K_n + 1/k_m),
+// K_n the admittance stiffness along the normal and k_m the probe mount's
+// spring in series with it, so that the steady-state contact force is the
+// desired one (paper, "System Evaluation": depth from the desired force and
+// the virtual stiffness; with a compliant mount F/K alone settles at
+// F k_m / (K + k_m), 1.79 N instead of 2 N on the Elios-3). Once at the goal
+// in contact, a slow outer loop (ForceTrim, maneuvers.hpp) trims the depth
+// so the estimated normal force converges to force_n despite friction and
+// pitch; Measure keeps it running. Contact is detected
 // when the estimated force along the normal exceeds threshold_n for
 // debounce_s; the step succeeds once in contact the move has ended and the
 // force had settle_s to settle, so Measure starts at the regulated force.
