@@ -15,6 +15,13 @@
   <Platform component="sim" world="plant" vehicle_overrides="battery_hover_minutes=30"/>
   <Controller component="admittance"/>
   <NdtSensor component="ut_multi_echo"/>
+  <!-- 10 cm voxels: the scan (200k points from 7 poses, each over a +-60 deg
+       band) has about 2.6k rays per steradian a pose, 2 cm between rays per
+       metre of range, so beyond ~2.5 m rays miss 5 cm voxels and leave them
+       unknown (3 % of the aisles, scattered, plus the blind cone under the
+       entry pose right above the start). With unknown = occupied no 0.35 m
+       sphere (cage + margin) fit at 5 cm: only 51 % of the rack aisle and 33 %
+       of the tank aisle, and not the start; at 10 cm, 99 % of both. -->
   <Map component="octomap_ingest" file="../maps/plant.pcd" resolution_m="0.1"/>
   <Planner component="ompl"/>
 
@@ -52,10 +59,10 @@
     <TimeBudget max_s="3600"/>
   </Guards>
 
-  <Include file="procedures/inspect.xml"/>
+  <Include file="procedures/inspect_plant.xml"/>
 
   <ForEachTarget order="optimized" on_failure="retry" attempts="2">
-    <Call procedure="inspect"/>
+    <Call procedure="inspect_plant"/>
   </ForEachTarget>
   <ReturnHome/>
 </Mission>

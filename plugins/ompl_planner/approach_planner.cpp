@@ -4,9 +4,7 @@
 #include <octomap/OcTree.h>
 
 #include <chrono>
-#include <algorithm>
 #include <cmath>
-#include <limits>
 #include <sstream>
 
 namespace aerondt::ompl_planner {
@@ -32,31 +30,6 @@ double trajectoryLength(const SampledTrajectory& t) {
     l += (t.samples[k].position - t.samples[k - 1].position).norm();
   }
   return l;
-}
-
-/// Straight rest-to-rest segment a -> b (quintic time law s = 10t^3 - 15t^4 +
-/// 6t^5, peak speed 1.875 L / T kept at or below v_max), constant yaw.
-SampledTrajectory straightSegment(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                  double yaw_rad, double v_max, double dt_s) {
-  SampledTrajectory t;
-  t.dt_s = dt_s;
-  const double len = (b - a).norm();
-  const double dur = std::max(1.0, 1.875 * len / std::max(v_max, 1e-3));
-  const int n = std::max(2, static_cast<int>(std::ceil(dur / dt_s)) + 1);
-  const double T = dt_s * (n - 1);
-  for (int k = 0; k < n; ++k) {
-    const double u = std::min(1.0, k * dt_s / T);
-    const double s = u * u * u * (10 - 15 * u + 6 * u * u);
-    const double ds = 30 * u * u * (1 - u) * (1 - u) / T;
-    const double dds = 60 * u * (1 - u) * (1 - 2 * u) / (T * T);
-    ReferenceState st;
-    st.position = a + s * (b - a);
-    st.velocity = ds * (b - a);
-    st.acceleration = dds * (b - a);
-    st.yaw_rad = yaw_rad;
-    t.samples.push_back(st);
-  }
-  return t;
 }
 
 }  // namespace
@@ -195,56 +168,6 @@ PlanResult OmplApproachPlanner::plan(const Pose& start_pose, const Pose& goal_po
     return finish(PlanStatus::InvalidStart, "start " + fmtVec(start) + " is outside the map");
   }
   if (!checker_->sphereFree(start, rad)) {
-    // The vehicle is physically at the start, e.g. just detached from a wall
-    // and still inside the clearance margin: back out along a straight
-    // segment that never gets closer to anything than the start already is
-    // (its swept sphere of the start's clearance minus 2 cm is free), to the
-    // nearest point where the full cage + margin is free, then plan from
-    // there. Deeper than that (clearance under 5 cm) stays InvalidStart.
-    const double c0 = checker_->clearance(start, rad);
-    if (config_.escape_start_margin && c0 >= 0.05 && !escaping_) {
-      const double step = std::max(0.5 * map_->octree->getResolution(), 0.02);
-      const double max_len = 2.0 * rad + step;
-      Eigen::Vector3d best = start;
-      double best_len = std::numeric_limits<double>::infinity();
-      for (int dx = -1; dx <= 1; ++dx) {
-        for (int dy = -1; dy <= 1; ++dy) {
-          for (int dz = -1; dz <= 1; ++dz) {
-            if (dx == 0 && dy == 0 && dz == 0) continue;
-            const Eigen::Vector3d d = Eigen::Vector3d(dx, dy, dz).normalized();
-            for (double l = step; l <= max_len && l < best_len; l += step) {
-              const Eigen::Vector3d e = start + l * d;
-              if (!bounds_.contains(e) || !checker_->sphereFree(e, rad)) continue;
-              if (checker_->capsuleFree(start, e, c0 - 0.02)) {
-                best = e;
-                best_len = l;
-              }
-              break;
-            }
-          }
-        }
-      }
-      if (std::isfinite(best_len)) {
-        Pose via = start_pose;
-        via.position = best;
-        escaping_ = true;
-        PlanResult rest = plan(via, goal_pose, deadline);
-        escaping_ = false;
-        if (!rest.ok()) return finish(rest.status, "after backing out of the start's margin to " +
-                                                       fmtVec(best) + ": " + rest.reason);
-        SampledTrajectory out = straightSegment(start, best, start_pose.yaw_rad(),
-                                                config_.smooth.min_snap.max_vel_mps * 0.5,
-                                                rest.trajectory.dt_s);
-        for (std::size_t k = 1; k < rest.trajectory.samples.size(); ++k) {
-          out.samples.push_back(rest.trajectory.samples[k]);
-        }
-        r.waypoints = {start};
-        r.waypoints.insert(r.waypoints.end(), rest.waypoints.begin(), rest.waypoints.end());
-        r.trajectory = std::move(out);
-        r.length_m = best_len + rest.length_m;
-        return finish(PlanStatus::Success, "");
-      }
-    }
     return finish(PlanStatus::InvalidStart,
                   "start " + fmtVec(start) + " in collision: clearance " +
                       fmtNum(checker_->clearance(start, rad)) + " m < " + fmtNum(rad) +

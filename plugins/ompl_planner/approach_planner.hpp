@@ -32,10 +32,6 @@ struct PlannerConfig {
   bool lattice_search = true;     ///< also try lattice A* (shorter route wins)
   double lattice_time_s = 0.05;
   unsigned seed = 1;
-  /// Start inside the clearance margin (not deeper than 5 cm): back out in a
-  /// straight line to free space first (approach_planner.cpp). Off: such a
-  /// start is InvalidStart, as the mission's MinClearance guard also rejects it.
-  bool escape_start_margin = false;
 };
 
 [[nodiscard]] std::vector<ParamDecl> plannerParams();
@@ -62,7 +58,6 @@ class OmplApproachPlanner final : public ApproachPlanner {
   Eigen::AlignedBox3d bounds_;
   FreeSpaceComponents components_;
   LatticeSearch lattice_;
-  bool escaping_ = false;  ///< inside plan() from the backed-out start
 };
 
 }  // namespace aerondt::ompl_planner
