@@ -11,6 +11,11 @@
   <Platform component="sim" world="paper_duct"/>
   <Controller component="admittance"/>
   <NdtSensor component="ut_multi_echo"/>
+  <!-- The scan of the room (aerondt sim scan paper_duct) as a 5 cm OctoMap;
+       approaches between points are planned with OMPL + FCL on it, unknown
+       space counted as occupied. -->
+  <Map component="octomap_ingest" file="../maps/paper_duct.pcd" resolution_m="0.05"/>
+  <Planner component="ompl"/>
 
   <Targets>
     <Target id="duct_a" position="2.0  0.00 1.40" normal="-1 0 0" surface="plane"/>

@@ -99,6 +99,14 @@ TEST(DuctSurvey, MeasuresEveryReachableTargetAndReportsTheUnreachable) {
   }
   EXPECT_GT(rows, 1000);
   EXPECT_EQ(collisions, 0);
+
+  // Issue 7: the approaches between targets came from the planner (the
+  // mission declares <Map> and <Planner>): one "plan" event per flown target.
+  std::ifstream events(out / "events.jsonl");
+  ASSERT_TRUE(events.good());
+  int planned = 0;
+  while (std::getline(events, line)) planned += line.find("\"kind\":\"plan\"") != std::string::npos;
+  EXPECT_GE(planned, static_cast<int>(loaded.mission->targets.listed.size()));
 }
 
 }  // namespace
