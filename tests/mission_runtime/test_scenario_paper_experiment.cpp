@@ -46,12 +46,13 @@ Flight fly(unsigned seed) {
   const auto& m = run.r.metrics;
   std::printf("%s", describe(run.r).c_str());
   std::printf(
-      "seed %u: rmse %.4f %.4f %.4f m, yz %.4f m, force %.3f +- %.3f N (p2p %.3f), good %.3f, "
+      "seed %u: rmse %.4f %.4f %.4f m, yz %.4f m, force %.3f +- %.3f N (p2p %.3f, true contact "
+      "std %.3f), good %.3f, "
       "thickness %.4f / truth %.4f mm, reconverge %.3f s, max force %.2f N (truth %.2f), "
       "cpu %.2f s for %.1f s simulated\n",
       seed, m.rmse_m.x(), m.rmse_m.y(), m.rmse_m.z(), m.contact_yz_error_m,
       m.measure_force_mean_n, m.measure_force_std_n, m.measure_force_p2p_n,
-      m.good_stable_fraction, m.thickness_mm, m.thickness_truth_mm, m.detach_reconverge_s,
+      m.measure_force_truth_std_n, m.good_stable_fraction, m.thickness_mm, m.thickness_truth_mm, m.detach_reconverge_s,
       m.max_force_n, run.r.max_truth_force_n, run.r.cpu_s, run.r.sim_s);
   return run;
 }

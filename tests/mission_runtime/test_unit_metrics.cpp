@@ -75,7 +75,7 @@ Synthetic makeRun() {
       f["ndt_good_stable"] = (i % 10 == 0) ? 0.0 : 1.0;
       g["in_contact"] = 1;
       g["thickness_truth_mm"] = 3.0;
-      g["fx"] = -2.0;
+      g["fx"] = (i % 4 < 2) ? -1.7 : -2.3;  // true contact 2.0 +- 0.3 N
     }
     g["magnet_attached"] = (t < 6.5) && t >= 4 ? 1.0 : 0.0;
     s.flight.push_back(f);
@@ -111,6 +111,8 @@ TEST(Metrics, KnownAnswersFromSyntheticFiles) {
   EXPECT_NEAR(m.measure_force_mean_n, 2.0, 1e-9);
   EXPECT_NEAR(m.measure_force_std_n, 0.1, 1e-9);
   EXPECT_NEAR(m.measure_force_p2p_n, 0.2, 1e-9);
+  EXPECT_NEAR(m.targets.at(0).measure_force_truth_mean_n, 2.0, 1e-9);
+  EXPECT_NEAR(m.measure_force_truth_std_n, 0.3, 1e-9);
   EXPECT_NEAR(m.contact_yz_error_m, 0.005, 1e-9);
   EXPECT_NEAR(m.good_stable_fraction, 0.9, 1e-9);
   EXPECT_NEAR(m.thickness_mm, 3.01, 1e-12);
@@ -129,7 +131,7 @@ TEST(Metrics, KnownAnswersFromSyntheticFiles) {
   EXPECT_EQ(j.at("outcome").get<std::string>(), "success");
   for (const char* k : {"contact_yz_error_m", "measure_force_mean_n", "measure_force_std_n",
                         "good_stable_fraction", "thickness_mm", "thickness_truth_mm",
-                        "detach_reconverge_s", "max_force_n"}) {
+                        "detach_reconverge_s", "max_force_n", "measure_force_truth_std_n"}) {
     EXPECT_TRUE(j.contains(k)) << k;
   }
 }

@@ -5,8 +5,9 @@
 //   (RRTConnect, discrete motion checks at OMPL's default resolution,
 //   PathSimplifier::simplifyMax) and InformedRRT* given 1 s (path length
 //   reference); every trajectory checked against occupied and unknown space.
-//   tour: 200 random targets against nearest neighbour and a long run of the
-//   same search; 12-target sets against the exact optimum.
+//   tour: 200 random targets against nearest neighbour, a long run of the
+//   same search and the Held-Karp lower bound; 12-target sets against the
+//   exact optimum.
 // Run: bench_planner [--benchmark_filter=...]; AERONDT_BENCH_MAP=file.pcd|.bt
 // picks another map.
 #include "aerondt/map/collision_checker.hpp"
@@ -399,10 +400,80 @@ void BM_Tour200(benchmark::State& state) {
 }
 BENCHMARK(BM_Tour200)->Unit(benchmark::kMillisecond);
 
+/// Held-Karp lower bound on the closed tour through `home` and the points
+/// (home is start and end): the best 1-tree bound over node penalties found
+/// by subgradient ascent (Held & Karp 1971, step rule of Volgenant &
+/// Jonker). Every tour is at least this long, so tour / bound - 1 bounds the
+/// distance to the true optimum from above.
+double heldKarpBound(const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d& home) {
+  std::vector<Eigen::Vector3d> v{home};
+  v.insert(v.end(), pts.begin(), pts.end());
+  const std::size_t n = v.size();
+  std::vector<double> d(n * n);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j) d[i * n + j] = (v[i] - v[j]).norm();
+  std::vector<double> pi(n, 0.0), key(n), last_deg(n, 0.0);
+  std::vector<int> deg(n), parent(n);
+  std::vector<char> in(n);
+  double best = 0.0, step = 0.0;
+  const int iterations = 20000;
+  for (int it = 0; it < iterations; ++it) {
+    // Minimum spanning tree on nodes 1..n-1 (Prim, O(n^2)) with w_ij + pi_i + pi_j.
+    std::fill(in.begin(), in.end(), 0);
+    std::fill(deg.begin(), deg.end(), 0);
+    std::fill(key.begin(), key.end(), 1e300);
+    key[1] = 0.0;
+    parent[1] = -1;
+    double w = 0.0;
+    for (std::size_t k = 1; k < n; ++k) {
+      std::size_t u = 0;
+      double bk = 1e301;
+      for (std::size_t i = 1; i < n; ++i)
+        if (!in[i] && key[i] < bk) bk = key[i], u = i;
+      in[u] = 1;
+      w += key[u];
+      if (parent[u] >= 0) ++deg[u], ++deg[static_cast<std::size_t>(parent[u])];
+      for (std::size_t i = 1; i < n; ++i) {
+        const double c = d[u * n + i] + pi[u] + pi[i];
+        if (!in[i] && c < key[i]) key[i] = c, parent[i] = static_cast<int>(u);
+      }
+    }
+    // Node 0 (home) joins with its two cheapest edges.
+    std::size_t a = 1, b = 2;
+    auto c0 = [&](std::size_t i) { return d[i] + pi[0] + pi[i]; };
+    if (c0(b) < c0(a)) std::swap(a, b);
+    for (std::size_t i = 3; i < n; ++i) {
+      if (c0(i) < c0(a)) b = a, a = i;
+      else if (c0(i) < c0(b)) b = i;
+    }
+    w += c0(a) + c0(b);
+    deg[0] = 2, ++deg[a], ++deg[b];
+    double sum_pi = 0.0, norm2 = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      sum_pi += pi[i];
+      norm2 += (deg[i] - 2.0) * (deg[i] - 2.0);
+    }
+    const double bound = w - 2.0 * sum_pi;
+    best = std::max(best, bound);
+    if (norm2 == 0.0) break;  // the 1-tree is a tour: optimal
+    if (it == 0) step = 0.01 * bound / static_cast<double>(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double g = deg[i] - 2.0;
+      pi[i] += step * (0.7 * g + 0.3 * last_deg[i]);
+      last_deg[i] = g;
+    }
+    if (it % 200 == 199) step *= 0.85;
+  }
+  return best;
+}
+
 /// Ten instances: the 100 ms tour against nearest neighbour and against a
 /// long run (100000 kicks, no deadline) of the same search.
+/// Each is also set against the Held-Karp lower bound (heldKarpBound): how
+/// far the tour, and nearest neighbour, can be from the true optimum.
 void BM_Tour200Quality(benchmark::State& state) {
   double vs_nn = 0, vs_long = 0, worst_long = 0, min_vs_nn = 1e9, t_max_ms = 0;
+  double vs_hk = 0, worst_hk = 0, nn_vs_hk = 0, nn_vs_hk_min = 1e9;
   const int sets = 10;
   const bool surfaces = state.range(0) == 1;
   for (auto _ : state) {
@@ -418,9 +489,19 @@ void BM_Tour200Quality(benchmark::State& state) {
       const planning::TourResult longrun = planning::orderTour(pts, lo);
       const double a = 100.0 * (1.0 - r.length_m / r.nearest_neighbour_length_m);
       const double b = 100.0 * (r.length_m / longrun.length_m - 1.0);
+      const double hk = heldKarpBound(pts, *o.start);
+      const double c = 100.0 * (r.length_m / hk - 1.0);
+      // The most any tour can be shorter than NN: 1 - bound / NN.
+      const double nn_room = 100.0 * (1.0 - hk / r.nearest_neighbour_length_m);
       std::printf("  tour 200 #%d: %.1f m, NN %.1f m (%.1f%% shorter), long run %.1f m "
-                  "(%.2f%% above), %d kicks\n",
-                  s, r.length_m, r.nearest_neighbour_length_m, a, longrun.length_m, b, r.kicks);
+                  "(%.2f%% above), Held-Karp bound %.1f m (%.2f%% above; no tour can be more "
+                  "than %.1f%% shorter than NN), %d kicks\n",
+                  s, r.length_m, r.nearest_neighbour_length_m, a, longrun.length_m, b, hk, c,
+                  nn_room, r.kicks);
+      vs_hk += c / sets;
+      worst_hk = std::max(worst_hk, c);
+      nn_vs_hk += nn_room / sets;
+      nn_vs_hk_min = std::min(nn_vs_hk_min, nn_room);
       vs_nn += a / sets;
       vs_long += b / sets;
       min_vs_nn = std::min(min_vs_nn, a);
@@ -432,6 +513,12 @@ void BM_Tour200Quality(benchmark::State& state) {
   state.counters["above_longrun_pct_mean"] = vs_long;
   state.counters["above_longrun_pct_max"] = worst_long;
   state.counters["time_max_ms"] = t_max_ms;
+  state.counters["above_held_karp_pct_mean"] = vs_hk;
+  state.counters["above_held_karp_pct_max"] = worst_hk;
+  std::printf("tour 200 %s: %.2f%% above the Held-Karp lower bound on average (max %.2f%%); "
+              "the bound allows at most %.1f%% shorter than nearest neighbour on average (min %.1f%%)\n",
+              surfaces ? "on plant surfaces" : "uniform in the hall", vs_hk, worst_hk, nn_vs_hk,
+              nn_vs_hk_min);
   std::printf("tour 200 %s (10 sets, 100 ms deadline): %.1f%% shorter than nearest neighbour on "
               "average (min %.1f%%), %.2f%% above the long run on average (max %.2f%%), "
               "slowest %.0f ms wall\n",

@@ -33,7 +33,8 @@ struct TargetMetrics {
   double measure_force_mean_n = 0.0;    ///< force estimate along the normal, Measure state
   double measure_force_std_n = 0.0;
   double measure_force_p2p_n = 0.0;     ///< peak to peak: oscillation indicator
-  double measure_force_truth_mean_n = 0.0;
+  double measure_force_truth_mean_n = 0.0;  ///< simulator's contact force along the normal
+  double measure_force_truth_std_n = 0.0;   ///< ... its std: what the probe felt (NaN without truth)
   double good_stable_fraction = 0.0;    ///< share of the Measure state with a good+stable reading
   double thickness_mm = 0.0;
   double thickness_truth_mm = 0.0;
@@ -52,6 +53,7 @@ struct ExperimentMetrics {
   double measure_force_mean_n = 0.0;
   double measure_force_std_n = 0.0;
   double measure_force_p2p_n = 0.0;
+  double measure_force_truth_std_n = 0.0;  ///< true contact force std (simulation only)
   double good_stable_fraction = 0.0;
   double thickness_mm = 0.0;
   double thickness_truth_mm = 0.0;

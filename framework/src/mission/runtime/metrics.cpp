@@ -211,6 +211,7 @@ ExperimentMetrics computeMetrics(const std::string& dir, const MetricsOptions& o
                                        : *std::max_element(fn.begin(), fn.end()) -
                                              *std::min_element(fn.begin(), fn.end());
     t.measure_force_truth_mean_n = meanOf(ftruth);
+    t.measure_force_truth_std_n = truth ? stdOf(ftruth) : kNaN;
     t.contact_yz_error_m = meanOf(yz);
     t.contact_yz_error_max_m = yz.empty() ? kNaN : *std::max_element(yz.begin(), yz.end());
     t.good_stable_fraction = fn.empty() ? 0.0 : static_cast<double>(good) / static_cast<double>(fn.size());
@@ -249,6 +250,7 @@ ExperimentMetrics computeMetrics(const std::string& dir, const MetricsOptions& o
   m.measure_force_mean_n = overMeasured(ts, [](const TargetMetrics& t) { return t.measure_force_mean_n; });
   m.measure_force_std_n = overMeasured(ts, [](const TargetMetrics& t) { return t.measure_force_std_n; });
   m.measure_force_p2p_n = overMeasured(ts, [](const TargetMetrics& t) { return t.measure_force_p2p_n; });
+  m.measure_force_truth_std_n = overMeasured(ts, [](const TargetMetrics& t) { return t.measure_force_truth_std_n; });
   m.good_stable_fraction = overMeasured(ts, [](const TargetMetrics& t) { return t.good_stable_fraction; });
   m.thickness_mm = overMeasured(ts, [](const TargetMetrics& t) { return t.thickness_mm; });
   m.thickness_truth_mm = overMeasured(ts, [](const TargetMetrics& t) { return t.thickness_truth_mm; });
@@ -284,6 +286,7 @@ std::string metricsToJson(const ExperimentMetrics& m) {
   j["measure_force_mean_n"] = num(m.measure_force_mean_n);
   j["measure_force_std_n"] = num(m.measure_force_std_n);
   j["measure_force_p2p_n"] = num(m.measure_force_p2p_n);
+  j["measure_force_truth_std_n"] = num(m.measure_force_truth_std_n);
   j["good_stable_fraction"] = num(m.good_stable_fraction);
   j["thickness_mm"] = num(m.thickness_mm);
   j["thickness_truth_mm"] = num(m.thickness_truth_mm);
@@ -306,6 +309,7 @@ std::string metricsToJson(const ExperimentMetrics& m) {
                   {"measure_force_std_n", num(t.measure_force_std_n)},
                   {"measure_force_p2p_n", num(t.measure_force_p2p_n)},
                   {"measure_force_truth_mean_n", num(t.measure_force_truth_mean_n)},
+                  {"measure_force_truth_std_n", num(t.measure_force_truth_std_n)},
                   {"good_stable_fraction", num(t.good_stable_fraction)},
                   {"thickness_mm", num(t.thickness_mm)},
                   {"thickness_truth_mm", num(t.thickness_truth_mm)},
