@@ -71,6 +71,11 @@ void ContactController::endBiasEstimation() {
   state_.force_estimate_world = observer_.estimate();
 }
 
+void ContactController::forgetForceEstimate() {
+  observer_.forget();
+  state_.force_estimate_world = observer_.estimate();
+}
+
 void ContactController::initFromTelemetry(const Telemetry& tel) {
   if (initialized_ || !tel.pose.position.allFinite()) return;
   hold_ = ReferenceState{};

@@ -39,6 +39,7 @@ class ContactController final : public InteractionController {
   void enableAdmittance(bool on) override;
   void beginBiasEstimation() override;
   void endBiasEstimation() override;
+  void forgetForceEstimate() override;
 
   void updateEstimator(const Telemetry& tel) override;
   void updateReference(double t_s) override;

@@ -30,6 +30,12 @@ void ForceObserver::reset() {
   estimate_ = clampNorm(-bias_, cfg_.saturation_n);
 }
 
+void ForceObserver::forget() {
+  observer_ = bias_;
+  filtered_ = bias_;
+  estimate_.setZero();
+}
+
 void ForceObserver::update(const Telemetry& tel) {
   // Without a thrust model the estimate would be the whole weight: report
   // nothing rather than a 20 N phantom that the PD would feed forward.

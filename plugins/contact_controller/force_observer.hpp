@@ -38,6 +38,9 @@ class ForceObserver {
   void configure(const ObserverConfig& cfg);
   /// Forgets the estimate (not the bias).
   void reset();
+  /// Takes the external force as zero now: the filters restart at the bias,
+  /// so the estimate is 0 and follows new forces with the usual lag.
+  void forget();
   /// One observer step of dt. <= 1 us, no allocation; non-finite input is skipped,
   /// and without a thrust coefficient (c_f <= 0) the estimate stays at -bias (0).
   void update(const Telemetry& tel);

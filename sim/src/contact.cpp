@@ -18,6 +18,7 @@ void ContactModel::detach() {
   s_.magnet_attached = false;
   attached_primitive_ = -1;
   anchored_ = false;
+  magnet_armed_ = false;  // re-attaches only once the probe has left the surface
 }
 
 void ContactModel::compute(const World& world, const BodyState& x, double dt) {
@@ -72,6 +73,7 @@ void ContactModel::probe(const World& world, const BodyState& x, const Eigen::Ma
   s_.tangential_force_n = 0.0;
   s_.peel_load_n = 0.0;
   s_.release_force_n = 0.0;
+  s_.pry_moment_nm = 0.0;
 
   if (s_.magnet_attached) {
     const Primitive& pa = world.primitives[static_cast<std::size_t>(attached_primitive_)];
@@ -104,7 +106,8 @@ void ContactModel::probe(const World& world, const BodyState& x, const Eigen::Ma
 
   // Magnet attraction before touch, attachment on touch.
   const bool magnetic = pr.material.ferromagnetic && p_.magnet_attract_n > 0.0;
-  if (!s_.magnet_attached && magnetic && gap < p_.magnet_range_m &&
+  if (gap > p_.magnet_range_m) magnet_armed_ = true;
+  if (!s_.magnet_attached && magnet_armed_ && magnetic && gap < p_.magnet_range_m &&
       s_.misalignment_rad < 45.0 * kDeg) {
     if (gap <= 0.0) {
       s_.magnet_attached = true;
@@ -177,15 +180,24 @@ void ContactModel::probe(const World& world, const BodyState& x, const Eigen::Ma
     // Twist = change of the vehicle's heading since attaching: a yaw pries
     // the hood's edge off the surface, while roll/pitch (the tilt needed to
     // pull or push) are taken up by the mount's gimbal.
-    const double twist = std::abs(std::remainder(std::atan2(axis.y(), axis.x()) -
-                                                     std::atan2(twist_ref_.y(), twist_ref_.x()),
-                                                 2.0 * M_PI));
+    const double twist_signed = std::remainder(std::atan2(axis.y(), axis.x()) -
+                                                   std::atan2(twist_ref_.y(), twist_ref_.x()),
+                                               2.0 * M_PI);
+    const double twist = std::abs(twist_signed);
     s_.twist_rad = twist;
+    // Prying: the yaw-rigid hood face resists the twist with a moment.
+    const double yaw_rate = (R * x.w).z();
+    const double m_pry =
+        p_.magnet_pry_stiffness_nmprad * twist_signed + p_.magnet_pry_damping_nmsprad * yaw_rate;
+    s_.pry_moment_nm = std::abs(m_pry);
+    s_.torque_body += R.transpose() * Eigen::Vector3d(0.0, 0.0, -m_pry);
     const double frac = std::min(1.0, std::abs(twist) / (p_.magnet_twist_full_deg * kDeg));
     s_.release_force_n = p_.magnet_release_straight_n -
                          (p_.magnet_release_straight_n - p_.magnet_release_twisted_n) * frac;
     s_.peel_load_n = std::max(0.0, -fm) + p_.magnet_lateral_factor * s_.tangential_force_n;
-    if (s_.peel_load_n >= s_.release_force_n) detach();
+    if (s_.peel_load_n / s_.release_force_n + s_.pry_moment_nm / p_.magnet_release_moment_nm >= 1.0) {
+      detach();
+    }
   } else {
     s_.twist_rad = 0.0;
   }

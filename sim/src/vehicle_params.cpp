@@ -51,6 +51,9 @@ const std::vector<VehicleParamInfo>& vehicleParamTable() {
       {"magnet_release_twisted_n", "N", "same with magnet_twist_full_deg of twist", &VehicleParams::magnet_release_twisted_n},
       {"magnet_twist_full_deg", "deg", "twist at which the release force has fallen to magnet_release_twisted_n", &VehicleParams::magnet_twist_full_deg},
       {"magnet_lateral_factor", "", "share of tangential load that peels", &VehicleParams::magnet_lateral_factor},
+      {"magnet_pry_stiffness_nmprad", "N m/rad", "the yaw-rigid hood face against the wall: prying moment per rad of twist", &VehicleParams::magnet_pry_stiffness_nmprad},
+      {"magnet_pry_damping_nmsprad", "N m s/rad", "damping of that prying", &VehicleParams::magnet_pry_damping_nmsprad},
+      {"magnet_release_moment_nm", "N m", "prying moment that detaches with no pull (about the hood's edge: release pull x hood radius)", &VehicleParams::magnet_release_moment_nm},
       {"couplant_capacity_ml", "ml", "reservoir", &VehicleParams::couplant_capacity_ml},
       {"couplant_reference_ml", "ml", "film that gives 63 % of full coupling", &VehicleParams::couplant_reference_ml},
       {"couplant_dry_coupling", "", "coupling with no couplant at all", &VehicleParams::couplant_dry_coupling},
@@ -187,6 +190,9 @@ void validateVehicleParams(const VehicleParams& p, const std::string& source) {
        "magnet_release_straight_n", p.magnet_release_straight_n,
        ">= magnet_release_twisted_n > 0");
   need(p.magnet_twist_full_deg > 0, "magnet_twist_full_deg", p.magnet_twist_full_deg, "> 0");
+  need(p.magnet_pry_stiffness_nmprad >= 0, "magnet_pry_stiffness_nmprad", p.magnet_pry_stiffness_nmprad, ">= 0");
+  need(p.magnet_pry_damping_nmsprad >= 0, "magnet_pry_damping_nmsprad", p.magnet_pry_damping_nmsprad, ">= 0");
+  need(p.magnet_release_moment_nm > 0, "magnet_release_moment_nm", p.magnet_release_moment_nm, "> 0");
   need(p.ut_rate_hz > 0 && p.ut_rate_hz <= 1000, "ut_rate_hz", p.ut_rate_hz, "0..1000");
   need(p.ut_samples >= 64 && p.ut_samples <= 65536, "ut_samples", p.ut_samples, "64..65536");
   need(p.ut_sample_rate_hz >= 1e6, "ut_sample_rate_hz", p.ut_sample_rate_hz, ">= 1e6");

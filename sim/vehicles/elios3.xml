@@ -50,6 +50,9 @@
   <param name="magnet_release_twisted_n" value="4.0" unit="N" help="same with magnet_twist_full_deg of twist"/>
   <param name="magnet_twist_full_deg" value="60.0" unit="deg" help="twist at which the release force has fallen to magnet_release_twisted_n"/>
   <param name="magnet_lateral_factor" value="0.5" unit="" help="share of tangential load that peels"/>
+  <param name="magnet_pry_stiffness_nmprad" value="1.3" unit="N m/rad" help="the yaw-rigid hood face against the wall: prying moment per rad of twist"/>
+  <param name="magnet_pry_damping_nmsprad" value="0.02" unit="N m s/rad" help="damping of that prying"/>
+  <param name="magnet_release_moment_nm" value="0.22" unit="N m" help="prying moment that detaches with no pull (about the hood's edge: release pull x hood radius)"/>
   <!-- Couplant. -->
   <param name="couplant_capacity_ml" value="10.0" unit="ml" help="reservoir"/>
   <param name="couplant_reference_ml" value="0.05" unit="ml" help="film that gives 63 % of full coupling"/>

@@ -3,26 +3,20 @@
 // the 60 deg twist; three seeds for the repeatability table.
 //
 // Two tests per seed:
-//  - MeetsThePaperTargets: all targets of issue 4 as assertions. DISABLED
-//    while the simulated vehicle misses two of them (measured 2026-12-13,
-//    seeds 1-3: force std 0.26-0.33 N against < 0.2 N, detach re-convergence
-//    2.3-2.4 s against <= 1 s; everything else met). The force std is that
-//    of the observer's estimate, which carries the world's wall turbulence
-//    (0.35 N std, tau 0.15 s, inside the observer's 31.42 rad/s band) on top
-//    of the contact force. The re-convergence is limited by the release
-//    itself: with the hood clamped, the pull of ~7 N needed at the twist the
-//    yaw loop reaches (~10-20 deg, the tip's stick friction 0.27 m ahead of
-//    the centre of mass resists it) saturates the rotors, the vehicle climbs
-//    and drifts sideways on the wall, and the release throws it; the return
-//    re-planned from the actual state at the release keeps the reference on
-//    the vehicle, but the throw (~0.9 m/s up, ~0.4 m/s sideways) still
-//    overshoots it by ~15 cm and the lateral loop needs ~2 s to settle
-//    under 5 cm.
-//  - HoldsTodaysFigures: the targets that are met, at the issue's bounds
-//    (now including the force mean, with the depth from the series
-//    stiffness of admittance and probe mount plus the outer force trim, and
-//    RMSE y, with the re-planned return), and regression bounds (NOT the
-//    targets) at today's level for the other two.
+//  - HoldsTodaysFigures: every target of issue 4 that the simulated vehicle
+//    meets, at the issue's bounds: RMSE, force mean, yz error, thickness,
+//    good-and-stable share, detach re-convergence <= 1 s (the twist about
+//    the probe tip pries the hood off with ~1-2 N of pull: seeds 1-3 never
+//    leave the 5 cm band after the release), no cage contact, a gentle
+//    release; plus a regression bound (NOT the target) on the force std.
+//  - MeetsThePaperTargets: adds the one target still missed, force std
+//    < 0.2 N. DISABLED while it is missed (measured 2026-12-13, seeds 1-3:
+//    0.26-0.32 N). The std is that of the observer's estimate, which
+//    carries the world's wall turbulence (0.35 N std, tau 0.15 s, inside the
+//    observer's 31.42 rad/s band) on top of the contact force; the true
+//    contact force (measure_force_truth_std_n) varies more, ~0.5 N: the
+//    compliant admittance (K = 30 N/m against the 250 N/m probe mount) lets
+//    the turbulence move the vehicle.
 #include "scenario.hpp"
 
 #include <gtest/gtest.h>
@@ -80,6 +74,12 @@ void expectMetTargets(const Flight& run) {
   EXPECT_NEAR(m.thickness_mm, m.thickness_truth_mm, 0.04);
   // Good and stable for at least 90 % of the Measure state.
   EXPECT_GE(m.good_stable_fraction, 0.90);
+  // Detach: back under 5 cm tracking error within 1 s of the release (truth).
+  // The twist about the probe tip pries the hood off with ~1-2 N of pull,
+  // so little is released into the vehicle; 1 s is the issue's bound.
+  ASSERT_TRUE(std::isfinite(m.detach_reconverge_s)) << "no magnet release seen in truth.csv";
+  EXPECT_LE(m.detach_reconverge_s, 1.0);
+  EXPECT_FALSE(hasEvent(r, "no magnetic hold")) << "the duct is steel: the hood held";
   // The runtime's own summary agrees with the file-based metrics (the
   // summary samples at 50 Hz, the file at 200 Hz: a few 0.01 N apart).
   EXPECT_TRUE(r.summary.measured);
@@ -103,9 +103,10 @@ TEST_P(PaperExperiment, HoldsTodaysFigures) {
   const auto& m = run.m();
   // Regression bounds at today's level (see the file comment), not targets.
   EXPECT_LT(m.measure_force_std_n, 0.40);
-  ASSERT_TRUE(std::isfinite(m.detach_reconverge_s)) << "no magnet release seen in truth.csv";
-  EXPECT_LE(m.detach_reconverge_s, 3.5);
-  EXPECT_LT(run.r.max_truth_force_n, 15.0);  // no impact: the release stays gentle
+  // No impact: the largest true contact force of the flight (touch-down
+  // spikes of the mount damper included, 6-7.5 N on seeds 1-3) stays below
+  // what an 11 N straight pull-off of the hood alone would be.
+  EXPECT_LT(run.r.max_truth_force_n, 10.0);
 }
 
 TEST_P(PaperExperiment, DISABLED_MeetsThePaperTargets) {
@@ -117,9 +118,6 @@ TEST_P(PaperExperiment, DISABLED_MeetsThePaperTargets) {
   // world's wall turbulence (0.35 N std, tau 0.15 s) is what the admittance
   // sees, so 0.2 N is a real bound, not a formality.
   EXPECT_LT(m.measure_force_std_n, 0.2);
-  // Detach: back under 5 cm tracking error within 1 s of the release (truth).
-  ASSERT_TRUE(std::isfinite(m.detach_reconverge_s)) << "no magnet release seen in truth.csv";
-  EXPECT_LE(m.detach_reconverge_s, 1.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(ThreeSeeds, PaperExperiment, ::testing::Values(1u, 2u, 3u));

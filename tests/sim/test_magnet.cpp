@@ -90,11 +90,35 @@ TEST(Magnet, StraightPullAboveReleaseForceDetaches) {
 TEST(Magnet, PullWithYawTwistDetachesAtSmallerForce) {
   Attached a;
   ASSERT_TRUE(a.sim.contact().magnet_attached);
-  // 5 N straight holds (shown above); with a 60 deg yaw it releases (4 N at
-  // full twist, the paper's detach manoeuvre).
+  // 5 N straight holds (shown above); with a yaw it lets go long before the
+  // paper's 60 deg: peel / F_release(twist) + M_pry / M_release reaches 1
+  // at 5/10.x + 1.3 twist / 0.22, i.e. near 5 deg.
   EXPECT_FALSE(a.pullAndStillAttached(5.0, 1.0, 3.0));
-  EXPECT_GT(a.max_twist, 20.0 * M_PI / 180.0) << "released by the twist, not by the pull";
-  EXPECT_LT(a.max_twist, 65.0 * M_PI / 180.0);
+  EXPECT_GT(a.max_twist, 2.0 * M_PI / 180.0) << "released by the twist, not by the pull";
+  EXPECT_LT(a.max_twist, 15.0 * M_PI / 180.0);
+}
+
+TEST(Magnet, TwistAloneWithoutPullPriesTheHoodOff) {
+  Attached a;
+  ASSERT_TRUE(a.sim.contact().magnet_attached);
+  // No pull: only the prying moment k_pry twist (+ damping) releases it, at
+  // M_release / k_pry = 0.22 / 1.3 = 0.17 rad (the vehicle pivots about the
+  // probe, so the tip is not dragged; the anchor's share widens the band).
+  EXPECT_FALSE(a.pullAndStillAttached(0.0, 0.3, 4.0));
+  EXPECT_GT(a.max_twist, 0.10);
+  EXPECT_LT(a.max_twist, 0.25);
+  EXPECT_FALSE(a.sim.contact().magnet_attached);
+}
+
+TEST(Magnet, ReleasedHoodDoesNotReattachUntilTheProbeLeaves) {
+  Attached a;
+  ASSERT_TRUE(a.sim.contact().magnet_attached);
+  ASSERT_FALSE(a.pullAndStillAttached(0.0, 0.3, 4.0));
+  // Pried off, still touching (the hold keeps pushing gently): stays free.
+  a.hold.yaw_rate = 0.0;
+  a.hold.force_ff_n.x() = 0.5;
+  test::fly(a.sim, a.hold, 1.0);
+  EXPECT_FALSE(a.sim.contact().magnet_attached);
 }
 
 }  // namespace

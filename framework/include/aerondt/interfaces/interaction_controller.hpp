@@ -40,6 +40,11 @@ class InteractionController : public Component {
   /// Start averaging the force estimate; finish stores it as bias.
   virtual void beginBiasEstimation() = 0;
   virtual void endBiasEstimation() = 0;
+  /// The contact is known to have ended (the magnetic hood let go): take the
+  /// external force as zero from now on (the bias is kept), so the force
+  /// feedback does not keep pushing against a force that is gone while the
+  /// estimate decays. Default: nothing (a controller without an estimate).
+  virtual void forgetForceEstimate() {}
 
   /// Loops. Each <= 20 us, no allocation, never throws.
   virtual void updateEstimator(const Telemetry& tel) = 0;

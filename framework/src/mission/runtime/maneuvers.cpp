@@ -126,6 +126,15 @@ void holdHere(MissionContext& ctx) {
   ctx.controller().hold(h);
 }
 
+double detachTwistLimitRad(const VehicleInfo& v, double clearance_m) {
+  // With the tip held on a flat surface and the body turned by theta about
+  // it, the body centre is reach * cos(theta) off the surface.
+  const double reach = v.probe_tip_body.head<2>().norm();
+  const double need = v.cage_radius_m + clearance_m;
+  if (!(reach > need)) return 0.0;
+  return std::acos(need / reach);
+}
+
 std::optional<std::string> flyDetach(MissionContext& ctx, const Target& t,
                                      const DetachShape& shape, const MoveLimits& limits) {
   const Eigen::Vector3d n = t.normal.normalized();
@@ -136,28 +145,36 @@ std::optional<std::string> flyDetach(MissionContext& ctx, const Target& t,
   // Where the probe sits: the odometry tip projected onto the surface plane.
   const Eigen::Vector3d tip_odom = tipFromPose(ctx.telemetry().pose, v);
   const Eigen::Vector3d tip_s = tip_odom - tipDistance(t, tip_odom) * n;
-  // 1) Pull straight back: the tip target pull_m off the surface turns the
-  //    push into a moderate pull, which lowers the friction under the hood
-  //    so the vehicle can turn.
-  const Eigen::Vector3d body1 = bodyForTip(tip_s + shape.pull_m * n, yaw0, v);
-  // 2) The twist: yaw by yaw_deg while the tip target goes back_m off the
-  //    surface and side_m along it (peel); the hood lets go at the lower
-  //    twisted release force. The body is kept a cage radius + 5 cm off the
-  //    surface.
-  const double yaw2 = yaw0 + deg2rad(shape.yaw_deg);
-  const Eigen::Vector3d side = sign * shape.side_m * sideDirection(n);
-  const double cage_gap = v.cage_radius_m + 0.05 -
-                          (v.probe_tip_body.x() * std::cos(deg2rad(shape.yaw_deg)) + shape.back_m);
-  const Eigen::Vector3d body2 =
-      bodyForTip(tip_s + shape.back_m * n + side, yaw2, v) + std::max(0.0, cage_gap) * n;
-  // 3) Back to the standoff, facing the target again.
-  const Pose goal = standoffPose(t, shape.standoff_m, v, yaw0);
-
+  const double twist = sign * std::min(std::abs(deg2rad(shape.yaw_deg)),
+                                       detachTwistLimitRad(v, shape.cage_clearance_m));
   trajectory::Waypoint a = startWaypoint(ctx);
   std::vector<trajectory::Waypoint> wps{a};
-  if (shape.pull_m > 0.0) wps.push_back({body1, unwrapNear(a.yaw_rad, yaw0), std::nullopt});
-  wps.push_back({body2, unwrapNear(wps.back().yaw_rad, yaw2), std::nullopt});
+  // 1) Unload into a gentle pull: the tip target pull_m off the surface (the
+  //    magnet holds the hood; once it lets go the probe lifts clear at once
+  //    instead of touching down again, and the release shows as distance).
+  wps.push_back({bodyForTip(tip_s + shape.pull_m * n, yaw0, v), unwrapNear(a.yaw_rad, yaw0),
+                 std::nullopt});
+  // 2) The twist as a swing of the body about the held tip: the probe is
+  //    not dragged sideways (stick friction would take the moment and block
+  //    the yaw), the yaw-rigid hood is pried off its edge instead.
+  //    Waypoints every 7.5 deg keep the polynomial within a millimetre of
+  //    the arc.
+  const int steps = std::max(1, static_cast<int>(std::ceil(std::abs(twist) / deg2rad(7.5))));
+  for (int k = 1; k <= steps; ++k) {
+    const double yaw = yaw0 + twist * k / steps;
+    wps.push_back({bodyForTip(tip_s + shape.pull_m * n, yaw, v),
+                   unwrapNear(wps.back().yaw_rad, yaw), std::nullopt});
+  }
+  // 3) If the hood still holds: pull along the probe axis (through the body
+  //    centre, no yaw moment) plus side_m along the surface in the sense of
+  //    the yaw, at the lower twisted release force.
+  const double yaw2 = yaw0 + twist;
+  const Eigen::Vector3d axis = yawRotation(yaw2) * Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d side = sign * shape.side_m * sideDirection(n);
+  wps.push_back({bodyForTip(tip_s + shape.pull_m * n, yaw2, v) - shape.back_m * axis + side,
+                 wps.back().yaw_rad, std::nullopt});
   if (shape.to_standoff) {
+    const Pose goal = standoffPose(t, shape.standoff_m, v, yaw0);
     wps.push_back({goal.position, unwrapNear(wps.back().yaw_rad, goal.yaw_rad()), std::nullopt});
   }
   trajectory::MinSnapOptions opt;

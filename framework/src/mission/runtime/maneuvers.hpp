@@ -61,20 +61,26 @@ void holdHere(MissionContext& ctx);
 
 /// The detach twist (paper, Section "Inspection algorithm": a 60 deg yaw
 /// while moving backward and laterally releases the magnetic hood most
-/// easily). Flown as: a straight pull (tip target pull_m off the surface),
-/// then the yaw while the tip target moves to back_m off the surface and
-/// side_m along it (in the sense of the yaw), slowly
-/// (max_yaw_rate_radps) so the vehicle's yaw loop is never driven into
-/// saturation against the friction under the hood, then to the standoff.
+/// easily). Flown as: unload into a gentle pull (tip target pull_m off the
+/// surface), the yaw as a swing of the body about the held probe tip (which
+/// pries the yaw-rigid hood off its edge), limited so the cage keeps
+/// cage_clearance_m off a flat surface
+/// (detachTwistLimitRad), then a pull along the probe axis by back_m plus
+/// side_m along the surface (in the sense of the yaw), then (to_standoff)
+/// back to the standoff.
 struct DetachShape {
   double yaw_deg = 60.0;
-  double pull_m = 0.08;
-  double back_m = 0.15;
-  double side_m = 0.05;
+  double pull_m = 0.05;  ///< tip target off the surface at the end of the swing
+  double back_m = 0.25;
+  double side_m = 0.0;
   double standoff_m = 0.5;
   double max_yaw_rate_radps = 0.25;
-  bool to_standoff = true;  ///< false: end after the twist (the caller flies back)
+  double cage_clearance_m = 0.03;
+  bool to_standoff = true;  ///< false: end after the pull (the caller flies back)
 };
+/// Largest twist about the probe tip that keeps the cage `clearance_m` off a
+/// flat surface the tip is held on: acos((cage radius + clearance) / reach).
+[[nodiscard]] double detachTwistLimitRad(const VehicleInfo& v, double clearance_m);
 [[nodiscard]] std::optional<std::string> flyDetach(MissionContext& ctx, const Target& t,
                                                    const DetachShape& shape,
                                                    const MoveLimits& limits);

@@ -14,6 +14,16 @@
 //    tilt needed to push or pull) are absorbed by the mount's gimbal.
 //    With the defaults (11 N straight, 4 N at 60 deg) a straight pull needs
 //    11 N while a 60 deg yaw while backing off releases at about 4 N.
+//    The mount is rigid in yaw, so a twist also bends the hood face against
+//    the wall: a prying moment M = k_pry twist + c_pry yaw rate acts on the
+//    vehicle (it resists the twist), and the hood lets go when
+//      peel / F_release(twist) + |M| / M_release  >=  1.
+//    M_release (0.22 N m) is the 11 N hold about a 2 cm hood edge, so a
+//    twist of ~10 deg about the probe tip pries the hood off with little
+//    pull, within a quadrotor's yaw authority; a yaw about the body centre
+//    instead loads the probe tip sideways (stick friction takes the moment).
+//    A released hood attaches again only after the tip has left the surface
+//    (gap > magnet_range_m): pried off, its face no longer lies flat.
 // compute() never allocates.
 #pragma once
 
@@ -45,6 +55,7 @@ struct ContactState {
   double twist_rad = 0.0;
   double release_force_n = 0.0;      ///< current release threshold
   double peel_load_n = 0.0;          ///< current pull + lateral share
+  double pry_moment_nm = 0.0;        ///< current prying moment on the hood
 };
 
 class ContactModel {
@@ -67,6 +78,7 @@ class ContactModel {
   bool anchored_ = false;
   Eigen::Vector3d twist_ref_ = Eigen::Vector3d::UnitX();  ///< probe axis at attach, world
   int attached_primitive_ = -1;
+  bool magnet_armed_ = true;  ///< false after a release until the tip leaves the surface
 };
 
 }  // namespace aerondt::sim

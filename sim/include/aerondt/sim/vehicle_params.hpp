@@ -57,6 +57,9 @@ struct VehicleParams {
   double magnet_release_twisted_n = 4.0;    ///< same with magnet_twist_full_deg of twist
   double magnet_twist_full_deg = 60.0;
   double magnet_lateral_factor = 0.5;   ///< share of tangential load that peels
+  double magnet_pry_stiffness_nmprad = 1.3;  ///< hood face against the wall, per rad of twist
+  double magnet_pry_damping_nmsprad = 0.02;
+  double magnet_release_moment_nm = 0.22;    ///< prying moment that detaches, no pull
   // Couplant.
   double couplant_capacity_ml = 10.0;
   double couplant_reference_ml = 0.05;  ///< film that gives 63 % of full coupling

@@ -34,11 +34,13 @@ class Detach final : public StepBase {
   std::optional<std::string> onStart(MissionContext& ctx) override {
     if (!target()) return "no_target: Detach needs a current target";
     released_ = false;
+    held_ = false;
     max_pull_n_ = 0.0;
     yaw0_ = ctx.controller().state().nominal.yaw_rad;
     DetachShape shape;
     shape.yaw_deg = params().real("yaw_deg");
     shape.back_m = params().real("back_m");
+    shape.cage_clearance_m = params().real("cage_clearance_m");
     shape.pull_m = params().real("pull_m");
     shape.max_yaw_rate_radps = deg2rad(params().real("yaw_rate_dps"));
     shape.side_m = params().real("side_m");
@@ -58,6 +60,14 @@ class Detach final : public StepBase {
     // magnet holds the probe.
     const double pull = -forceAlongNormal(ctx, t);
     max_pull_n_ = std::max(max_pull_n_, pull);
+    // Held: the probe stays on the surface while the nominal tip is well off
+    // it (a free probe follows the nominal).
+    const ReferenceState& nom = ctx.controller().state().nominal;
+    const double nominal_dist =
+        tipDistance(t, tipFromPose(Pose::fromYaw(nom.position, nom.yaw_rad), ctx.vehicle()));
+    if (nominal_dist - dist > 0.5 * params().real("pull_m") && dist < params().real("release_distance_m")) {
+      held_ = true;
+    }
     const bool collapsed = max_pull_n_ > params().real("min_hold_pull_n") &&
                            pull < kReleaseShare * max_pull_n_;
     if (!released_ && (collapsed || (dist > params().real("release_distance_m") &&
@@ -65,7 +75,7 @@ class Detach final : public StepBase {
       released_ = true;
       ctx.event("released", "probe free " + std::to_string(dist) + " m from the surface after a pull of " +
                                 std::to_string(max_pull_n_) + " N" +
-                                (max_pull_n_ < params().real("release_n") ? " (no magnetic hold: non-ferromagnetic surface?)" : ""));
+                                (held_ ? "" : " (no magnetic hold: non-ferromagnetic surface?)"));
       if (params().flag("replan_at_release")) {
         if (auto err = recover(ctx, t)) return fail(ctx, *err);
         returning_ = true;
@@ -100,9 +110,12 @@ class Detach final : public StepBase {
     // brakes it at once (measured: no cage contact on three seeds, while
     // following the velocity touched rod_left and rod_top).
     const Eigen::Vector3d off = s.reference.position - s.nominal.position;
+    // The force that held the probe is gone: without this the force
+    // feedback would keep pulling for the estimate's 1/L decay.
+    ctx.controller().forgetForceEstimate();
     trajectory::Waypoint a;
     a.position = tel.pose.position - off;
-    a.yaw_rad = s.nominal.yaw_rad;
+    a.yaw_rad = s.nominal.yaw_rad + std::remainder(tel.pose.yaw_rad() - s.nominal.yaw_rad, 2.0 * M_PI);
     const Pose goal = standoffPose(t, standoff_m_, ctx.vehicle(), yaw0_);
     trajectory::Waypoint b;
     b.position = goal.position;
@@ -133,6 +146,7 @@ class Detach final : public StepBase {
   }
 
   bool released_ = false;
+  bool held_ = false;  // the probe stayed put while the nominal pulled away
   bool returning_ = false;
   double max_pull_n_ = 0.0;
   double yaw0_ = 0.0;
@@ -143,10 +157,11 @@ class Detach final : public StepBase {
 std::vector<ParamDecl> detachParams() {
   return {
       ParamDecl::real("yaw_deg", 60.0, "deg", "yaw twist while pulling away (paper: 60 deg)", -180.0, 180.0),
-      ParamDecl::real("pull_m", 0.08, "m", "straight pull: probe tip target off the surface before the twist", 0.0, 1.0),
+      ParamDecl::real("cage_clearance_m", 0.03, "m", "the twist (a swing of the body about the held probe tip) stops where the cage would come closer than this to a flat surface", 0.0, 1.0),
+      ParamDecl::real("pull_m", 0.05, "m", "the probe tip target is this far off the surface from the start (a gentle pull; a pried-off hood lifts clear)", 0.0, 1.0),
       ParamDecl::real("yaw_rate_dps", 15.0, "deg/s", "yaw rate limit of the twist", 1.0, 90.0),
-      ParamDecl::real("back_m", 0.15, "m", "probe tip target off the surface at the end of the twist", 0.0, 2.0),
-      ParamDecl::real("side_m", 0.05, "m", "probe tip moved along the surface meanwhile, in the sense of the yaw (peels the hood)", -2.0, 2.0),
+      ParamDecl::real("back_m", 0.25, "m", "if the hood still holds after the twist: the probe tip target moves this far back along the probe axis", 0.0, 2.0),
+      ParamDecl::real("side_m", 0.0, "m", "... and this far along the surface, in the sense of the yaw (peels the hood)", -2.0, 2.0),
       ParamDecl::real("standoff_m", 0.5, "m", "final distance of the probe tip from the surface", 0.1, 5.0),
       ParamDecl::real("max_vel_mps", 0.1, "m/s", "trajectory speed limit (slow: the pull builds up gently)", 0.02, 3.0),
       ParamDecl::real("max_acc_mps2", 0.25, "m/s^2", "trajectory acceleration limit (Table I)", 0.05, 5.0),
