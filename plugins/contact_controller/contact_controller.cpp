@@ -24,6 +24,7 @@ void ContactController::setVehicle(const VehicleInfo& info) {
   observer_.configure(oc);
   observer_.setBias(bias);
   pd_ = params_.pd;
+  tip_body_ = info.probe_tip_body.allFinite() ? info.probe_tip_body : Eigen::Vector3d::Zero();
   pd_.max_tilt_rad = params_.max_tilt_rad > 0.0 ? params_.max_tilt_rad : info.max_tilt_rad;
 }
 
@@ -52,8 +53,9 @@ void ContactController::enableAdmittance(bool on) {
   const bool allowed = on && params_.mode == Mode::Admittance;
   if (allowed == state_.admittance_enabled) return;
   if (!allowed) {
-    released_ = params_.admittance_release_tau_s > 0.0 ? admittance_.offset()
+    released_ = params_.admittance_release_tau_s > 0.0 ? Eigen::Vector3d(admittance_.offset() + tip_offset_)
                                                        : Eigen::Vector3d::Zero();
+    tip_offset_.setZero();
     released_t_s_ = t_ref_s_;
   } else {
     released_.setZero();
@@ -90,6 +92,9 @@ void ContactController::initFromTelemetry(const Telemetry& tel) {
 void ContactController::updateEstimator(const Telemetry& tel) {
   initFromTelemetry(tel);
   observer_.update(tel);
+  if (tel.pose.orientation.coeffs().allFinite() && tel.pose.orientation.norm() > 0.5) {
+    attitude_ = tel.pose.orientation.normalized().toRotationMatrix();
+  }
   state_.force_estimate_world = observer_.estimate();
   state_.force_bias_world = observer_.bias();
 }
@@ -121,6 +126,19 @@ void ContactController::compose(double t_s) {
   if (released_.any()) {
     state_.reference.position += released_;
     state_.reference.velocity -= released_ / params_.admittance_release_tau_s;
+  }
+  if (state_.admittance_enabled && params_.tip_tracking) {
+    // In contact the reference is for the probe tip: the body reference moves
+    // by what the actual tilt moves the tip (pressing needs a pitch, which
+    // lowers a tip 0.27 m ahead by ~2 cm per 2 N), low-passed at 1 Hz so
+    // odometry noise and the turbulence-driven wobble stay out of the PD.
+    // Tilt only: the heading is the yaw loop's business.
+    const double yaw = std::atan2(attitude_(1, 0), attitude_(0, 0));
+    const Eigen::Vector3d level = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * tip_body_;
+    const Eigen::Vector3d d = level - attitude_ * tip_body_;
+    const double a = std::exp(-2.0 * M_PI * 1.0 / params_.rates.reference_hz);
+    if (d.allFinite()) tip_offset_ = a * tip_offset_ + (1.0 - a) * d;
+    state_.reference.position += tip_offset_;
   }
   if (state_.admittance_enabled) {
     state_.reference.position += admittance_.offset();

@@ -71,6 +71,9 @@ class ContactController final : public InteractionController {
   double t_ref_s_ = 0.0;      // time the reference was composed for
   Eigen::Vector3d integral_ = Eigen::Vector3d::Zero();  // of p_r - p, m s
   Eigen::Vector3d released_ = Eigen::Vector3d::Zero();  // decaying offset after disable
+  Eigen::Vector3d tip_body_ = Eigen::Vector3d::Zero();    // probe tip, body frame
+  Eigen::Vector3d tip_offset_ = Eigen::Vector3d::Zero();  // tip tracking (tip_tracking)
+  Eigen::Matrix3d attitude_ = Eigen::Matrix3d::Identity();  // last odometry attitude
   double released_t_s_ = 0.0;
   ControllerState state_;
 };

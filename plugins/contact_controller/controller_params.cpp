@@ -62,6 +62,11 @@ std::vector<ParamDecl> declarations(Mode mode) {
                               1.5));
   d.push_back(ParamDecl::real("max_yaw_rate", 1.0, "rad/s", "limit on the yaw-rate command",
                               0.01, 10.0));
+  d.push_back(ParamDecl::flag("tip_tracking", true,
+                              "while the admittance is on (contact), correct the body "
+                              "reference by what the actual tilt moves the probe tip, so the "
+                              "tip and not the body centre meets the target (pressing pitches "
+                              "the vehicle and lowers the tip); false: Eq. (5) on the body"));
   d.push_back(ParamDecl::flag("extrapolate_reference", true,
                               "PD extrapolates the 50 Hz reference to the 200 Hz tick"));
   d.push_back(ParamDecl::real("control_hz", 200.0, "Hz", "PD rate", 1.0, 10000.0));
@@ -93,6 +98,7 @@ ControllerParams fromParamSet(const ParamSet& p, Mode mode) {
   c.pd.min_thrust_accel_mps2 = p.real("min_thrust_accel");
   c.pd.max_yaw_rate_radps = p.real("max_yaw_rate");
   c.extrapolate_reference = p.flag("extrapolate_reference");
+  c.tip_tracking = p.flag("tip_tracking");
   c.admittance.dt_s = 1.0 / c.rates.reference_hz;
   if (mode == Mode::Admittance) {
     c.admittance.mass_kg = p.vec3("admittance_mass");

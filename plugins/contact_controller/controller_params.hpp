@@ -30,6 +30,7 @@ struct ControllerParams {
   bool admittance_rate_feedforward = true;    ///< add the filter's velocity to v_r
   double admittance_release_tau_s = 1.0;      ///< offset decay after disabling
   bool extrapolate_reference = true;
+  bool tip_tracking = true;  ///< admittance on: the reference is the probe tip's
 };
 
 [[nodiscard]] std::vector<ParamDecl> declarations(Mode mode);

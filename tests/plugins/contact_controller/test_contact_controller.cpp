@@ -247,6 +247,43 @@ TEST(ContactController, AdmittanceShiftsReferenceByForceOverStiffness) {
   EXPECT_FALSE(b->state().admittance_enabled);
 }
 
+TEST(ContactController, TipTrackingMovesTheBodyReferenceByWhatTheTiltMovesTheTip) {
+  const Eigen::Vector3d p0(0, 0, 1);
+  Telemetry tel = at(p0);
+  // Pitched 0.1 rad nose down (pressing), heading 0.3 rad, no external force.
+  const Eigen::Matrix3d R = (Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()) *
+                             Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY()))
+                                .toRotationMatrix();
+  tel.pose.orientation = Eigen::Quaterniond(R);
+  const Eigen::Vector3d tip = vehicle().probe_tip_body;
+  // Level at the same heading minus tilted: the tip sits L sin(0.1) lower.
+  const Eigen::Vector3d shift = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()) * tip - R * tip;
+  ASSERT_NEAR(shift.z(), tip.x() * std::sin(0.1), 1e-12);
+  auto run = [&](InteractionController& c) {
+    c.hold(refAt(p0, 0.3));
+    c.enableAdmittance(true);
+    for (int k = 0; k < 400; ++k) {  // 4 s: the 1 Hz low-pass has settled
+      c.updateEstimator(tel);
+      if (k % 2 == 0) c.updateReference(k * 0.01);
+    }
+  };
+  auto c = make("admittance");
+  run(*c);
+  EXPECT_NEAR((c->state().reference.position - (p0 + shift)).norm(), 0.0, 1e-6);
+  // Switched off: no jump, the offset decays like the admittance's.
+  const Eigen::Vector3d before = c->state().reference.position;
+  c->enableAdmittance(false);
+  EXPECT_NEAR((c->state().reference.position - before).norm(), 0.0, 1e-12);
+  c->updateReference(3.98 + 20.0);
+  EXPECT_NEAR((c->state().reference.position - p0).norm(), 0.0, 1e-6);
+  // Off by parameter: Eq. (5) on the body centre.
+  ParamSet off;
+  off.set("tip_tracking", false);
+  auto d = make("admittance", off);
+  run(*d);
+  EXPECT_NEAR((d->state().reference.position - p0).norm(), 0.0, 1e-9);
+}
+
 TEST(ContactController, FollowsTrajectoryAndToleratesAnyCommandOrder) {
   auto c = make("admittance");
   // Before any command: holds the first telemetry pose.
@@ -374,7 +411,12 @@ TEST(ContactController, ClosedLoopContactForceMatchesStiffness) {
   // with the virtual stiffness (mission steps may add 1/k_probe to the depth).
   const double F = 2.0;
   {
-    auto c = make("admittance");
+    // The point mass touches the wall with its centre, not with a probe tip
+    // ahead of it: tip tracking (on by default) would move it by the tip's
+    // L (1 - cos pitch) ~ 1 mm.
+    ParamSet no_tip;
+    no_tip.set("tip_tracking", false);
+    auto c = make("admittance", no_tip);
     WallWorld w;
     c->enableAdmittance(true);
     const double K = c->stiffnessAlong(Eigen::Vector3d::UnitX());

@@ -167,7 +167,7 @@ std::vector<ParamDecl> detachParams() {
       ParamDecl::real("max_acc_mps2", 0.25, "m/s^2", "trajectory acceleration limit (Table I)", 0.05, 5.0),
       ParamDecl::real("release_n", 1.0, "N", "released when the force estimate norm is below this", 0.05, 20.0),
       ParamDecl::real("release_distance_m", 0.03, "m", "... and the probe tip this far off the surface", 0.0, 1.0),
-      ParamDecl::real("min_hold_pull_n", 2.0, "N", "a pull above this is a magnetic hold, released once it falls below half its maximum", 0.1, 20.0),
+      ParamDecl::real("min_hold_pull_n", 4.0, "N", "a pull above this is a magnetic hold, released once it falls below half its maximum (well above the twist's gentle pull and the wall turbulence; below it the release shows as distance)", 0.1, 20.0),
       ParamDecl::flag("replan_at_release", true, "re-plan the return from the actual state at the release (false: finish the twist first)"),
       ParamDecl::flag("admittance_off_at_release", true, "switch the admittance off at the release (the probe is free)"),
       ParamDecl::real("recover_acc_mps2", 0.25, "m/s^2", "acceleration limit of that re-planned return (at least Table I's 0.25)", 0.25, 5.0),
