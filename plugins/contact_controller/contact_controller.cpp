@@ -181,7 +181,33 @@ Setpoint ContactController::computeSetpoint(const Telemetry& tel) {
     }
     i_acc = pd_.ki.cwiseProduct(integral_);
   }
-  return pdSetpoint(pd_, ref, tel, ff, mass_kg_, i_acc);
+  Setpoint sp = pdSetpoint(pd_, ref, tel, ff, mass_kg_, i_acc);
+  limitYawLead(tel, sp);
+  return sp;
+}
+
+void ContactController::limitYawLead(const Telemetry& tel, Setpoint& sp) {
+  const double yaw = tel.pose.yaw_rad();
+  if (!(params_.max_yaw_lead_rad > 0.0) || !std::isfinite(yaw) || !std::isfinite(tel.t_s)) return;
+  if (!yaw_cmd_init_) {
+    yaw_cmd_rad_ = yaw;
+    yaw_cmd_t_s_ = tel.t_s;
+    yaw_cmd_init_ = true;
+  }
+  const double dt = std::clamp(tel.t_s - yaw_cmd_t_s_, 0.0, 0.1);
+  yaw_cmd_t_s_ = tel.t_s;
+  if (dt > 0.0) {
+    // Where the heading setpoint would go with this rate; more than the lead
+    // off the measured yaw: command the rate that puts it on the bound
+    // instead (negative when it is already beyond: it unwinds).
+    const double lead = std::remainder(yaw_cmd_rad_ + sp.yaw_rate_radps * dt - yaw, 2.0 * M_PI);
+    if (std::abs(lead) > params_.max_yaw_lead_rad) {
+      const double target = yaw + std::copysign(params_.max_yaw_lead_rad, lead);
+      sp.yaw_rate_radps = std::clamp(std::remainder(target - yaw_cmd_rad_, 2.0 * M_PI) / dt,
+                                     -pd_.max_yaw_rate_radps, pd_.max_yaw_rate_radps);
+    }
+  }
+  yaw_cmd_rad_ = std::remainder(yaw_cmd_rad_ + sp.yaw_rate_radps * dt, 2.0 * M_PI);
 }
 
 double ContactController::stiffnessAlong(const Eigen::Vector3d& dir) const {

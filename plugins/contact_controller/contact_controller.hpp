@@ -40,6 +40,8 @@ class ContactController final : public InteractionController {
   void beginBiasEstimation() override;
   void endBiasEstimation() override;
   void forgetForceEstimate() override;
+  /// Yaw-rate anti-windup (max_yaw_lead): adjusts sp.yaw_rate_radps.
+  void limitYawLead(const Telemetry& tel, Setpoint& sp);
 
   void updateEstimator(const Telemetry& tel) override;
   void updateReference(double t_s) override;
@@ -75,6 +77,9 @@ class ContactController final : public InteractionController {
   Eigen::Vector3d tip_offset_ = Eigen::Vector3d::Zero();  // tip tracking (tip_tracking)
   Eigen::Matrix3d attitude_ = Eigen::Matrix3d::Identity();  // last odometry attitude
   double released_t_s_ = 0.0;
+  double yaw_cmd_rad_ = 0.0;  // integral of the yaw-rate output (yaw anti-windup)
+  double yaw_cmd_t_s_ = 0.0;
+  bool yaw_cmd_init_ = false;
   ControllerState state_;
 };
 

@@ -62,6 +62,13 @@ std::vector<ParamDecl> declarations(Mode mode) {
                               1.5));
   d.push_back(ParamDecl::real("max_yaw_rate", 1.0, "rad/s", "limit on the yaw-rate command",
                               0.01, 10.0));
+  d.push_back(ParamDecl::real("max_yaw_lead", 0.1, "rad",
+                              "yaw-rate anti-windup: the integral of the yaw-rate output (the "
+                              "heading setpoint a rate-integrating inner loop builds from it) "
+                              "is kept within this of the measured yaw, so a yaw held by the "
+                              "hood on a wall does not wind the inner loop up until the rotors "
+                              "saturate; 0 = off (Eq. 6 exactly)",
+                              0.0, 3.2));
   d.push_back(ParamDecl::flag("tip_tracking", true,
                               "while the admittance is on (contact), correct the body "
                               "reference by what the actual tilt moves the probe tip, so the "
@@ -99,6 +106,7 @@ ControllerParams fromParamSet(const ParamSet& p, Mode mode) {
   c.pd.max_yaw_rate_radps = p.real("max_yaw_rate");
   c.extrapolate_reference = p.flag("extrapolate_reference");
   c.tip_tracking = p.flag("tip_tracking");
+  c.max_yaw_lead_rad = p.real("max_yaw_lead");
   c.admittance.dt_s = 1.0 / c.rates.reference_hz;
   if (mode == Mode::Admittance) {
     c.admittance.mass_kg = p.vec3("admittance_mass");

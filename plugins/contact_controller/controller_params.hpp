@@ -30,7 +30,8 @@ struct ControllerParams {
   bool admittance_rate_feedforward = true;    ///< add the filter's velocity to v_r
   double admittance_release_tau_s = 1.0;      ///< offset decay after disabling
   bool extrapolate_reference = true;
-  bool tip_tracking = true;  ///< admittance on: the reference is the probe tip's
+  bool tip_tracking = true;        ///< admittance on: the reference is the probe tip's
+  double max_yaw_lead_rad = 0.1;  ///< bound on (integral of the yaw-rate output) - yaw; 0 = off
 };
 
 [[nodiscard]] std::vector<ParamDecl> declarations(Mode mode);

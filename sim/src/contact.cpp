@@ -108,7 +108,7 @@ void ContactModel::probe(const World& world, const BodyState& x, const Eigen::Ma
   const bool magnetic = pr.material.ferromagnetic && p_.magnet_attract_n > 0.0;
   if (gap > p_.magnet_range_m) magnet_armed_ = true;
   if (!s_.magnet_attached && magnet_armed_ && magnetic && gap < p_.magnet_range_m &&
-      s_.misalignment_rad < 45.0 * kDeg) {
+      s_.misalignment_rad < p_.probe_self_align_deg * kDeg) {  // flush within the gimbal's range
     if (gap <= 0.0) {
       s_.magnet_attached = true;
       attached_primitive_ = idx;

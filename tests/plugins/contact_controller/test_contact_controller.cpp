@@ -284,6 +284,31 @@ TEST(ContactController, TipTrackingMovesTheBodyReferenceByWhatTheTiltMovesTheTip
   EXPECT_NEAR((d->state().reference.position - p0).norm(), 0.0, 1e-9);
 }
 
+TEST(ContactController, YawRateOutputDoesNotWindUpAgainstAHeldYaw) {
+  // The hood holds the heading at 0 while the reference asks for 1 rad: a
+  // rate-integrating inner loop would build a heading setpoint from the
+  // integral of the yaw-rate output. It stays within max_yaw_lead (0.1 rad),
+  // whatever the reference does next.
+  auto integrate = [](InteractionController& c, double ref_yaw, double t0, double seconds) {
+    c.hold(refAt(Eigen::Vector3d(0, 0, 1), ref_yaw));
+    double integral = 0.0;
+    for (int k = 0; k < static_cast<int>(seconds * 200); ++k) {
+      const Telemetry tel = at(Eigen::Vector3d(0, 0, 1), 0.0, t0 + k * 0.005);
+      integral += c.computeSetpoint(tel).yaw_rate_radps * 0.005;
+    }
+    return integral;
+  };
+  auto c = make("admittance");
+  const double wound = integrate(*c, 1.0, 0.0, 3.0);
+  EXPECT_NEAR(wound, 0.1, 0.006);  // the first tick still uses the rate it had
+  const double back = integrate(*c, -1.0, 3.0, 3.0);  // the other way
+  EXPECT_NEAR(wound + back, -0.1, 0.006);
+  ParamSet off;
+  off.set("max_yaw_lead", 0.0);
+  auto d = make("admittance", off);
+  EXPECT_GT(integrate(*d, 1.0, 0.0, 3.0), 2.5);  // Eq. (6) alone: 1 rad/s for 3 s
+}
+
 TEST(ContactController, FollowsTrajectoryAndToleratesAnyCommandOrder) {
   auto c = make("admittance");
   // Before any command: holds the first telemetry pose.

@@ -22,8 +22,9 @@
 //    twist of ~10 deg about the probe tip pries the hood off with little
 //    pull, within a quadrotor's yaw authority; a yaw about the body centre
 //    instead loads the probe tip sideways (stick friction takes the moment).
-//    A released hood attaches again only after the tip has left the surface
-//    (gap > magnet_range_m): pried off, its face no longer lies flat.
+//    The hood attracts and attaches only with its face flush, within the
+//    gimbal's probe_self_align_deg, and a released hood attaches again only
+//    after the tip has left the surface (gap > magnet_range_m).
 // compute() never allocates.
 #pragma once
 

@@ -35,6 +35,10 @@ class Detach final : public StepBase {
     if (!target()) return "no_target: Detach needs a current target";
     released_ = false;
     held_ = false;
+    // Where the probe sat, by odometry: the release is judged by how far it
+    // has moved from there (the odometry may be centimetres off the target
+    // plane after a long flight).
+    dist0_ = tipDistance(*target(), tipFromPose(ctx.telemetry().pose, ctx.vehicle()));
     max_pull_n_ = 0.0;
     yaw0_ = ctx.controller().state().nominal.yaw_rad;
     DetachShape shape;
@@ -65,15 +69,16 @@ class Detach final : public StepBase {
     const ReferenceState& nom = ctx.controller().state().nominal;
     const double nominal_dist =
         tipDistance(t, tipFromPose(Pose::fromYaw(nom.position, nom.yaw_rad), ctx.vehicle()));
-    if (nominal_dist - dist > 0.5 * params().real("pull_m") && dist < params().real("release_distance_m")) {
+    const double moved = dist - dist0_;
+    if (nominal_dist - dist > 0.5 * params().real("pull_m") && moved < params().real("release_distance_m")) {
       held_ = true;
     }
     const bool collapsed = max_pull_n_ > params().real("min_hold_pull_n") &&
                            pull < kReleaseShare * max_pull_n_;
-    if (!released_ && (collapsed || (dist > params().real("release_distance_m") &&
+    if (!released_ && (collapsed || (moved > params().real("release_distance_m") &&
                                      f < params().real("release_n")))) {
       released_ = true;
-      ctx.event("released", "probe free " + std::to_string(dist) + " m from the surface after a pull of " +
+      ctx.event("released", "probe free, " + std::to_string(moved) + " m off where it sat, after a pull of " +
                                 std::to_string(max_pull_n_) + " N" +
                                 (held_ ? "" : " (no magnetic hold: non-ferromagnetic surface?)"));
       if (params().flag("replan_at_release")) {
@@ -147,6 +152,7 @@ class Detach final : public StepBase {
 
   bool released_ = false;
   bool held_ = false;  // the probe stayed put while the nominal pulled away
+  double dist0_ = 0.0;  // odometry tip distance from the target plane at the start
   bool returning_ = false;
   double max_pull_n_ = 0.0;
   double yaw0_ = 0.0;
@@ -166,7 +172,7 @@ std::vector<ParamDecl> detachParams() {
       ParamDecl::real("max_vel_mps", 0.1, "m/s", "trajectory speed limit (slow: the pull builds up gently)", 0.02, 3.0),
       ParamDecl::real("max_acc_mps2", 0.25, "m/s^2", "trajectory acceleration limit (Table I)", 0.05, 5.0),
       ParamDecl::real("release_n", 1.0, "N", "released when the force estimate norm is below this", 0.05, 20.0),
-      ParamDecl::real("release_distance_m", 0.03, "m", "... and the probe tip this far off the surface", 0.0, 1.0),
+      ParamDecl::real("release_distance_m", 0.03, "m", "... and the probe tip this far from where it sat (odometry)", 0.0, 1.0),
       ParamDecl::real("min_hold_pull_n", 4.0, "N", "a pull above this is a magnetic hold, released once it falls below half its maximum (well above the twist's gentle pull and the wall turbulence; below it the release shows as distance)", 0.1, 20.0),
       ParamDecl::flag("replan_at_release", true, "re-plan the return from the actual state at the release (false: finish the twist first)"),
       ParamDecl::flag("admittance_off_at_release", true, "switch the admittance off at the release (the probe is free)"),
