@@ -7,13 +7,12 @@
 #include "aerondt/mission/parser.hpp"
 #include "aerondt/mission/report.hpp"
 #include "aerondt/plugin/host.hpp"
+#include "survey_truth.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <set>
 
 namespace aerondt::mission {
@@ -79,34 +78,13 @@ TEST(DuctSurvey, MeasuresEveryReachableTargetAndReportsTheUnreachable) {
   }
 
   // The simulator's ground truth: the cage never touched anything.
-  std::ifstream truth(out / "truth.csv");
-  ASSERT_TRUE(truth.good());
-  std::string line;
-  std::getline(truth, line);
-  int col = -1, i = 0;
-  std::stringstream hs(line);
-  for (std::string c; std::getline(hs, c, ','); ++i)
-    if (c == "cage_collision") col = i;
-  ASSERT_GE(col, 0) << line;
-  int rows = 0, collisions = 0;
-  while (std::getline(truth, line)) {
-    std::stringstream ls(line);
-    std::string c;
-    for (int k = 0; k <= col && std::getline(ls, c, ','); ++k) {
-    }
-    ++rows;
-    collisions += (c == "1" || c == "true") ? 1 : 0;
-  }
-  EXPECT_GT(rows, 1000);
-  EXPECT_EQ(collisions, 0);
+  const test::TruthCount truth = test::countCageCollisions(out);
+  EXPECT_GT(truth.rows, 1000);
+  EXPECT_EQ(truth.collisions, 0);
 
   // Issue 7: the approaches between targets came from the planner (the
   // mission declares <Map> and <Planner>): one "plan" event per flown target.
-  std::ifstream events(out / "events.jsonl");
-  ASSERT_TRUE(events.good());
-  int planned = 0;
-  while (std::getline(events, line)) planned += line.find("\"kind\":\"plan\"") != std::string::npos;
-  EXPECT_GE(planned, static_cast<int>(loaded.mission->targets.listed.size()));
+  EXPECT_GE(test::countEvents(out, "plan"), static_cast<int>(loaded.mission->targets.listed.size()));
 }
 
 }  // namespace
