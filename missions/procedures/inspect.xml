@@ -7,9 +7,9 @@
     <PrepareContact/>
     <MoveForward force_n="2"/>
     <Measure hold_s="3"/>
-    <!-- straight back with the 60 deg twist: the release jolt already moves the
-         vehicle sideways, and a lateral move on top brushed the duct's rods
-         (y = +-0.45) in simulation; the paper's single point keeps 0.08 m -->
+    <!-- the twist as a swing about the held probe tip (limited by the cage's
+         clearance from the surface), which pries the hood off; if it still
+         holds, a pull of back_m along the probe axis -->
     <Detach yaw_deg="60" back_m="0.25" side_m="0.0"/>
   </Procedure>
 </MissionPart>

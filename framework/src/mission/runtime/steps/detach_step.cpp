@@ -1,13 +1,16 @@
-// Detach (paper state 6): yaw by yaw_deg while moving back_m away from the
-// surface and side_m sideways (the paper found this releases the Elios-3's
-// magnetic hood most easily), then to the standoff facing the target again.
-// At the release (the pull estimate collapses to half its maximum, or the
-// probe is off the surface with no force left) the return to the standoff
-// is re-planned from the ACTUAL position (minus the admittance offset, so
-// the compliant reference p_r starts on the vehicle) instead of chasing the
-// nominal the vehicle left while the magnet held it and the release threw
-// it; the admittance is switched off then (the probe is free). Success when
-// released and back at the standoff; "stuck" if that does not happen within
+// Detach (paper state 6): the paper's yaw while moving back and sideways,
+// flown as a swing of the body about the held probe tip (flyDetach): unload
+// into a gentle pull (tip target pull_m off the surface), turn by yaw_deg
+// (limited so the cage keeps cage_clearance_m off a flat surface) about the
+// tip, which pries the yaw-rigid magnetic hood off its edge; if it still
+// holds, pull back_m along the probe axis (plus side_m along the surface).
+// The release shows as the probe moving release_distance_m from where it sat
+// with no force left, or as a strong pull collapsing to half its maximum. At
+// the release the return to the standoff is re-planned from the ACTUAL
+// position (minus the admittance offset, so p_r starts on the vehicle), the
+// force estimate is forgotten (the force that held the probe is gone) and
+// the admittance is switched off (the probe is free). Success when released
+// and back at the standoff; "stuck" if that does not happen within
 // timeout_s (the vehicle then keeps pulling gently at the standoff
 // reference, never pushing).
 #include "step_base.hpp"
