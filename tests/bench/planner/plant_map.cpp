@@ -113,7 +113,11 @@ BenchMap loadPlantMap(const std::string& source_dir) {
   if (std::filesystem::exists(path)) {
     plugin::Host host;
     if (host.registry().find<MapSource>("octomap_ingest") != nullptr) {
-      auto src = host.registry().create<MapSource>("octomap_ingest", ParamSet());
+      // 10 cm voxels, as missions/plant_survey.xml ingests it: the 200k-point
+      // scan leaves 5 cm voxels in the aisles unobserved (unknown = blocked).
+      ParamSet ps;
+      ps.set("resolution_m", 0.1);
+      auto src = host.registry().create<MapSource>("octomap_ingest", ps);
       MapLoadResult r = src->load(path, Deadline::in(300.0), {});
       if (r.ok && r.map && r.map->octree) {
         return {r.map, path + " via octomap_ingest (" + std::to_string(r.map->resolution_m) +
