@@ -4,9 +4,10 @@
 // simulator on two seeds. The cage never touches anything in the ground
 // truth: not on the planned approaches between the pipes, not in contact,
 // not in the detach twist. Measured thickness is within 0.05 mm of truth.
-// Known limit (see the session note): on the 200 and 400 mm pipes a probe
-// that seats more than ~1 cm off the crest (odometry drift) couples weakly;
-// such a target fails its Measure with an echo reason, never silently.
+// Known limit: on the 200 mm pipes a probe that seats well off the point
+// where its pressing pitch meets the pipe square (odometry drift of a
+// centimetre or two) couples weakly; such a target fails its Measure with an
+// echo reason, never silently.
 #include "aerondt/mission/flight.hpp"
 #include "aerondt/mission/parser.hpp"
 #include "aerondt/mission/report.hpp"
@@ -61,7 +62,7 @@ TEST_P(PlantSurvey, FliesEveryTargetWithoutCageContact) {
       EXPECT_NE(r.reason.find("Measure"), std::string::npos);
     }
   }
-  EXPECT_GE(measured, 19);  // seeds 1 and 5: 22 and 19 of 22
+  EXPECT_GE(measured, 20);  // seeds 1 and 5: 22 and 21 of 22 (seeds 1-10: 216 of 220)
 
   // Issue 7, done when: no collision in the simulator's ground truth.
   const test::TruthCount truth = test::countCageCollisions(out);

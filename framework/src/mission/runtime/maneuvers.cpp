@@ -187,6 +187,33 @@ std::optional<std::string> flyDetach(MissionContext& ctx, const Target& t,
   return std::nullopt;
 }
 
+Target seatedTarget(const Target& t, double pitch_rad) {
+  if (t.surface != SurfaceType::Cylinder || !(t.radius_m > 0.0) || !t.axis.allFinite() ||
+      t.axis.norm() < 1e-9 || !std::isfinite(pitch_rad) || pitch_rad == 0.0) {
+    return t;
+  }
+  const Eigen::Vector3d n = t.normal.normalized();
+  Eigen::Vector3d h = n - n.z() * Eigen::Vector3d::UnitZ();
+  if (h.norm() < 1e-6) return t;  // a normal straight up or down: no pitch to match
+  h.normalize();
+  const Eigen::Vector3d k = h.cross(Eigen::Vector3d::UnitZ());  // turning n about k lifts it
+  const Eigen::Vector3d a = t.axis.normalized();
+  Eigen::Vector3d want = Eigen::AngleAxisd(pitch_rad, k) * n;
+  want -= want.dot(a) * a;  // only the cross-section of the cylinder can turn
+  if (want.norm() < 1e-6) return t;
+  want.normalize();
+  const Eigen::Vector3d centre = t.position - t.radius_m * n;
+  Target s = t;
+  s.position = centre + t.radius_m * want;
+  s.normal = want;
+  return s;
+}
+
+double pressPitchRad(double force_n, const VehicleInfo& v) {
+  if (!(force_n > 0.0) || !(v.mass_kg > 0.0)) return 0.0;
+  return std::atan(force_n / (v.mass_kg * kGravity));
+}
+
 std::optional<std::string> flyBackoff(MissionContext& ctx, const Target& t, double standoff_m,
                                       bool twist) {
   const MoveLimits limits{};

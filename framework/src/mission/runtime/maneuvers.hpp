@@ -85,6 +85,17 @@ struct DetachShape {
                                                    const DetachShape& shape,
                                                    const MoveLimits& limits);
 
+/// Where to seat the probe on a target: on a cylinder, the point whose normal
+/// lies along the probe axis while pressing, i.e. the target's normal turned
+/// up by `pitch_rad` (pressing pitches the vehicle nose down) and projected
+/// onto the cylinder's cross-section; the target itself on other surfaces.
+/// On a 200 mm pipe that is ~1 cm above the crest for a 2 N push, and it
+/// doubles the margin of the probe gimbal's self-alignment against position
+/// error across the pipe.
+[[nodiscard]] Target seatedTarget(const Target& t, double pitch_rad);
+/// The nose-down pitch that pressing with `force_n` takes (m g tan = F).
+[[nodiscard]] double pressPitchRad(double force_n, const VehicleInfo& v);
+
 /// Safe back-off to the standoff along the normal: with the detach twist if
 /// the probe may still be attached (`twist`), straight otherwise.
 [[nodiscard]] std::optional<std::string> flyBackoff(MissionContext& ctx, const Target& t,

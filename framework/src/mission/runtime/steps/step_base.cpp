@@ -22,7 +22,17 @@ void StepBase::start(MissionContext& ctx) {
   pending_reason_.clear();
   start_failure_.reset();
   target_.reset();
-  if (const Target* t = ctx.currentTarget()) target_ = *t;
+  if (const Target* t = ctx.currentTarget()) {
+    // Seat the probe where its pressing pitch meets the surface square (on
+    // cylinders), for the force MoveForward regulates (the paper's 2 N
+    // before it has run).
+    double force_n = 2.0;
+    auto it = ctx.blackboard().find(kBbContactForce);
+    if (it != ctx.blackboard().end() && std::holds_alternative<double>(it->second)) {
+      force_n = std::get<double>(it->second);
+    }
+    target_ = seatedTarget(*t, pressPitchRad(force_n, ctx.vehicle()));
+  }
   ctx.event("state", name_);
   try {
     start_failure_ = onStart(ctx);
