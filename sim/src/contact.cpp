@@ -191,7 +191,7 @@ void ContactModel::probe(const World& world, const BodyState& x, const Eigen::Ma
         p_.magnet_pry_stiffness_nmprad * twist_signed + p_.magnet_pry_damping_nmsprad * yaw_rate;
     s_.pry_moment_nm = std::abs(m_pry);
     s_.torque_body += R.transpose() * Eigen::Vector3d(0.0, 0.0, -m_pry);
-    const double frac = std::min(1.0, std::abs(twist) / (p_.magnet_twist_full_deg * kDeg));
+    const double frac = std::min(1.0, twist / (p_.magnet_twist_full_deg * kDeg));
     s_.release_force_n = p_.magnet_release_straight_n -
                          (p_.magnet_release_straight_n - p_.magnet_release_twisted_n) * frac;
     s_.peel_load_n = std::max(0.0, -fm) + p_.magnet_lateral_factor * s_.tangential_force_n;

@@ -152,8 +152,8 @@ std::optional<std::string> flyDetach(MissionContext& ctx, const Target& t,
   // 1) Unload into a gentle pull: the tip target pull_m off the surface (the
   //    magnet holds the hood; once it lets go the probe lifts clear at once
   //    instead of touching down again, and the release shows as distance).
-  wps.push_back({bodyForTip(tip_s + shape.pull_m * n, yaw0, v), unwrapNear(a.yaw_rad, yaw0),
-                 std::nullopt});
+  const Eigen::Vector3d held = tip_s + shape.pull_m * n;
+  wps.push_back({bodyForTip(held, yaw0, v), unwrapNear(a.yaw_rad, yaw0), std::nullopt});
   // 2) The twist as a swing of the body about the held tip: the probe is
   //    not dragged sideways (stick friction would take the moment and block
   //    the yaw), the yaw-rigid hood is pried off its edge instead.
@@ -162,8 +162,7 @@ std::optional<std::string> flyDetach(MissionContext& ctx, const Target& t,
   const int steps = std::max(1, static_cast<int>(std::ceil(std::abs(twist) / deg2rad(7.5))));
   for (int k = 1; k <= steps; ++k) {
     const double yaw = yaw0 + twist * k / steps;
-    wps.push_back({bodyForTip(tip_s + shape.pull_m * n, yaw, v),
-                   unwrapNear(wps.back().yaw_rad, yaw), std::nullopt});
+    wps.push_back({bodyForTip(held, yaw, v), unwrapNear(wps.back().yaw_rad, yaw), std::nullopt});
   }
   // 3) If the hood still holds: pull along the probe axis (through the body
   //    centre, no yaw moment) plus side_m along the surface in the sense of
@@ -171,8 +170,8 @@ std::optional<std::string> flyDetach(MissionContext& ctx, const Target& t,
   const double yaw2 = yaw0 + twist;
   const Eigen::Vector3d axis = yawRotation(yaw2) * Eigen::Vector3d::UnitX();
   const Eigen::Vector3d side = sign * shape.side_m * sideDirection(n);
-  wps.push_back({bodyForTip(tip_s + shape.pull_m * n, yaw2, v) - shape.back_m * axis + side,
-                 wps.back().yaw_rad, std::nullopt});
+  wps.push_back({bodyForTip(held, yaw2, v) - shape.back_m * axis + side, wps.back().yaw_rad,
+                 std::nullopt});
   if (shape.to_standoff) {
     const Pose goal = standoffPose(t, shape.standoff_m, v, yaw0);
     wps.push_back({goal.position, unwrapNear(wps.back().yaw_rad, goal.yaw_rad()), std::nullopt});
@@ -207,6 +206,14 @@ Target seatedTarget(const Target& t, double pitch_rad) {
   s.position = centre + t.radius_m * want;
   s.normal = want;
   return s;
+}
+
+std::optional<double> regulatedContactForceN(MissionContext& ctx) {
+  auto it = ctx.blackboard().find(kBbContactForce);
+  if (it != ctx.blackboard().end() && std::holds_alternative<double>(it->second)) {
+    return std::get<double>(it->second);
+  }
+  return std::nullopt;
 }
 
 double pressPitchRad(double force_n, const VehicleInfo& v) {

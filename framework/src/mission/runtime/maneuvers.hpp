@@ -70,7 +70,7 @@ void holdHere(MissionContext& ctx);
 /// back to the standoff.
 struct DetachShape {
   double yaw_deg = 60.0;
-  double pull_m = 0.05;  ///< tip target off the surface at the end of the swing
+  double pull_m = 0.05;  ///< tip target off the surface from the unload on
   double back_m = 0.25;
   double side_m = 0.0;
   double standoff_m = 0.5;
@@ -136,6 +136,8 @@ class ForceTrim {
 /// Blackboard key: the contact force MoveForward regulated (double, N), so
 /// Measure keeps regulating it.
 inline constexpr const char* kBbContactForce = "contact.force_n";
+/// The contact force MoveForward last regulated (kBbContactForce), if any.
+[[nodiscard]] std::optional<double> regulatedContactForceN(MissionContext& ctx);
 
 [[nodiscard]] constexpr double deg2rad(double d) { return d * 3.14159265358979323846 / 180.0; }
 

@@ -40,12 +40,7 @@ class Measure final : public StepBase {
     // Keep regulating the contact force (explicit force_n, else the one
     // MoveForward regulated).
     double fd = params().real("force_n");
-    if (!(fd > 0.0)) {
-      auto it = ctx.blackboard().find(kBbContactForce);
-      if (it != ctx.blackboard().end() && std::holds_alternative<double>(it->second)) {
-        fd = std::get<double>(it->second);
-      }
-    }
+    if (!(fd > 0.0)) fd = regulatedContactForceN(ctx).value_or(0.0);
     trim_ = ForceTrim{};
     if (fd > 0.0) {
       trim_.start(ctx, fd, params().real("force_trim_mpns"), params().real("max_trim_m"));

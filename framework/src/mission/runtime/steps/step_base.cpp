@@ -26,11 +26,7 @@ void StepBase::start(MissionContext& ctx) {
     // Seat the probe where its pressing pitch meets the surface square (on
     // cylinders), for the force MoveForward regulates (the paper's 2 N
     // before it has run).
-    double force_n = 2.0;
-    auto it = ctx.blackboard().find(kBbContactForce);
-    if (it != ctx.blackboard().end() && std::holds_alternative<double>(it->second)) {
-      force_n = std::get<double>(it->second);
-    }
+    const double force_n = regulatedContactForceN(ctx).value_or(2.0);
     target_ = seatedTarget(*t, pressPitchRad(force_n, ctx.vehicle()));
   }
   ctx.event("state", name_);
