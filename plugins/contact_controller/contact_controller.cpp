@@ -102,6 +102,19 @@ void ContactController::updateEstimator(const Telemetry& tel) {
 void ContactController::updateReference(double t_s) {
   if (!std::isfinite(t_s)) return;
   if (state_.admittance_enabled) admittance_.update(observer_.estimate());
+  if (state_.admittance_enabled && params_.tip_tracking) {
+    // In contact the reference is for the probe tip: the body reference moves
+    // by what the actual tilt moves the tip (pressing needs a pitch, which
+    // lowers a tip 0.27 m ahead by ~2 cm per 2 N), low-passed at 1 Hz (once
+    // per reference tick, whatever commands compose the reference between)
+    // so odometry noise and the turbulence-driven wobble stay out of the PD.
+    // Tilt only: the heading is the yaw loop's business.
+    const double yaw = std::atan2(attitude_(1, 0), attitude_(0, 0));
+    const Eigen::Vector3d level = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * tip_body_;
+    const Eigen::Vector3d d = level - attitude_ * tip_body_;
+    const double a = std::exp(-2.0 * M_PI * 1.0 / params_.rates.reference_hz);
+    if (d.allFinite()) tip_offset_ = a * tip_offset_ + (1.0 - a) * d;
+  }
   if (!state_.admittance_enabled && released_.any()) {
     const double dt = t_s - released_t_s_;
     if (dt > 0.0) {
@@ -127,19 +140,7 @@ void ContactController::compose(double t_s) {
     state_.reference.position += released_;
     state_.reference.velocity -= released_ / params_.admittance_release_tau_s;
   }
-  if (state_.admittance_enabled && params_.tip_tracking) {
-    // In contact the reference is for the probe tip: the body reference moves
-    // by what the actual tilt moves the tip (pressing needs a pitch, which
-    // lowers a tip 0.27 m ahead by ~2 cm per 2 N), low-passed at 1 Hz so
-    // odometry noise and the turbulence-driven wobble stay out of the PD.
-    // Tilt only: the heading is the yaw loop's business.
-    const double yaw = std::atan2(attitude_(1, 0), attitude_(0, 0));
-    const Eigen::Vector3d level = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * tip_body_;
-    const Eigen::Vector3d d = level - attitude_ * tip_body_;
-    const double a = std::exp(-2.0 * M_PI * 1.0 / params_.rates.reference_hz);
-    if (d.allFinite()) tip_offset_ = a * tip_offset_ + (1.0 - a) * d;
-    state_.reference.position += tip_offset_;
-  }
+  if (state_.admittance_enabled && params_.tip_tracking) state_.reference.position += tip_offset_;
   if (state_.admittance_enabled) {
     state_.reference.position += admittance_.offset();
     if (params_.admittance_rate_feedforward) {
