@@ -11,7 +11,7 @@
 //    release; plus a regression bound (NOT the target) on the force std.
 //  - MeetsThePaperTargets: adds the one target still missed, force std
 //    < 0.2 N. DISABLED while it is missed (measured 2026-12-13, seeds 1-3:
-//    0.26-0.32 N). The std is that of the observer's estimate, which
+//    0.28-0.34 N). The std is that of the observer's estimate, which
 //    carries the world's wall turbulence (0.35 N std, tau 0.15 s, inside the
 //    observer's 31.42 rad/s band) on top of the contact force; the true
 //    contact force (measure_force_truth_std_n) varies more, ~0.5 N: the
