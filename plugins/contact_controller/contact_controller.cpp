@@ -26,6 +26,10 @@ void ContactController::setVehicle(const VehicleInfo& info) {
   pd_ = params_.pd;
   tip_body_ = info.probe_tip_body.allFinite() ? info.probe_tip_body : Eigen::Vector3d::Zero();
   pd_.max_tilt_rad = params_.max_tilt_rad > 0.0 ? params_.max_tilt_rad : info.max_tilt_rad;
+  PivotConfig pc = params_.pivot;
+  if (!(pc.bandwidth_radps > 0.0)) pc.bandwidth_radps = info.attitude_bandwidth_radps;
+  if (!(pc.damping > 0.0)) pc.damping = info.attitude_damping;
+  pivot_.configure(pc);
 }
 
 void ContactController::setTrajectory(const SampledTrajectory& traj, double t0_s) {
@@ -182,7 +186,17 @@ Setpoint ContactController::computeSetpoint(const Telemetry& tel) {
     }
     i_acc = pd_.ki.cwiseProduct(integral_);
   }
+  if (state_.admittance_enabled) {
+    const double tn = tip_body_.norm();
+    const double push =
+        tn > 0.0 ? -observer_.estimate().dot(attitude_ * (tip_body_ / tn)) : 0.0;
+    i_acc += pivot_.update(attitude_, tel.twist.angular_body, last_thrust_cmd_, tip_body_, push,
+                           tel.pose.position);
+  } else {
+    pivot_.reset();
+  }
   Setpoint sp = pdSetpoint(pd_, ref, tel, ff, mass_kg_, i_acc);
+  last_thrust_cmd_ = sp.thrust_acceleration_world;
   limitYawLead(tel, sp);
   return sp;
 }

@@ -11,6 +11,10 @@
 // against the simulated probe mount (250 N/m) that loop rings at ~0.4 Hz and
 // its linearization has a pole pair at +0.02 +- 15i (see the closed-loop test).
 //
+// In contact (admittance on, probe pressing) the pivot compensation
+// (pivot_compensation.hpp) adds the collective lift a body pinned at its
+// probe tip needs for the turn the inner loop intends.
+//
 // Commands may arrive in any order: setTrajectory/hold replace the nominal
 // reference at once (the compliant reference is recomposed immediately, so a
 // PD tick before the next 50 Hz update already tracks it); enableAdmittance
@@ -76,6 +80,8 @@ class ContactController final : public InteractionController {
   Eigen::Vector3d tip_body_ = Eigen::Vector3d::Zero();    // probe tip, body frame
   Eigen::Vector3d tip_offset_ = Eigen::Vector3d::Zero();  // tip tracking (tip_tracking)
   Eigen::Matrix3d attitude_ = Eigen::Matrix3d::Identity();  // last odometry attitude
+  PivotCompensator pivot_;                                  // pivot_compensation
+  Eigen::Vector3d last_thrust_cmd_ = Eigen::Vector3d::Zero();  // previous setpoint's
   double released_t_s_ = 0.0;
   double yaw_cmd_rad_ = 0.0;  // integral of the yaw-rate output (yaw anti-windup)
   double yaw_cmd_t_s_ = 0.0;

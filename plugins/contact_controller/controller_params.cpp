@@ -23,6 +23,28 @@ std::vector<ParamDecl> declarations(Mode mode) {
                                 "estimate it destabilizes contact on a compliant probe"));
     d.push_back(ParamDecl::flag("admittance_rate_feedforward", true,
                                 "feed the admittance filter's velocity into v_r"));
+    d.push_back(ParamDecl::real(
+        "pivot_compensation", 1.0, "",
+        "gain of the pivot compensation (not in the paper; 0 = Eq. 5 exactly): pressed and "
+        "held at the probe tip, the vehicle's pitch and height are one rotation about the tip "
+        "(7.7x the free-flight pitch inertia); the collective lifts the body along the arc "
+        "the inner loop's attitude law intends, so pressing and turbulence do not rock it",
+        0.0, 2.0));
+    d.push_back(ParamDecl::real("inner_loop_bandwidth", 0.0, "rad/s",
+                                "natural frequency of the inner loop's roll/pitch response "
+                                "(pivot compensation); 0 = the vehicle's value",
+                                0.0, 200.0));
+    d.push_back(ParamDecl::real("inner_loop_damping", 0.0, "",
+                                "damping ratio of that response; 0 = the vehicle's value", 0.0,
+                                5.0));
+    d.push_back(ParamDecl::real("pivot_highpass", 0.2, "Hz",
+                                "the pivot compensation passes changes above this (a steady "
+                                "attitude error in contact holds a steady moment)",
+                                0.0, 10.0));
+    d.push_back(ParamDecl::real("pivot_engage_force", 0.5, "N",
+                                "estimated push along the probe where the pivot compensation "
+                                "starts; full 1 N above (free flight: off)",
+                                0.0, 20.0));
     d.push_back(ParamDecl::real("admittance_release_tau", 1.0, "s",
                                 "after disabling, the offset p_r - p_d decays with this time "
                                 "constant (0: drops at once)",
@@ -117,6 +139,12 @@ ControllerParams fromParamSet(const ParamSet& p, Mode mode) {
     c.admittance_accel_feedforward = p.flag("admittance_accel_feedforward");
     c.admittance_rate_feedforward = p.flag("admittance_rate_feedforward");
     c.admittance_release_tau_s = p.real("admittance_release_tau");
+    c.pivot.gain = p.real("pivot_compensation");
+    c.pivot.bandwidth_radps = p.real("inner_loop_bandwidth");
+    c.pivot.damping = p.real("inner_loop_damping");
+    c.pivot.highpass_hz = p.real("pivot_highpass");
+    c.pivot.engage_force_n = p.real("pivot_engage_force");
+    c.pivot.dt_s = 1.0 / c.rates.control_hz;
   } else {
     c.force_feedback = false;
   }

@@ -6,6 +6,7 @@
 #include "admittance_filter.hpp"
 #include "force_observer.hpp"
 #include "pd_controller.hpp"
+#include "pivot_compensation.hpp"
 
 #include "aerondt/core/params.hpp"
 #include "aerondt/interfaces/interaction_controller.hpp"
@@ -32,6 +33,9 @@ struct ControllerParams {
   bool extrapolate_reference = true;
   bool tip_tracking = true;        ///< admittance on: the reference is the probe tip's
   double max_yaw_lead_rad = 0.1;  ///< bound on (integral of the yaw-rate output) - yaw; 0 = off
+  /// Admittance mode only (gain 0 in the baseline). bandwidth/damping 0:
+  /// VehicleInfo::attitude_bandwidth_radps / attitude_damping.
+  PivotConfig pivot{0.0, 0.0, 0.0};
 };
 
 [[nodiscard]] std::vector<ParamDecl> declarations(Mode mode);

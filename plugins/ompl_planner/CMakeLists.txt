@@ -10,6 +10,7 @@ target_link_libraries(aerondt_ompl_planner_deps INTERFACE ${OMPL_LIBRARIES} ${OC
 aerondt_add_plugin(ompl_planner
   ENTRY plugin.cpp
   SOURCES approach_planner.cpp search.cpp smooth.cpp reachability.cpp lattice_search.cpp
+          escape.cpp
   LIBS aerondt_ompl_planner_deps)
 # Tests and benchmarks reach the module classes directly.
 if(TARGET aerondt_ompl_planner_static)

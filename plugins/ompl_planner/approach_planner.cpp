@@ -1,5 +1,6 @@
 // The "ompl" ApproachPlanner component (see approach_planner.hpp).
 #include "approach_planner.hpp"
+#include "escape.hpp"
 
 #include <octomap/OcTree.h>
 
@@ -142,6 +143,39 @@ void OmplApproachPlanner::setMap(std::shared_ptr<const WorldMap> map) {
   }
 }
 
+PlanResult OmplApproachPlanner::planWithEscape(const Pose& start_pose, const Eigen::Vector3d& via,
+                                               const Pose& goal_pose, const Deadline& deadline,
+                                               const std::string& why) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const double yaw = start_pose.yaw_rad();
+  PlanResult r = plan(Pose::fromYaw(via, yaw), goal_pose, deadline);
+  const std::string esc = "escaped " + fmtNum((via - start_pose.position).norm()) + " m to " +
+                          fmtVec(via) + " (" + why + ")";
+  if (!r.ok()) {
+    r.reason = r.reason + " [after: " + esc + "]";
+    return r;
+  }
+  trajectory::MinSnapResult out = trajectory::generateMinSnap(
+      {trajectory::Waypoint{start_pose.position, yaw, std::nullopt},
+       trajectory::Waypoint{via, yaw, std::nullopt}},
+      config_.smooth.min_snap);
+  if (!out.ok || out.trajectory.dt_s != r.trajectory.dt_s) {
+    r.status = PlanStatus::InvalidStart;
+    r.reason = "escape trajectory: " + (out.ok ? std::string("sample rates differ") : out.reason);
+    r.trajectory = {};
+    return r;
+  }
+  auto& s = out.trajectory.samples;
+  s.insert(s.end(), r.trajectory.samples.begin() + (r.trajectory.samples.empty() ? 0 : 1),
+           r.trajectory.samples.end());
+  r.trajectory.samples = std::move(s);
+  r.waypoints.insert(r.waypoints.begin(), start_pose.position);
+  r.length_m += (via - start_pose.position).norm();
+  r.reason = esc;
+  r.planning_time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
 double OmplApproachPlanner::clearance(const Eigen::Vector3d& p, double max_m) const {
   if (!checker_) return 0.0;
   return checker_->clearance(p, max_m);
@@ -168,10 +202,16 @@ PlanResult OmplApproachPlanner::plan(const Pose& start_pose, const Pose& goal_po
     return finish(PlanStatus::InvalidStart, "start " + fmtVec(start) + " is outside the map");
   }
   if (!checker_->sphereFree(start, rad)) {
-    return finish(PlanStatus::InvalidStart,
-                  "start " + fmtVec(start) + " in collision: clearance " +
-                      fmtNum(checker_->clearance(start, rad)) + " m < " + fmtNum(rad) +
-                      " m (cage + margin)");
+    const std::string where = "start " + fmtVec(start) + " in collision: clearance " +
+                              fmtNum(checker_->clearance(start, rad)) + " m < " + fmtNum(rad) +
+                              " m (cage + margin)";
+    EscapeOptions eo;
+    eo.radius_m = rad;
+    eo.cage_radius_m = config_.cage_radius_m;
+    eo.tolerance_m = map_->octree->getResolution();
+    const auto q = escapePoint(*checker_, bounds_, start, eo);
+    if (!q) return finish(PlanStatus::InvalidStart, where + ", and no straight move away frees it");
+    return planWithEscape(start_pose, *q, goal_pose, deadline, where);
   }
   if (!bounds_.contains(goal)) {
     return finish(PlanStatus::GoalOutsideMap,

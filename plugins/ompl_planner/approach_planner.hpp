@@ -52,6 +52,10 @@ class OmplApproachPlanner final : public ApproachPlanner {
   [[nodiscard]] const Eigen::AlignedBox3d& bounds() const { return bounds_; }
 
  private:
+  /// A start inside the margin: the straight escape to `via`, then the plan.
+  PlanResult planWithEscape(const Pose& start, const Eigen::Vector3d& via, const Pose& goal,
+                            const Deadline& deadline, const std::string& why);
+
   PlannerConfig config_;
   std::shared_ptr<const WorldMap> map_;
   std::unique_ptr<CollisionChecker> checker_;

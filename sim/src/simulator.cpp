@@ -164,6 +164,8 @@ VehicleInfo Simulator::info() const {
   v.probe_tip_body = Eigen::Vector3d(p.probe_tip_x_m, p.probe_tip_y_m, p.probe_tip_z_m);
   v.cage_radius_m = p.cage_radius_m;
   v.max_tilt_rad = p.fc_max_tilt_deg * M_PI / 180.0;
+  v.attitude_bandwidth_radps = p.fc_attitude_bandwidth_radps;
+  v.attitude_damping = p.fc_attitude_damping;
   return v;
 }
 

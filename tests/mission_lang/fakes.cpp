@@ -1,5 +1,7 @@
 #include "fakes.hpp"
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -117,6 +119,23 @@ class PushStep final : public TimedStep {
   double f_;
 };
 
+class WallPlanner final : public ApproachPlanner {
+ public:
+  explicit WallPlanner(double x) : x_(x) {}
+  void setMap(std::shared_ptr<const WorldMap>) override {}
+  PlanResult plan(const Pose&, const Pose&, const Deadline&) override {
+    PlanResult r;
+    r.reason = "fake";
+    return r;
+  }
+  double clearance(const Eigen::Vector3d& p, double max_m) const override {
+    return std::clamp(x_ - p.x(), 0.0, max_m);
+  }
+
+ private:
+  double x_;
+};
+
 template <class I>
 void addNull(plugin::Registry& reg, const std::string& name, std::vector<ParamDecl> params) {
   reg.add<I>(name, "fake " + name, std::move(params),
@@ -130,6 +149,10 @@ struct FakeRuntime::Components {
   FakePlatform platform;
   FakeController controller;
 };
+
+std::unique_ptr<ApproachPlanner> makeWallPlanner(double wall_x) {
+  return std::make_unique<WallPlanner>(wall_x);
+}
 
 void addFakes(plugin::Registry& reg, World& w) {
   reg.setOrigin("fakes", "<test>");

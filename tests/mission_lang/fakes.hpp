@@ -26,6 +26,7 @@ struct World {
   std::vector<std::string> log;                 ///< "step:<name>", "halt:<name>", "safe_stop"...
   int safe_stops = 0;
   double battery_drain_per_s = 0.0;
+  ApproachPlanner* planner = nullptr;           ///< what the runtime offers (MinClearance)
 };
 
 /// Registry with fake components of every kind and the test steps:
@@ -36,6 +37,9 @@ struct World {
 ///   TestPush  force_n, duration_s          (sets the controller's force estimate)
 ///   Approach  duration_s, outcome          (an approach that may fail: "unreachable")
 ///   ReturnHome, Land                       (succeed after 1 s)
+/// A planner whose clearance is the distance to a wall at x = wall_x; it
+/// plans nothing.
+[[nodiscard]] std::unique_ptr<ApproachPlanner> makeWallPlanner(double wall_x);
 void addFakes(plugin::Registry& reg, World& world);
 
 class FakeRuntime final : public StepRuntime, public MissionContext {
@@ -61,7 +65,7 @@ class FakeRuntime final : public StepRuntime, public MissionContext {
   Platform& platform() override;
   InteractionController& controller() override;
   NdtSensor* ndtSensor() override { return nullptr; }
-  ApproachPlanner* planner() override { return nullptr; }
+  ApproachPlanner* planner() override { return w_.planner; }
   std::shared_ptr<const WorldMap> map() const override { return nullptr; }
   const Target* currentTarget() const override { return target_; }
   std::map<std::string, ParamValue>& blackboard() override { return blackboard_; }

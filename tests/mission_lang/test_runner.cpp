@@ -216,6 +216,35 @@ TEST_F(RunnerTest, GeofenceBreachBacksOffAndReturnsHome) {
   EXPECT_NEAR(world.telemetry.pose.position.x(), 10.0, 0.07);  // stopped at the fence (one tick)
 }
 
+TEST_F(RunnerTest, MinClearanceLetsAStepThatStartsTooCloseMoveAwayNotCloser) {
+  // 0.15 m from the wall (x = 2), limit 0.25 m: contact work ends this close.
+  const auto wall = testing::makeWallPlanner(2.0);
+  world.planner = wall.get();
+  world.telemetry.pose.position = Eigen::Vector3d(1.85, 0, 1);
+  const auto away = run(R"(<Planner component="fake_planner"/>
+  <Guards><MinClearance distance_m="0.25"/></Guards>
+  <TestMove velocity="-0.1 0 0" duration_s="2"/>)");
+  EXPECT_TRUE(away.success) << away.reason;
+  EXPECT_NEAR(world.telemetry.pose.position.x(), 1.65, 0.01);
+  // Starting too close and coming 2 cm closer breaches; so does a step that
+  // starts clear and comes within the limit.
+  world.telemetry.pose.position = Eigen::Vector3d(1.85, 0, 1);
+  const auto closer = run(R"(<Planner component="fake_planner"/>
+  <Guards><MinClearance distance_m="0.25"/></Guards>
+  <TestMove velocity="0.05 0 0" duration_s="2"/>)");
+  EXPECT_FALSE(closer.success);
+  EXPECT_NE(closer.reason.find("it started at 0.15 m, inside the limit, and came closer"),
+            std::string::npos) << closer.reason;
+  EXPECT_NEAR(world.telemetry.pose.position.x(), 1.87, 0.01);
+  world.telemetry.pose.position = Eigen::Vector3d(1.5, 0, 1);
+  const auto clear = run(R"(<Planner component="fake_planner"/>
+  <Guards><MinClearance distance_m="0.25"/></Guards>
+  <TestMove velocity="0.1 0 0" duration_s="5"/>)");
+  EXPECT_FALSE(clear.success);
+  EXPECT_NE(clear.reason.find("clearance 0.2"), std::string::npos) << clear.reason;
+  EXPECT_NEAR(world.telemetry.pose.position.x(), 1.75, 0.01);
+}
+
 TEST_F(RunnerTest, ForceGuardBacksOffAndTheSurveyGoesOn) {
   const auto o = run(std::string(kThreeTargets) + R"(
   <Guards><MaxForce force_n="5"/></Guards>

@@ -29,10 +29,12 @@ TEST(ScenarioNonFerromagnetic, MeasuresAndReportsNoMagneticHold) {
   EXPECT_TRUE(hasEvent(r, "no magnetic hold"));
   const auto& m = r.metrics;
   // Force regulation without the magnet: 2 +/- 0.3 N; the std bound is
-  // looser than the paper test's (0.3 N): without the clamp the probe's
-  // friction does not damp the wall turbulence (0.35 N std in the world).
+  // looser than the paper test's 0.2 N: friction alone (0.35 x 2 N) pins the
+  // tip less firmly than the hood, so the pivot compensation (which assumes a
+  // pinned tip) steadies it less and the tip can slip under a gust
+  // (0.18 N here, 0.12-0.23 N over seeds 1-6; 0.29-0.42 N without it).
   EXPECT_NEAR(m.measure_force_mean_n, 2.0, 0.3);
-  EXPECT_LT(m.measure_force_std_n, 0.3);
+  EXPECT_LT(m.measure_force_std_n, 0.25);
   EXPECT_NEAR(m.thickness_mm, m.thickness_truth_mm, 0.04);
   // Nothing to tear off: re-convergence is immediate, forces stay small.
   EXPECT_LE(m.detach_reconverge_s, 1.0);

@@ -2,21 +2,16 @@
 // the duct face (paper: 1-2 m), inspect duct_a with 2 N contact, detach with
 // the 60 deg twist; three seeds for the repeatability table.
 //
-// Two tests per seed:
-//  - HoldsTodaysFigures: every target of issue 4 that the simulated vehicle
-//    meets, at the issue's bounds: RMSE, force mean, yz error, thickness,
-//    good-and-stable share, detach re-convergence <= 1 s (the twist about
-//    the probe tip pries the hood off with ~1-2 N of pull: seeds 1-3 never
-//    leave the 5 cm band after the release), no cage contact, a gentle
-//    release; plus a regression bound (NOT the target) on the force std.
-//  - MeetsThePaperTargets: adds the one target still missed, force std
-//    < 0.2 N. DISABLED while it is missed (measured 2026-12-13, seeds 1-3:
-//    0.28-0.34 N). The std is that of the observer's estimate, which
-//    carries the world's wall turbulence (0.35 N std, tau 0.15 s, inside the
-//    observer's 31.42 rad/s band) on top of the contact force; the true
-//    contact force (measure_force_truth_std_n) varies more, ~0.5 N: the
-//    compliant admittance (K = 30 N/m against the 250 N/m probe mount) lets
-//    the turbulence move the vehicle.
+// Every target of issue 4 is asserted, at the issue's bounds: RMSE, yz
+// error, force 2 +/- 0.3 N with std < 0.2 N, thickness, good-and-stable
+// share, detach re-convergence <= 1 s (the twist about the probe tip pries
+// the hood off with ~1-2 N of pull), no cage contact, a gentle release.
+// Measured 2026-12-13, seeds 1-3: force std 0.13-0.17 N (true contact
+// 0.33-0.46 N). The std is that of the observer's estimate, which carries the
+// world's wall turbulence (0.35 N std, tau 0.15 s, inside the observer's
+// 31.42 rad/s band) on top of the contact force; the pivot compensation
+// (test_scenario_pivot_compensation.cpp: without it 0.27 N on seed 1) keeps
+// the turbulence from rocking the tip-pinned vehicle.
 #include "scenario.hpp"
 
 #include <gtest/gtest.h>
@@ -64,8 +59,8 @@ void expectMetTargets(const Flight& run) {
   EXPECT_LE(m.rmse_m.y(), 0.026);
   EXPECT_LE(m.rmse_m.z(), 0.051);
   // Force during measurement: 2 +/- 0.3 N (issue 4). The mean over the
-  // ~4 s window of an estimate with 0.3 N std and ~0.15 s correlation has a
-  // standard error of ~0.06 N, so 0.3 N is a real bound.
+  // ~4 s window of an estimate with 0.15 N std and ~0.15 s correlation has a
+  // standard error of ~0.03 N, so 0.3 N is a real bound.
   EXPECT_NEAR(m.measure_force_mean_n, 2.0, 0.3);
   // Probe tip vs target in the duct face plane (odometry), paper: 3-5 cm.
   EXPECT_LT(m.contact_yz_error_m, 0.03);
@@ -97,27 +92,19 @@ void expectMetTargets(const Flight& run) {
 
 class PaperExperiment : public ::testing::TestWithParam<unsigned> {};
 
-TEST_P(PaperExperiment, HoldsTodaysFigures) {
+TEST_P(PaperExperiment, MeetsThePaperTargets) {
   const Flight run = fly(GetParam());
   expectMetTargets(run);
   const auto& m = run.m();
-  // Regression bounds at today's level (see the file comment), not targets.
-  EXPECT_LT(m.measure_force_std_n, 0.40);
+  // Force during measurement: std < 0.2 N (issue 4). The observer's own
+  // noise after its 31.42 rad/s low-pass is a few 0.01 N (0.04-0.06 N in calm
+  // air); the world's wall turbulence, filtered by the observer, alone has
+  // ~0.21 N std if the vehicle held still, so 0.2 N is a real bound.
+  EXPECT_LT(m.measure_force_std_n, 0.2);
   // No impact: the largest true contact force of the flight (touch-down
-  // spikes of the mount damper included, 6-7.5 N on seeds 1-3) stays below
+  // spikes of the mount damper included, 4.5-9 N on seeds 1-3) stays below
   // what an 11 N straight pull-off of the hood alone would be.
   EXPECT_LT(run.r.max_truth_force_n, 10.0);
-}
-
-TEST_P(PaperExperiment, DISABLED_MeetsThePaperTargets) {
-  const Flight run = fly(GetParam());
-  expectMetTargets(run);
-  const auto& m = run.m();
-  // Force during measurement: 2 +/- 0.3 N, std < 0.2 N (issue 4). The
-  // observer's own noise after its 31.42 rad/s low-pass is a few 0.01 N; the
-  // world's wall turbulence (0.35 N std, tau 0.15 s) is what the admittance
-  // sees, so 0.2 N is a real bound, not a formality.
-  EXPECT_LT(m.measure_force_std_n, 0.2);
 }
 
 INSTANTIATE_TEST_SUITE_P(ThreeSeeds, PaperExperiment, ::testing::Values(1u, 2u, 3u));

@@ -121,7 +121,7 @@ ScenarioResult runInspection(const ScenarioOptions& opt) {
   auto platform = std::make_unique<sim::SimPlatform>(std::move(world), so);
 
   plugin::Registry& reg = registry();
-  auto controller = reg.create<InteractionController>(opt.controller, ParamSet{});
+  auto controller = reg.create<InteractionController>(opt.controller, opt.controller_params);
 #ifdef AERONDT_HAVE_UT_THICKNESS
   auto ndt = reg.create<NdtSensor>("ut_multi_echo", ParamSet{});
 #else

@@ -26,6 +26,7 @@ struct ScenarioOptions {
   std::string target_id = "duct_a";       ///< inspection_point of the world
   unsigned seed = 1;
   std::string controller = "admittance";  ///< or "pd_baseline"
+  ParamSet controller_params;             ///< overrides of its parameters
   /// Edits of the loaded world (remove the wall, make it non-magnetic, ...).
   std::function<void(sim::World&)> edit_world;
   /// Step attribute overrides: element -> name -> value.

@@ -174,9 +174,8 @@ TEST(OmplPlanner, FailureStatuses) {
     EXPECT_TRUE(r.trajectory.empty());
   };
   const Eigen::Vector3d free_goal(2.0, 3.4, 1.2);
-  expectStatus({3.0, 1.0, 1.2}, free_goal, PlanStatus::InvalidStart, "collision");   // in the wall
-  expectStatus({2.7, 1.0, 1.2}, free_goal, PlanStatus::InvalidStart, "collision");   // 0.2 m from it
-  expectStatus({1.0, 1.0, 0.2}, free_goal, PlanStatus::InvalidStart, "collision");   // near the floor
+  expectStatus({3.0, 1.0, 1.2}, free_goal, PlanStatus::InvalidStart, "no straight move");  // in the wall
+  expectStatus({1.0, 1.0, 0.2}, free_goal, PlanStatus::InvalidStart, "collision");   // 0.1 m off the floor
   expectStatus(start.position, {3.0, 2.0, 1.2}, PlanStatus::InvalidGoal, "collision");
   expectStatus(start.position, {8.0, 2.0, 1.2}, PlanStatus::GoalOutsideMap, "outside");
   expectStatus(start.position, {4.8, 2.5, 1.2}, PlanStatus::NoSolution, "unreachable");
@@ -185,6 +184,37 @@ TEST(OmplPlanner, FailureStatuses) {
   const double nan = std::nan("");
   expectStatus({nan, 1, 1}, free_goal, PlanStatus::InvalidStart, "finite");
   expectStatus(start.position, {1, nan, 1}, PlanStatus::InvalidGoal, "finite");
+}
+
+TEST(OmplPlanner, EscapesAStartInsideTheMargin) {
+  // 0.2 m from the maze wall (face at x = 2.9): inside cage + margin (0.35 m)
+  // but within the map's 0.1 m of the cage itself, as a cut-short back-off
+  // leaves the vehicle. The plan first moves straight away (never closer to
+  // anything than the start), then flies the checked trajectory.
+  auto tree = test::mazeMap();
+  const CollisionChecker truth(tree);
+  auto planner = makePlanner();
+  planner->setMap(worldOf(tree));
+  const Eigen::Vector3d start(2.7, 1.0, 1.2), goal(2.0, 3.4, 1.2);
+  const PlanResult r = planner->plan(Pose::fromYaw(start, 0), Pose::fromYaw(goal, 0), Deadline::in(2.0));
+  ASSERT_TRUE(r.ok()) << r.reason;
+  EXPECT_NE(r.reason.find("escaped"), std::string::npos) << r.reason;
+  ASSERT_GE(r.waypoints.size(), 3u);
+  EXPECT_EQ(r.waypoints.front(), start);
+  const double c0 = truth.clearance(start, 1.0);
+  const double rad = 0.35;
+  EXPECT_GE(truth.clearance(r.waypoints[1], 1.0), rad);
+  bool escaped = false;
+  for (const auto& smp : r.trajectory.samples) {
+    const double c = truth.clearance(smp.position, 1.0);
+    EXPECT_GE(c, c0 - 1e-3) << smp.position.transpose();
+    if (c >= rad) escaped = true;
+    // Once out, the rest keeps the smoother's swept sphere free.
+    if (escaped) {
+      EXPECT_GE(c, 0.3 - 1e-3) << smp.position.transpose();
+    }
+  }
+  EXPECT_LT((r.trajectory.samples.back().position - goal).norm(), 1e-6);
 }
 
 TEST(OmplPlanner, ClearanceQueryMatchesTheChecker) {

@@ -74,6 +74,10 @@ struct VehicleInfo {
   Eigen::Vector3d probe_tip_body = Eigen::Vector3d(0.25, 0, 0);  ///< probe tip, body frame, m
   double cage_radius_m = 0.2;
   double max_tilt_rad = 0.6;
+  /// The inner loop's roll/pitch response to a thrust-direction command, as a
+  /// second-order system (the FC vendor's figure or an identification).
+  double attitude_bandwidth_radps = 14.0;  ///< natural frequency
+  double attitude_damping = 0.8;           ///< damping ratio
 };
 
 /// Simulator-only truth, logged for evaluation and never given to control.

@@ -18,7 +18,7 @@ class Registry;
 }
 
 /// Bump on any change to the descriptor, the Registry or an interface's vtable.
-#define AERONDT_PLUGIN_ABI_VERSION 2u
+#define AERONDT_PLUGIN_ABI_VERSION 3u
 #define AERONDT_PLUGIN_ENTRY_SYMBOL "aerondt_plugin_entry"
 
 extern "C" {

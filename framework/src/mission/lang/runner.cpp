@@ -8,7 +8,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <map>
 #include <memory>
@@ -38,6 +40,7 @@ struct ExecCtx {
 struct GuardState {
   bool enabled = true;
   std::string step;  ///< running step element
+  std::uint64_t step_seq = 0;  ///< counts step starts (per-step guard state)
   std::optional<std::string> breach;
   BreachAction action = BreachAction::BackOff;
   double mission_start_s = 0.0;
@@ -125,14 +128,32 @@ struct MissionRunner::Impl {
           };
           break;
         case GuardDecl::Type::MinClearance:
-          fn = [st, decl, record, ctx](const MissionContext& c) -> std::optional<std::string> {
+          // A step that starts closer than the limit (after contact work,
+          // or a back-off cut short) may move away, never closer: its floor
+          // is where it started, less 2 cm of map and odometry noise.
+          struct Floor {
+            std::uint64_t seq = 0;
+            double m = 0.0;
+          };
+          fn = [st, decl, record, ctx, floor = std::make_shared<Floor>()](
+                   const MissionContext& c) -> std::optional<std::string> {
             if (!st->enabled) return std::nullopt;
             for (const auto& s : decl.exempt_steps)
               if (s == st->step) return std::nullopt;
             ApproachPlanner* planner = ctx->planner();
             if (planner == nullptr) return std::nullopt;
             const double d = planner->clearance(c.telemetry().pose.position, 2.0 * decl.value + 0.1);
-            if (d < decl.value) {
+            if (floor->seq != st->step_seq) {
+              floor->seq = st->step_seq;
+              floor->m = std::min(decl.value, d - 0.02);
+            }
+            if (d < floor->m) {
+              if (floor->m < decl.value) {
+                return record(fmt::format(
+                    "clearance {:.2f} m is below {:.2f} m during <{}> (it started at {:.2f} m, "
+                    "inside the limit, and came closer)",
+                    d, decl.value, st->step, floor->m + 0.02));
+              }
               return record(fmt::format("clearance {:.2f} m is below {:.2f} m during <{}>", d,
                                         decl.value, st->step));
             }
@@ -266,6 +287,7 @@ struct MissionRunner::Impl {
       }
     }
     gs->step = n.element;
+    ++gs->step_seq;
     gs->breach.reset();
     progress.step = n.element;
     emitProgress();
@@ -425,6 +447,7 @@ struct MissionRunner::Impl {
       auto step = reg.create<MissionStep>(name, ParamSet());
       if (!step) return;
       gs->step = name;
+      ++gs->step_seq;
       // Not stoppable: this is what makes the vehicle safe after an abort.
       const StepResult r = rt.run(*step, m.step_timeout_s, [this] {
         emitProgress();

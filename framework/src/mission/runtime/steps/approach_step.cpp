@@ -39,7 +39,8 @@ class Approach final : public StepBase {
       }
       if (!r.trajectory.empty()) {
         ctx.controller().setTrajectory(r.trajectory, ctx.now_s());
-        ctx.event("plan", "planned approach, " + std::to_string(r.length_m) + " m");
+        ctx.event("plan", "planned approach, " + std::to_string(r.length_m) + " m" +
+                              (r.reason.empty() ? "" : " (" + r.reason + ")"));
         return std::nullopt;
       }
       if (r.waypoints.size() >= 2) {  // path without timing: time it here

@@ -4,6 +4,7 @@
 // the median of that stable run. While measuring, the contact is watched: a
 // force along the normal below lost_threshold_n for lost_debounce_s is
 // contact_lost, above max_force_n is force_limit.
+#include "../slip_watch.hpp"
 #include "step_base.hpp"
 #include "steps.hpp"
 
@@ -35,6 +36,9 @@ class Measure final : public StepBase {
     auto cp = ctx.blackboard().find(bb::kContactPoint);
     if (cp != ctx.blackboard().end() && std::holds_alternative<Eigen::Vector3d>(cp->second)) {
       contact_dist_ = tipDistance(*target(), std::get<Eigen::Vector3d>(cp->second));
+      slip_.start(std::get<Eigen::Vector3d>(cp->second), target()->normal, ctx.now_s());
+    } else {
+      slip_.start(tipFromPose(ctx.telemetry().pose, ctx.vehicle()), target()->normal, ctx.now_s());
     }
     run_.clear();
     // Keep regulating the contact force (explicit force_n, else the one
@@ -64,6 +68,12 @@ class Measure final : public StepBase {
     const double f = forceAlongNormal(ctx, t);
     if (f > params().real("max_force_n")) {
       return fail(ctx, "force_limit: " + std::to_string(f) + " N along the normal", true);
+    }
+    const double slip = slip_.update(tipFromPose(ctx.telemetry().pose, ctx.vehicle()), ctx.now_s());
+    if (slip > params().real("max_slip_m")) {
+      return fail(ctx, "slipped: the probe slid " + std::to_string(slip) +
+                           " m along the surface from where it touched",
+                    false);  // a sliding tip is not held: straight back, no twist
     }
     // Lost: no force and the probe further in than where it touched (a magnet
     // holding the probe at zero push is still contact).
@@ -133,6 +143,7 @@ class Measure final : public StepBase {
   std::optional<double> low_since_;
   ForceTrim trim_;
   double contact_dist_ = 0.0;  ///< probe tip from the surface plane at contact
+  SlipWatch slip_;
   std::vector<NdtMeasurement> run_;
   std::string last_reason_;
   long readings_ = 0;
@@ -151,6 +162,7 @@ std::vector<ParamDecl> measureParams() {
       ParamDecl::real("lost_threshold_n", 0.3, "N", "contact_lost below this force along the normal", 0.0, 20.0),
       ParamDecl::real("lost_debounce_s", 0.3, "s", "... for this long", 0.0, 5.0),
       ParamDecl::real("lost_travel_m", 0.02, "m", "... with the probe this far beyond the contact point", 0.0, 0.5),
+      ParamDecl::real("max_slip_m", 0.04, "m", "slipped when the probe tip (odometry, 0.5 s low-pass) has slid this far along the surface from where it touched", 0.005, 1.0),
       ParamDecl::real("standoff_m", 0.5, "m", "back-off distance on failure", 0.1, 5.0),
       ParamDecl::real("timeout_s", 20.0, "s", "fails with unstable_measurement after this", 1.0, 600.0),
   };

@@ -11,6 +11,7 @@
 // when the estimated force along the normal exceeds threshold_n for
 // debounce_s; the step succeeds once in contact the move has ended and the
 // force had settle_s to settle, so Measure starts at the regulated force.
+#include "../slip_watch.hpp"
 #include "step_base.hpp"
 #include "steps.hpp"
 
@@ -79,6 +80,13 @@ class MoveForward final : public StepBase {
       return StepResult::running();
     }
     if (contact_) {
+      const double slip =
+          slip_.update(tipFromPose(ctx.telemetry().pose, ctx.vehicle()), ctx.now_s());
+      if (slip > params().real("max_slip_m")) {
+        return fail(ctx, "slipped: the probe slid " + std::to_string(slip) +
+                             " m along the surface from where it touched",
+                    false);  // a sliding tip is not held: straight back, no twist
+      }
       // Contact made, then gone (the wall moved away, the probe slipped off):
       // no force and the probe further in than where it touched. A magnet
       // holding the probe at zero push is not a loss.
@@ -99,6 +107,7 @@ class MoveForward final : public StepBase {
           const Eigen::Vector3d tip = tipFromPose(ctx.telemetry().pose, ctx.vehicle());
           contact_dist_ = tipDistance(t, tip);
           ctx.blackboard()[bb::kContactPoint] = tip;
+          slip_.start(tip, t.normal, ctx.now_s());
           ctx.event("contact", "contact at " + std::to_string(f) + " N, tip " +
                                    std::to_string(tipDistance(t, tip)) + " m from the target plane");
         }
@@ -142,6 +151,7 @@ class MoveForward final : public StepBase {
   Eigen::Vector3d goal_ = Eigen::Vector3d::Zero();
   double yaw_ = 0.0;
   double start_tip_dist_ = 0.0;
+  SlipWatch slip_;
   double contact_dist_ = 0.0;
   std::optional<double> above_since_;
   std::optional<double> finished_since_;
@@ -163,6 +173,7 @@ std::vector<ParamDecl> moveForwardParams() {
       ParamDecl::real("lost_threshold_n", 0.3, "N", "after contact: contact_lost below this force", 0.0, 20.0),
       ParamDecl::real("lost_debounce_s", 0.3, "s", "... for this long", 0.0, 5.0),
       ParamDecl::real("lost_travel_m", 0.02, "m", "... with the probe this far beyond the contact point", 0.0, 0.5),
+      ParamDecl::real("max_slip_m", 0.04, "m", "after contact: slipped when the probe tip (odometry, 0.5 s low-pass) has slid this far along the surface from where it touched", 0.005, 1.0),
       ParamDecl::real("max_force_n", 8.0, "N", "force_limit above this force along the normal", 0.5, 50.0),
       ParamDecl::real("settle_s", 1.0, "s", "in contact: force settling time after the move ended", 0.0, 10.0),
       ParamDecl::real("no_contact_wait_s", 1.5, "s", "no_contact this long after the move ended", 0.0, 10.0),

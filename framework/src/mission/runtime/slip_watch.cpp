@@ -1,0 +1,27 @@
+#include "slip_watch.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace aerondt::mission::detail {
+
+void SlipWatch::start(const Eigen::Vector3d& contact_tip, const Eigen::Vector3d& normal, double t_s) {
+  active_ = contact_tip.allFinite() && normal.allFinite() && normal.norm() > 1e-9;
+  origin_ = contact_tip;
+  normal_ = active_ ? Eigen::Vector3d(normal.normalized()) : Eigen::Vector3d::UnitX();
+  lp_ = contact_tip;
+  t_s_ = t_s;
+  slip_m_ = 0.0;
+}
+
+double SlipWatch::update(const Eigen::Vector3d& tip, double t_s) {
+  if (!active_ || !tip.allFinite() || !std::isfinite(t_s)) return slip_m_;
+  const double dt = std::clamp(t_s - t_s_, 0.0, 0.5);
+  t_s_ = t_s;
+  lp_ += (1.0 - std::exp(-dt / kTimeConstantS)) * (tip - lp_);
+  const Eigen::Vector3d d = lp_ - origin_;
+  slip_m_ = (d - normal_.dot(d) * normal_).norm();
+  return slip_m_;
+}
+
+}  // namespace aerondt::mission::detail

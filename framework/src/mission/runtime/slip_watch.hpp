@@ -1,0 +1,35 @@
+// Slip watch: how far the probe tip has slid along the surface since it
+// touched. A pressed probe stays put (magnet or friction); on a curved or
+// slippery surface, or seated off the spot a cylinder's curvature allows, it
+// slides, and a tip running down a pipe's flank brings the cage onto the
+// pipe. The estimate is the odometry tip, low-passed (tau 0.5 s) so that
+// odometry noise and the pressing wobble (about 1-2 cm peak) stay out; the
+// steps fail with "slipped" once it exceeds their max_slip_m.
+#pragma once
+
+#include "aerondt/core/types.hpp"
+
+#include <Eigen/Core>
+
+namespace aerondt::mission::detail {
+
+class SlipWatch {
+ public:
+  static constexpr double kTimeConstantS = 0.5;
+  /// Starts at the tip where it touched; `normal` is the target's.
+  void start(const Eigen::Vector3d& contact_tip, const Eigen::Vector3d& normal, double t_s);
+  /// Tangential distance (m) of the low-passed tip from the contact point.
+  double update(const Eigen::Vector3d& tip, double t_s);
+  [[nodiscard]] bool active() const { return active_; }
+  [[nodiscard]] double slip_m() const { return slip_m_; }
+
+ private:
+  bool active_ = false;
+  Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal_ = Eigen::Vector3d::UnitX();
+  Eigen::Vector3d lp_ = Eigen::Vector3d::Zero();
+  double t_s_ = 0.0;
+  double slip_m_ = 0.0;
+};
+
+}  // namespace aerondt::mission::detail
