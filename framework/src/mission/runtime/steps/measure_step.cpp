@@ -40,6 +40,7 @@ class Measure final : public StepBase {
     } else {
       slip_.start(tipFromPose(ctx.telemetry().pose, ctx.vehicle()), target()->normal, ctx.now_s());
     }
+    lifted_ = false;
     run_.clear();
     // Keep regulating the contact force (explicit force_n, else the one
     // MoveForward regulated).
@@ -69,7 +70,15 @@ class Measure final : public StepBase {
     if (f > params().real("max_force_n")) {
       return fail(ctx, "force_limit: " + std::to_string(f) + " N along the normal", true);
     }
-    const double slip = slip_.update(tipFromPose(ctx.telemetry().pose, ctx.vehicle()), ctx.now_s());
+    // Measured over a continuous press (see MoveForward).
+    const Eigen::Vector3d tip_now = tipFromPose(ctx.telemetry().pose, ctx.vehicle());
+    if (f < params().real("lost_threshold_n")) {
+      lifted_ = true;
+    } else if (lifted_ && f > 2.0 * params().real("lost_threshold_n")) {
+      lifted_ = false;
+      slip_.start(tip_now, t.normal, ctx.now_s());
+    }
+    const double slip = lifted_ ? 0.0 : slip_.update(tip_now, ctx.now_s());
     if (slip > params().real("max_slip_m")) {
       return fail(ctx, "slipped: the probe slid " + std::to_string(slip) +
                            " m along the surface from where it touched",
@@ -144,6 +153,7 @@ class Measure final : public StepBase {
   ForceTrim trim_;
   double contact_dist_ = 0.0;  ///< probe tip from the surface plane at contact
   SlipWatch slip_;
+  bool lifted_ = false;  // force fell below lost_threshold_n since the slip watch started
   std::vector<NdtMeasurement> run_;
   std::string last_reason_;
   long readings_ = 0;

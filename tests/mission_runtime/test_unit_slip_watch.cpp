@@ -1,0 +1,59 @@
+// SlipWatch: tangential drift of the low-passed probe tip from where it touched.
+#include "slip_watch.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace aerondt::mission::detail {
+namespace {
+
+const Eigen::Vector3d kNormal(-1, 0, 0);  // a wall facing -x
+
+TEST(SlipWatch, PressingAlongTheNormalIsNoSlip) {
+  SlipWatch w;
+  w.start(Eigen::Vector3d(2, 0, 1), kNormal, 0.0);
+  double s = 0.0;
+  for (int i = 1; i <= 400; ++i) s = w.update(Eigen::Vector3d(2.0 + 0.03, 0, 1), 0.005 * i);
+  EXPECT_LT(s, 1e-12);  // 3 cm deeper (the mount compressing): tangentially still
+}
+
+TEST(SlipWatch, SlideIsSeenThroughTheLowPass) {
+  SlipWatch w;
+  w.start(Eigen::Vector3d(2, 0, 1), kNormal, 0.0);
+  // A 5 cm step down the surface: 1 - 1/e of it after one time constant.
+  double s = 0.0;
+  const int n = static_cast<int>(SlipWatch::kTimeConstantS / 0.005);
+  for (int i = 1; i <= n; ++i) s = w.update(Eigen::Vector3d(2, 0, 0.95), 0.005 * i);
+  EXPECT_NEAR(s, 0.05 * (1.0 - std::exp(-1.0)), 1e-4);
+  for (int i = n + 1; i <= 10 * n; ++i) s = w.update(Eigen::Vector3d(2, 0, 0.95), 0.005 * i);
+  EXPECT_NEAR(s, 0.05, 1e-5);
+  EXPECT_DOUBLE_EQ(w.slip_m(), s);
+}
+
+TEST(SlipWatch, NoiseAroundTheSpotStaysSmall) {
+  // +-1.5 cm of odometry jitter at 20 Hz: the low-pass keeps it near zero.
+  SlipWatch w;
+  w.start(Eigen::Vector3d(2, 0, 1), kNormal, 0.0);
+  double worst = 0.0;
+  for (int i = 1; i <= 2000; ++i) {
+    const double j = (i / 10) % 2 == 0 ? 0.015 : -0.015;
+    worst = std::max(worst, w.update(Eigen::Vector3d(2, j, 1 - j), 0.005 * i));
+  }
+  EXPECT_LT(worst, 0.01);
+}
+
+TEST(SlipWatch, InactiveOrBadInputsReportNothingNew) {
+  SlipWatch w;
+  EXPECT_FALSE(w.active());
+  EXPECT_EQ(w.update(Eigen::Vector3d(5, 5, 5), 1.0), 0.0);
+  w.start(Eigen::Vector3d(2, 0, 1), Eigen::Vector3d::Zero(), 0.0);  // no normal
+  EXPECT_FALSE(w.active());
+  w.start(Eigen::Vector3d(2, 0, 1), kNormal, 0.0);
+  (void)w.update(Eigen::Vector3d(2, 0.1, 1), 0.5);
+  const double before = w.slip_m();
+  EXPECT_EQ(w.update(Eigen::Vector3d(std::nan(""), 0, 1), 0.6), before);
+}
+
+}  // namespace
+}  // namespace aerondt::mission::detail
