@@ -45,6 +45,10 @@ std::vector<ParamDecl> declarations(Mode mode) {
                                 "estimated push along the probe where the pivot compensation "
                                 "starts; full 1 N above (free flight: off)",
                                 0.0, 20.0));
+    d.push_back(ParamDecl::real("pivot_release_slip", 0.015, "m",
+                                "the pivot compensation lets go for the rest of a press once "
+                                "the probe tip has slid this far across the probe axis",
+                                0.001, 0.5));
     d.push_back(ParamDecl::real("admittance_release_tau", 1.0, "s",
                                 "after disabling, the offset p_r - p_d decays with this time "
                                 "constant (0: drops at once)",
@@ -144,6 +148,7 @@ ControllerParams fromParamSet(const ParamSet& p, Mode mode) {
     c.pivot.damping = p.real("inner_loop_damping");
     c.pivot.highpass_hz = p.real("pivot_highpass");
     c.pivot.engage_force_n = p.real("pivot_engage_force");
+    c.pivot.release_slip_m = p.real("pivot_release_slip");
     c.pivot.dt_s = 1.0 / c.rates.control_hz;
   } else {
     c.force_feedback = false;

@@ -69,10 +69,7 @@ Eigen::Vector3d PivotCompensator::update(const Eigen::Matrix3d& attitude,
   const double ramp = std::max(cfg_.engage_ramp_n, 1e-9);
   const double by_force =
       std::isfinite(push_n) ? std::clamp((push_n - cfg_.engage_force_n) / ramp, 0.0, 1.0) : 0.0;
-  // Pinned? Track the tip (odometry) from where the push engaged; a tip that
-  // slides across the probe axis is not pinned, and lifting the body along
-  // an arc about it would only walk it further (a probe seated off a small
-  // pipe's crest, beyond the hood's self-alignment, slides down the flank).
+  // Pinned? The tip (odometry) from where the push engaged, across the probe.
   const Eigen::Vector3d tip = position_world + attitude * tip_body;
   if (by_force <= 0.0 || !tip.allFinite()) {
     pinned_ = true;

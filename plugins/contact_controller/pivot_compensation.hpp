@@ -27,9 +27,13 @@
 // Engaged only while the probe presses: the estimated push along the probe
 // axis ramps the gain from 0 at engage_force_n to 1 at engage_force_n +
 // engage_ramp_n (in free flight the body is not pinned and the term would
-// only bounce it). High-passed at highpass_hz: a steady attitude error in
-// contact is the inner loop's integral holding a steady moment, not an
-// acceleration. Gain 0 is Eq. (5) exactly.
+// only bounce it), and released for the rest of the press once the tip
+// (odometry, 0.25 s low-pass) has slid release_slip_m across the probe axis:
+// a sliding tip is no pivot, and lifting the body along an arc about it
+// walks it further (a probe seated below a small pipe's crest, beyond the
+// hood's self-alignment, runs down the flank). High-passed at highpass_hz: a
+// steady attitude error in contact is the inner loop's integral holding a
+// steady moment, not an acceleration. Gain 0 is Eq. (5) exactly.
 #pragma once
 
 #include <Eigen/Core>

@@ -197,6 +197,7 @@ TEST(PivotCompensation, OnInAdmittanceModeOffInTheBaseline) {
   EXPECT_EQ(pa.pivot.gain, 1.0);
   EXPECT_EQ(pa.pivot.bandwidth_radps, 0.0);  // 0: the vehicle's (18 rad/s here)
   EXPECT_EQ(pa.pivot.highpass_hz, 0.2);
+  EXPECT_EQ(pa.pivot.release_slip_m, 0.015);
   auto b = make("pd_baseline");
   EXPECT_EQ(dynamic_cast<const ContactController&>(*b).params().pivot.gain, 0.0);
   ParamSet p;
