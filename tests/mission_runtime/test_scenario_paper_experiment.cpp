@@ -16,8 +16,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 namespace aerondt::test {
 namespace {
@@ -108,6 +110,28 @@ TEST_P(PaperExperiment, MeetsThePaperTargets) {
 }
 
 INSTANTIATE_TEST_SUITE_P(ThreeSeeds, PaperExperiment, ::testing::Values(1u, 2u, 3u));
+
+TEST(PaperExperimentSpread, TwelveSeedsSucceedAndTheForceStdIsTypicallyUnderTarget) {
+  // The repeatability beyond the paper's three flights: seeds 1-12 all
+  // measure, at 2 +/- 0.3 N; the force std's median is under the 0.2 N
+  // target and no seed rings beyond 0.3 N (a touch-down bounce that lands
+  // the probe a few cm aside costs ~0.05 N on one of them).
+  std::vector<double> stds;
+  for (unsigned seed = 1; seed <= 12; ++seed) {
+    const Flight run = fly(seed);
+    const auto& m = run.m();
+    ASSERT_TRUE(run.r.allSucceeded()) << "seed " << seed;
+    EXPECT_NEAR(m.measure_force_mean_n, 2.0, 0.3) << "seed " << seed;
+    EXPECT_LT(m.measure_force_std_n, 0.3) << "seed " << seed;
+    EXPECT_NEAR(m.thickness_mm, m.thickness_truth_mm, 0.04) << "seed " << seed;
+    EXPECT_FALSE(run.r.cage_collision) << "seed " << seed;
+    stds.push_back(m.measure_force_std_n);
+  }
+  std::sort(stds.begin(), stds.end());
+  const double median = 0.5 * (stds[5] + stds[6]);
+  std::printf("force std over seeds 1-12: median %.3f N, max %.3f N\n", median, stds.back());
+  EXPECT_LT(median, 0.2);
+}
 
 }  // namespace
 }  // namespace aerondt::test
