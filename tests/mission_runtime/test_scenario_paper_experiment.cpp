@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 namespace aerondt::test {
@@ -29,10 +30,12 @@ struct Flight {
   const mission::ExperimentMetrics& m() const { return r.metrics; }
 };
 
-Flight fly(unsigned seed) {
+/// `prefix` names the output folder: tests that may run in parallel (ctest
+/// -j) must not share one.
+Flight fly(unsigned seed, const std::string& prefix = "paper_seed") {
   ScenarioOptions opt;
   opt.seed = seed;
-  opt.name = "paper_seed" + std::to_string(seed);
+  opt.name = prefix + std::to_string(seed);
   Flight run{runInspection(opt)};
   const auto& m = run.r.metrics;
   std::printf("%s", describe(run.r).c_str());
@@ -118,7 +121,7 @@ TEST(PaperExperimentSpread, TwelveSeedsSucceedAndTheForceStdIsTypicallyUnderTarg
   // the probe a few cm aside costs ~0.05 N on one of them).
   std::vector<double> stds;
   for (unsigned seed = 1; seed <= 12; ++seed) {
-    const Flight run = fly(seed);
+    const Flight run = fly(seed, "paper_spread_seed");
     const auto& m = run.m();
     ASSERT_TRUE(run.r.allSucceeded()) << "seed " << seed;
     EXPECT_NEAR(m.measure_force_mean_n, 2.0, 0.3) << "seed " << seed;
