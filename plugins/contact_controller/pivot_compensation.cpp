@@ -9,6 +9,8 @@ namespace aerondt::contact_controller {
 
 void PivotCompensator::configure(const PivotConfig& cfg) {
   cfg_ = cfg;
+  hp_k_ = cfg_.highpass_hz > 0.0 ? 1.0 - std::exp(-2.0 * M_PI * cfg_.highpass_hz * cfg_.dt_s) : 0.0;
+  tip_k_ = 1.0 - std::exp(-cfg_.dt_s / kTipTimeConstantS);
   reset();
 }
 
@@ -63,9 +65,7 @@ Eigen::Vector3d PivotCompensator::update(const Eigen::Matrix3d& attitude,
     a_lp_ = a;
     primed_ = true;
   }
-  const double k = cfg_.highpass_hz > 0.0 ? 1.0 - std::exp(-2.0 * M_PI * cfg_.highpass_hz * cfg_.dt_s)
-                                          : 0.0;
-  a_lp_ += k * (a - a_lp_);
+  a_lp_ += hp_k_ * (a - a_lp_);
   const double ramp = std::max(cfg_.engage_ramp_n, 1e-9);
   const double by_force =
       std::isfinite(push_n) ? std::clamp((push_n - cfg_.engage_force_n) / ramp, 0.0, 1.0) : 0.0;
@@ -79,7 +79,7 @@ Eigen::Vector3d PivotCompensator::update(const Eigen::Matrix3d& attitude,
     tip0_ = tip;
     tip_lp_ = tip;
   } else {
-    tip_lp_ += (1.0 - std::exp(-cfg_.dt_s / 0.25)) * (tip - tip_lp_);
+    tip_lp_ += tip_k_ * (tip - tip_lp_);
     const Eigen::Vector3d u = (attitude * tip_body).normalized();
     const Eigen::Vector3d d = tip_lp_ - tip0_;
     if ((d - u.dot(d) * u).norm() > cfg_.release_slip_m) pinned_ = false;

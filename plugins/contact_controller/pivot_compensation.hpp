@@ -53,6 +53,7 @@ struct PivotConfig {
 
 class PivotCompensator {
  public:
+  static constexpr double kTipTimeConstantS = 0.25;  ///< low-pass of the watched tip
   void configure(const PivotConfig& cfg);
   void reset();
 
@@ -75,6 +76,8 @@ class PivotCompensator {
 
  private:
   PivotConfig cfg_;
+  double hp_k_ = 0.0;      // high-pass step, from highpass_hz and dt_s
+  double tip_k_ = 0.0;     // tip low-pass step
   double a_lp_ = 0.0;      // low-pass state of the vertical acceleration
   bool primed_ = false;
   double engagement_ = 0.0;

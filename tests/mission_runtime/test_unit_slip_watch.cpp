@@ -43,6 +43,24 @@ TEST(SlipWatch, NoiseAroundTheSpotStaysSmall) {
   EXPECT_LT(worst, 0.01);
 }
 
+TEST(SlipWatch, APressIsMeasuredOnlyWhileItLasts) {
+  SlipWatch w;
+  w.start(Eigen::Vector3d(2, 0, 1), kNormal, 0.0);
+  const Eigen::Vector3d aside(2, 0.05, 1);  // 5 cm along the surface
+  double t = 0.0;
+  auto tick = [&](double f) { return w.press(aside, t += 0.005, f, 0.3, 1.0); };
+  for (int i = 0; i < 100; ++i) (void)tick(2.0);  // pressed, sliding: seen
+  EXPECT_GT(w.slip_m(), 0.03);
+  EXPECT_EQ(tick(0.1), 0.0);   // lifted (bounced off): no slip while off
+  EXPECT_FALSE(w.retouched());
+  EXPECT_EQ(tick(0.8), 0.0);   // not yet pressed again (below touch_n)
+  EXPECT_NEAR(tick(1.5), 0.0, 1e-12);  // touched again: measured from here
+  EXPECT_TRUE(w.retouched());
+  for (int i = 0; i < 100; ++i) (void)tick(2.0);
+  EXPECT_FALSE(w.retouched());
+  EXPECT_LT(w.slip_m(), 1e-12);  // has stayed where it landed
+}
+
 TEST(SlipWatch, InactiveOrBadInputsReportNothingNew) {
   SlipWatch w;
   EXPECT_FALSE(w.active());

@@ -8,10 +8,12 @@ namespace aerondt::mission::detail {
 void SlipWatch::start(const Eigen::Vector3d& contact_tip, const Eigen::Vector3d& normal, double t_s) {
   active_ = contact_tip.allFinite() && normal.allFinite() && normal.norm() > 1e-9;
   origin_ = contact_tip;
-  normal_ = active_ ? Eigen::Vector3d(normal.normalized()) : Eigen::Vector3d::UnitX();
+  normal_ = active_ ? Eigen::Vector3d(normal.normalized()) : normal;  // a restart stays inactive
   lp_ = contact_tip;
   t_s_ = t_s;
   slip_m_ = 0.0;
+  lifted_ = false;
+  retouched_ = false;
 }
 
 double SlipWatch::update(const Eigen::Vector3d& tip, double t_s) {
@@ -22,6 +24,23 @@ double SlipWatch::update(const Eigen::Vector3d& tip, double t_s) {
   const Eigen::Vector3d d = lp_ - origin_;
   slip_m_ = (d - normal_.dot(d) * normal_).norm();
   return slip_m_;
+}
+
+double SlipWatch::press(const Eigen::Vector3d& tip, double t_s, double force_n, double lost_n,
+                        double touch_n) {
+  retouched_ = false;
+  if (force_n < lost_n) {
+    lifted_ = true;
+  } else if (lifted_ && force_n > touch_n) {
+    start(tip, normal_, t_s);
+    retouched_ = true;
+  }
+  return lifted_ ? 0.0 : update(tip, t_s);
+}
+
+std::string slippedReason(double slip_m) {
+  return "slipped: the probe slid " + std::to_string(slip_m) +
+         " m along the surface from where it touched";
 }
 
 }  // namespace aerondt::mission::detail

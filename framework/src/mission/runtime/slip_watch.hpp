@@ -11,6 +11,8 @@
 
 #include <Eigen/Core>
 
+#include <string>
+
 namespace aerondt::mission::detail {
 
 class SlipWatch {
@@ -20,6 +22,13 @@ class SlipWatch {
   void start(const Eigen::Vector3d& contact_tip, const Eigen::Vector3d& normal, double t_s);
   /// Tangential distance (m) of the low-passed tip from the contact point.
   double update(const Eigen::Vector3d& tip, double t_s);
+  /// One tick of a press, measured only while it is continuous: a force
+  /// below `lost_n` lifts it (0 returned: a probe that bounced off and
+  /// touched again elsewhere has not slid); back above `touch_n` it restarts
+  /// where the tip is now and retouched() is true for that tick.
+  double press(const Eigen::Vector3d& tip, double t_s, double force_n, double lost_n,
+               double touch_n);
+  [[nodiscard]] bool retouched() const { return retouched_; }
   [[nodiscard]] bool active() const { return active_; }
   [[nodiscard]] double slip_m() const { return slip_m_; }
 
@@ -30,6 +39,11 @@ class SlipWatch {
   Eigen::Vector3d lp_ = Eigen::Vector3d::Zero();
   double t_s_ = 0.0;
   double slip_m_ = 0.0;
+  bool lifted_ = false;
+  bool retouched_ = false;
 };
+
+/// The steps' failure reason for a slide of `slip_m`.
+[[nodiscard]] std::string slippedReason(double slip_m);
 
 }  // namespace aerondt::mission::detail

@@ -40,7 +40,6 @@ class Measure final : public StepBase {
     } else {
       slip_.start(tipFromPose(ctx.telemetry().pose, ctx.vehicle()), target()->normal, ctx.now_s());
     }
-    lifted_ = false;
     run_.clear();
     // Keep regulating the contact force (explicit force_n, else the one
     // MoveForward regulated).
@@ -70,19 +69,11 @@ class Measure final : public StepBase {
     if (f > params().real("max_force_n")) {
       return fail(ctx, "force_limit: " + std::to_string(f) + " N along the normal", true);
     }
-    // Measured over a continuous press (see MoveForward).
-    const Eigen::Vector3d tip_now = tipFromPose(ctx.telemetry().pose, ctx.vehicle());
-    if (f < params().real("lost_threshold_n")) {
-      lifted_ = true;
-    } else if (lifted_ && f > 2.0 * params().real("lost_threshold_n")) {
-      lifted_ = false;
-      slip_.start(tip_now, t.normal, ctx.now_s());
-    }
-    const double slip = lifted_ ? 0.0 : slip_.update(tip_now, ctx.now_s());
+    const double slip = slip_.press(tipFromPose(ctx.telemetry().pose, ctx.vehicle()), ctx.now_s(),
+                                    f, params().real("lost_threshold_n"),
+                                    2.0 * params().real("lost_threshold_n"));
     if (slip > params().real("max_slip_m")) {
-      return fail(ctx, "slipped: the probe slid " + std::to_string(slip) +
-                           " m along the surface from where it touched",
-                    false);  // a sliding tip is not held: straight back, no twist
+      return fail(ctx, slippedReason(slip), false);  // a sliding tip is not held: straight back
     }
     // Lost: no force and the probe further in than where it touched (a magnet
     // holding the probe at zero push is still contact).
@@ -153,7 +144,6 @@ class Measure final : public StepBase {
   ForceTrim trim_;
   double contact_dist_ = 0.0;  ///< probe tip from the surface plane at contact
   SlipWatch slip_;
-  bool lifted_ = false;  // force fell below lost_threshold_n since the slip watch started
   std::vector<NdtMeasurement> run_;
   std::string last_reason_;
   long readings_ = 0;

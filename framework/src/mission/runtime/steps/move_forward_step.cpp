@@ -80,24 +80,17 @@ class MoveForward final : public StepBase {
       return StepResult::running();
     }
     if (contact_) {
-      // Measured over a continuous press: a probe that bounced off and
-      // touched again elsewhere has not slid.
       const Eigen::Vector3d tip_now = tipFromPose(ctx.telemetry().pose, ctx.vehicle());
-      if (f < params().real("lost_threshold_n")) {
-        lifted_ = true;
-      } else if (lifted_ && f > params().real("threshold_n")) {
+      const double slip = slip_.press(tip_now, ctx.now_s(), f, params().real("lost_threshold_n"),
+                                      params().real("threshold_n"));
+      if (slip_.retouched()) {
         // Touched again: this is where the probe sits now (Measure's
         // reference too).
-        lifted_ = false;
-        slip_.start(tip_now, t.normal, ctx.now_s());
         contact_dist_ = tipDistance(t, tip_now);
         ctx.blackboard()[bb::kContactPoint] = tip_now;
       }
-      const double slip = lifted_ ? 0.0 : slip_.update(tip_now, ctx.now_s());
       if (slip > params().real("max_slip_m")) {
-        return fail(ctx, "slipped: the probe slid " + std::to_string(slip) +
-                             " m along the surface from where it touched",
-                    false);  // a sliding tip is not held: straight back, no twist
+        return fail(ctx, slippedReason(slip), false);  // a sliding tip is not held: straight back
       }
       // Contact made, then gone (the wall moved away, the probe slipped off):
       // no force and the probe further in than where it touched. A magnet
@@ -120,7 +113,6 @@ class MoveForward final : public StepBase {
           contact_dist_ = tipDistance(t, tip);
           ctx.blackboard()[bb::kContactPoint] = tip;
           slip_.start(tip, t.normal, ctx.now_s());
-          lifted_ = false;
           ctx.event("contact", "contact at " + std::to_string(f) + " N, tip " +
                                    std::to_string(tipDistance(t, tip)) + " m from the target plane");
         }
@@ -165,7 +157,6 @@ class MoveForward final : public StepBase {
   double yaw_ = 0.0;
   double start_tip_dist_ = 0.0;
   SlipWatch slip_;
-  bool lifted_ = false;  // force fell below lost_threshold_n since the slip watch started
   double contact_dist_ = 0.0;
   std::optional<double> above_since_;
   std::optional<double> finished_since_;
