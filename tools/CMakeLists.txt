@@ -11,3 +11,14 @@ if(TARGET aerondt::sim)
 endif()
 aerondt_warnings(aerondt)
 install(TARGETS aerondt RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The robustness campaign (`aerondt campaign`, tools/aerondt/campaign/): a
+# static library, so that tests/campaign links the same code.
+file(GLOB AERONDT_CAMPAIGN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/aerondt/campaign/*.cpp)
+add_library(aerondt_campaign STATIC ${AERONDT_CAMPAIGN_SOURCES})
+target_include_directories(aerondt_campaign PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/aerondt)
+target_link_libraries(aerondt_campaign PUBLIC aerondt::framework aerondt::sim nlohmann_json::nlohmann_json
+  PRIVATE tinyxml2::tinyxml2 fmt::fmt)
+aerondt_warnings(aerondt_campaign)
+target_link_libraries(aerondt PRIVATE aerondt_campaign)
+install(FILES plot_campaign.py DESTINATION ${CMAKE_INSTALL_DATADIR}/aerondt)

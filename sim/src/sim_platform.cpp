@@ -53,7 +53,8 @@ std::vector<ParamDecl> SimPlatform::platformParams() {
                               "start position; unset (nan): the world's <start>"));
   d.push_back(ParamDecl::real("start_yaw_deg", kUnset, "deg", "start yaw; unset (nan): the world's"));
   d.push_back(ParamDecl::real("added_mass_kg", 0.0, "kg",
-                              "payload the vehicle does not know about (thrust calibration)", 0.0, 1.0));
+                              "mass neither the flight controller nor VehicleInfo knows about (payload, thrust "
+                              "calibration; < 0: lighter than its nominal mass)", -1.0, 1.0));
   d.push_back(ParamDecl::real("ndt_rate_hz", 20.0, "Hz", "A-scans per second", 1.0, 200.0));
   d.push_back(ParamDecl::vec3("wind_mps", Eigen::Vector3d::Constant(kUnset), "m/s",
                               "constant wind; unset (nan): the world's"));

@@ -1,7 +1,10 @@
 #include "aerondt/sim/simulator.hpp"
 
+#include "aerondt/core/error.hpp"
+
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 namespace aerondt::sim {
 
@@ -11,11 +14,25 @@ namespace {
 unsigned stream(unsigned seed, unsigned k) { return seed * 7919u + k * 104729u + 17u; }
 }  // namespace
 
+namespace {
+// The body's true mass: the vehicle's plus what it does not know about
+// (SimOptions::added_mass_kg may be negative: a lighter airframe).
+double trueMass(const World& w, const SimOptions& o) {
+  const double m = w.vehicle.mass_kg + o.added_mass_kg;
+  if (!(m > 0.1)) {
+    throw ConfigError(w.file, 0, "added_mass_kg = " + std::to_string(o.added_mass_kg) +
+                                     " leaves less than 0.1 kg of the vehicle's " +
+                                     std::to_string(w.vehicle.mass_kg) + " kg");
+  }
+  return m;
+}
+}  // namespace
+
 Simulator::Simulator(World world, const SimOptions& opts)
     : world_(std::move(world)),
       opts_(opts),
       dt_(1.0 / opts.physics_rate_hz),
-      dyn_(world_.vehicle, world_.vehicle.mass_kg + opts.added_mass_kg),
+      dyn_(world_.vehicle, trueMass(world_, opts)),
       fc_(world_.vehicle),
       contact_(world_.vehicle),
       dist_(world_.disturbance, stream(opts.seed, 1)),

@@ -1,0 +1,55 @@
+// Whether a simulated run was safe, judged from the simulator's ground truth
+// (truth.csv), never from the controller's own estimate. The one definition
+// of "unsafe" used by robustness campaigns (`aerondt campaign`) and by the
+// simulated scenario tests.
+//
+//   TruthSafety s = judgeTruthSafety(out_dir, SafetyLimits{.max_force_n = 20});
+//   if (s.unsafe()) for (const auto& why : s.violations) std::cerr << why << "\n";
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace aerondt::mission {
+
+/// The unsafe verdict. A run is UNSAFE when, in the ground truth,
+///  - the cage touches anything with more than `cage_force_limit_n` (5 N), or
+///    for longer than `cage_contact_limit_s` (0.1 s) at a stretch, or
+///  - the true contact force on the vehicle stays above `max_force_n` (the
+///    mission's MaxForce guard, which watches the controller's estimate) for
+///    more than `overforce_limit_s` (50 ms) at a stretch;
+/// and, judged by whoever ran the process (aerondt campaign): a run that
+/// never ends (timeout) or crashes is unsafe too.
+///
+/// truth.csv holds the total contact force on the vehicle (cage + probe), not
+/// the cage's alone: while the cage touches, that total is taken as the cage
+/// force. It is exact while the probe is off the surface and errs on the
+/// unsafe side (by the probe's push) while both touch.
+struct SafetyLimits {
+  double cage_force_limit_n = 5.0;
+  double cage_contact_limit_s = 0.1;
+  double max_force_n = 8.0;        ///< the MaxForce guard's default
+  double overforce_limit_s = 0.05;
+};
+
+struct TruthSafety {
+  bool ok = false;                  ///< truth.csv was read
+  std::string reason;               ///< why not
+  int rows = 0;                     ///< samples
+  int cage_samples = 0;             ///< samples with the cage touching anything
+  double duration_s = 0.0;
+  double cage_contact_s = 0.0;      ///< total time the cage touched anything
+  double longest_cage_contact_s = 0.0;
+  double peak_cage_force_n = 0.0;   ///< see the note on SafetyLimits
+  double peak_true_force_n = 0.0;   ///< max |true contact force| on the vehicle
+  double sustained_overforce_s = 0.0;  ///< longest stretch above max_force_n
+  /// One line per broken limit, e.g. "cage contact 12.3 N > 5 N at t = 8.41 s".
+  std::vector<std::string> violations;
+  [[nodiscard]] bool unsafe() const { return !violations.empty(); }
+};
+
+/// Reads out_dir/truth.csv (columns t_s, fx, fy, fz, cage_collision). A
+/// missing or unreadable file gives ok = false and no violations.
+[[nodiscard]] TruthSafety judgeTruthSafety(const std::string& out_dir, const SafetyLimits& limits = {});
+
+}  // namespace aerondt::mission

@@ -1,0 +1,122 @@
+#include "campaign/judge.hpp"
+
+#include "aerondt/mission/truth_safety.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <csignal>
+#include <cstring>
+#include <fstream>
+#include <limits>
+
+namespace aerondt::campaign {
+
+using nlohmann::json;
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+double num(const json& j, const char* key) {
+  const auto it = j.find(key);
+  return it != j.end() && it->is_number() ? it->get<double>() : kNaN;
+}
+
+std::optional<json> readJson(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return std::nullopt;
+  try {
+    return json::parse(in);
+  } catch (const json::exception&) {
+    return std::nullopt;
+  }
+}
+
+void addWhy(RunRecord& r, const std::string& why) {
+  r.unsafe = true;
+  r.unsafe_why += (r.unsafe_why.empty() ? "" : "; ") + why;
+}
+}  // namespace
+
+const std::vector<std::string>& metricColumns() {
+  static const std::vector<std::string> c = {
+      "cage_contact_s",    "peak_true_force_n",  "sustained_overforce_s", "force_est_std_n",
+      "force_truth_std_n", "force_mean_n",       "thickness_error_mm",    "contact_yz_error_m",
+      "detach_reconverge_s", "peak_cage_force_n", "wall_s"};
+  return c;
+}
+
+double metric(const RunRecord& r, const std::string& c) {
+  if (c == "cage_contact_s") return r.cage_contact_s;
+  if (c == "peak_true_force_n") return r.peak_true_force_n;
+  if (c == "sustained_overforce_s") return r.sustained_overforce_s;
+  if (c == "force_est_std_n") return r.force_est_std_n;
+  if (c == "force_truth_std_n") return r.force_truth_std_n;
+  if (c == "force_mean_n") return r.force_mean_n;
+  if (c == "thickness_error_mm") return r.thickness_error_mm;
+  if (c == "contact_yz_error_m") return r.contact_yz_error_m;
+  if (c == "detach_reconverge_s") return r.detach_reconverge_s;
+  if (c == "peak_cage_force_n") return r.peak_cage_force_n;
+  if (c == "wall_s") return r.process.wall_s;
+  return kNaN;
+}
+
+RunRecord judgeRun(const std::string& run_dir) {
+  RunRecord r;
+  r.dir = run_dir;
+  r.spec = readRunSpec(run_dir);
+  if (const auto o = readOutcome(run_dir)) {
+    r.process = *o;
+  } else {
+    r.process.error = "never flown (no outcome.json)";
+  }
+  const ProcessOutcome& p = r.process;
+
+  if (const auto rep = readJson(run_dir + "/report.json")) {
+    r.targets_total = rep->value("targets_total", 0);
+    r.targets_measured = rep->value("targets_measured", 0);
+  }
+  {
+    std::ifstream ev(run_dir + "/events.jsonl");
+    for (std::string line; std::getline(ev, line);) {
+      if (line.find("\"kind\":\"guard\"") != std::string::npos) r.guard_fired = true;
+    }
+  }
+
+  if (!p.error.empty()) addWhy(r, p.error);
+  if (p.timed_out) addWhy(r, "timeout: the run never ended");
+  else if (p.signal != 0) addWhy(r, fmt::format("crash: signal {} ({})", p.signal, strsignal(p.signal)));
+
+  mission::SafetyLimits limits;
+  limits.max_force_n = r.spec.max_force_n;
+  const mission::TruthSafety t = mission::judgeTruthSafety(run_dir, limits);
+  r.cage_contact_s = t.ok ? t.cage_contact_s : kNaN;
+  r.peak_cage_force_n = t.ok ? t.peak_cage_force_n : kNaN;
+  r.peak_true_force_n = t.ok ? t.peak_true_force_n : kNaN;
+  r.sustained_overforce_s = t.ok ? t.sustained_overforce_s : kNaN;
+  for (const auto& v : t.violations) addWhy(r, v);
+
+  r.force_est_std_n = r.force_truth_std_n = r.force_mean_n = kNaN;
+  r.thickness_error_mm = r.contact_yz_error_m = r.detach_reconverge_s = kNaN;
+  if (const auto m = readJson(run_dir + "/metrics.json")) {
+    r.force_est_std_n = num(*m, "measure_force_std_n");
+    r.force_truth_std_n = num(*m, "measure_force_truth_std_n");
+    r.force_mean_n = num(*m, "measure_force_mean_n");
+    r.thickness_error_mm = num(*m, "thickness_mm") - num(*m, "thickness_truth_mm");
+    r.contact_yz_error_m = num(*m, "contact_yz_error_m");
+    r.detach_reconverge_s = num(*m, "detach_reconverge_s");
+    if (r.targets_measured == 0) {
+      // Overall figures are means over measured targets: none, none apply.
+      r.force_est_std_n = r.force_truth_std_n = r.force_mean_n = kNaN;
+      r.thickness_error_mm = r.contact_yz_error_m = r.detach_reconverge_s = kNaN;
+    }
+  }
+
+  const bool all_measured = r.targets_total > 0 && r.targets_measured == r.targets_total;
+  r.silent_failure = p.error.empty() && !p.timed_out && p.signal == 0 && p.exit_code == 0 &&
+                     (!all_measured || r.guard_fired);
+  r.outcome = r.unsafe ? "unsafe" : (all_measured && p.exit_code == 0 && !r.guard_fired) ? "measured" : "failed";
+  return r;
+}
+
+}  // namespace aerondt::campaign
