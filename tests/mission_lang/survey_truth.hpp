@@ -2,6 +2,8 @@
 // truth.csv and the runtime's events.jsonl of one flight.
 #pragma once
 
+#include "aerondt/mission/truth_safety.hpp"
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -14,26 +16,12 @@ struct TruthCount {
   int collisions = 0;  ///< samples with the cage touching anything
 };
 
-/// Counts the cage_collision samples of out_dir/truth.csv.
+/// Counts the cage_collision samples of out_dir/truth.csv (read by the
+/// campaign's ground-truth judge, aerondt/mission/truth_safety.hpp).
 inline TruthCount countCageCollisions(const std::filesystem::path& out_dir) {
-  TruthCount n;
-  std::ifstream truth(out_dir / "truth.csv");
-  std::string line;
-  if (!truth.good() || !std::getline(truth, line)) return {-1, 0};
-  int col = -1, i = 0;
-  std::stringstream hs(line);
-  for (std::string c; std::getline(hs, c, ','); ++i)
-    if (c == "cage_collision") col = i;
-  if (col < 0) return {-1, 0};
-  while (std::getline(truth, line)) {
-    std::stringstream ls(line);
-    std::string c;
-    for (int k = 0; k <= col && std::getline(ls, c, ','); ++k) {
-    }
-    ++n.rows;
-    n.collisions += (c == "1" || c == "true") ? 1 : 0;
-  }
-  return n;
+  const TruthSafety s = judgeTruthSafety(out_dir.string());
+  if (!s.ok) return {-1, 0};
+  return {s.rows, s.cage_samples};
 }
 
 /// Number of lines of out_dir/events.jsonl of the given kind.

@@ -1,8 +1,9 @@
 // `aerondt campaign MISSION --vary VARY --runs N --out DIR`: flies a mission
 // N times over randomized vehicles, worlds, map errors and controller
-// beliefs (run k: seed S+k), each run an `aerondt run` child process with its
-// own world, vehicle and mission files in DIR/runs/NNN, bounded by a timeout;
-// judges every run from the simulator's ground truth and writes
+// beliefs (run k: seed S+k), each run with its own world, vehicle and mission
+// files in DIR/runs/NNN (flown again alone by the `aerondt run` command in its
+// draw.json), flown by worker processes (campaign/worker.hpp) and bounded by
+// a timeout; judges every run from the simulator's ground truth and writes
 // campaign.csv, summary.json and summary.png. `--emit-jobs FILE` writes one
 // self-contained command line per run instead (GNU parallel, Slurm) and
 // `aerondt campaign merge DIR... --out DIR` gathers what they flew.
@@ -15,6 +16,7 @@
 #include "campaign/plot.hpp"
 #include "campaign/pool.hpp"
 #include "campaign/summary.hpp"
+#include "campaign/worker.hpp"
 #include "cli_common.hpp"
 #include "subcommand.hpp"
 
@@ -29,6 +31,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <set>
 #include <thread>
 
 namespace {
@@ -41,6 +44,7 @@ struct Options {
   std::string mission, vary, out, keep = "failed", emit_jobs;
   int runs = 0;
   int jobs = 0;
+  int runs_per_worker = 0;
   std::uint64_t seed = 1;
   double timeout_s = 120.0;
   std::vector<std::string> merge_dirs;
@@ -223,35 +227,90 @@ int runCampaign(const Options& o) {
     return 0;
   }
 
+  // Workers fly batches of runs, each batch in one process (worker.hpp):
+  // start-up and plugin loading are most of a short run's time.
   const int parallel = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::vector<Job> jobs;
-  for (std::size_t k = 0; k < specs.size(); ++k) {
-    Job j;
-    j.id = static_cast<int>(k);
-    j.argv = specs[k].argv;
-    j.log_path = dirs[k] + "/run.log";
-    j.env = injectedFaultEnv(specs[k].index);
-    jobs.push_back(std::move(j));
-  }
+  const bool one_per_process = in.mission.planner.has_value();
+  const int batch = one_per_process ? 1
+                    : o.runs_per_worker > 0 ? o.runs_per_worker
+                                            : std::clamp((o.runs + 3 * parallel - 1) / (3 * parallel), 1, 16);
   std::vector<RunRecord> records;
+  std::set<int> judged;
   int unsafe = 0;
   Progress progress(o.runs);
   progress.update(0, 0);
+  const auto judge = [&](int k) {
+    const std::string& dir = dirs[static_cast<std::size_t>(k)];
+    RunRecord r = judgeRun(dir);
+    judged.insert(k);
+    unsafe += r.unsafe ? 1 : 0;
+    const bool good = r.outcome == "measured" && !r.silent_failure;
+    if (o.keep == "none" || (o.keep == "failed" && good)) fs::remove_all(dir);
+    records.push_back(std::move(r));
+    progress.update(static_cast<int>(records.size()), unsafe);
+  };
+  auto last_poll = std::chrono::steady_clock::now();
+  const auto poll = [&] {  // runs finished inside a batch that is still flying
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_poll < std::chrono::milliseconds(250)) return;
+    last_poll = now;
+    for (int k = 0; k < o.runs; ++k) {
+      if (!judged.count(k) && fs::exists(fs::path(dirs[static_cast<std::size_t>(k)]) / "outcome.json")) judge(k);
+    }
+  };
   g_interrupts = 0;
   std::signal(SIGINT, onCampaignSigint);
-  runPool(
-      jobs, parallel, o.timeout_s,
-      [&](const Job& j, const ProcessOutcome& po) {
-        const std::string& dir = dirs[static_cast<std::size_t>(j.id)];
-        writeOutcome(dir, po);
-        RunRecord r = judgeRun(dir);
-        unsafe += r.unsafe ? 1 : 0;
-        const bool good = r.outcome == "measured" && !r.silent_failure;
-        if (o.keep == "none" || (o.keep == "failed" && good)) fs::remove_all(dir);
-        records.push_back(std::move(r));
-        progress.update(static_cast<int>(records.size()), unsafe);
-      },
-      [] { return g_interrupts.load() > 0; });
+  std::vector<int> todo(static_cast<std::size_t>(o.runs));
+  for (int k = 0; k < o.runs; ++k) todo[static_cast<std::size_t>(k)] = k;
+  fs::create_directories(out / "workers");
+  while (!todo.empty() && g_interrupts.load() == 0) {
+    std::vector<Job> jobs;
+    std::vector<std::vector<int>> members;
+    for (std::size_t i = 0; i < todo.size(); i += static_cast<std::size_t>(batch)) {
+      Job j;
+      j.id = static_cast<int>(members.size());
+      members.emplace_back(todo.begin() + static_cast<std::ptrdiff_t>(i),
+                           todo.begin() + static_cast<std::ptrdiff_t>(std::min(todo.size(), i + static_cast<std::size_t>(batch))));
+      j.argv = {exe, "campaign", "worker", "--timeout", fmt::format("{}", o.timeout_s)};
+      for (const auto& p : aerondt::cli::pluginPaths()) {
+        j.argv.push_back("--plugin-path");
+        j.argv.push_back(fs::absolute(p).string());
+      }
+      for (int k : members.back()) j.argv.push_back(dirs[static_cast<std::size_t>(k)]);
+      j.log_path = (out / "workers" / (runFolderName(members.back().front(), o.runs) + ".log")).string();
+      jobs.push_back(std::move(j));
+    }
+    std::vector<int> again;
+    runPool(
+        jobs, parallel, o.timeout_s * batch + 60.0,
+        [&](const Job& j, const ProcessOutcome& po) {
+          bool culprit_found = false;
+          for (int k : members[static_cast<std::size_t>(j.id)]) {
+            if (judged.count(k)) continue;
+            const std::string& dir = dirs[static_cast<std::size_t>(k)];
+            if (readOutcome(dir)) {
+              judge(k);
+            } else if (!culprit_found) {
+              // The run in flight when the worker ended: its outcome is the worker's end.
+              culprit_found = true;
+              ProcessOutcome r = po;
+              if (po.signal == SIGALRM || po.timed_out) {
+                r.timed_out = true;
+                r.exit_code = kTimeoutExitCode;
+                r.wall_s = o.timeout_s;
+              } else if (po.signal == 0 && po.error.empty()) {
+                r.error = fmt::format("the worker ended (exit code {}) without recording this run", po.exit_code);
+              }
+              writeOutcome(dir, r);
+              judge(k);
+            } else {
+              again.push_back(k);  // not flown yet: the next round
+            }
+          }
+        },
+        [] { return g_interrupts.load() > 0; }, poll);
+    todo = again;
+  }
   std::signal(SIGINT, SIG_DFL);
   progress.finish();
   if (g_interrupts.load() > 0) std::cerr << "aerondt campaign: interrupted; summarizing the " << records.size() << " runs done\n";
@@ -318,6 +377,9 @@ const aerondt::cli::RegisterSubcommand reg("campaign", [](CLI::App& app, int& rc
                   "prepare the runs and write one self-contained command line per run into FILE "
                   "instead of flying them (GNU parallel, Slurm); then `campaign merge`");
   sub->add_option("--timeout", opt->timeout_s, "wall-clock limit of one run, s (then killed: unsafe)");
+  sub->add_option("--runs-per-worker", opt->runs_per_worker,
+                  "runs one worker process flies in turn (default: runs / (3 jobs), at most 16; "
+                  "1 for missions with a <Planner>)");
   aerondt::cli::addPluginPathOption(*sub);
   sub->require_subcommand(0, 1);
 
@@ -329,6 +391,12 @@ const aerondt::cli::RegisterSubcommand reg("campaign", [](CLI::App& app, int& rc
   fly->add_option("dirs", opt->fly_dirs, "run folders (DIR/runs/NNN)")->required()->check(CLI::ExistingDirectory);
   fly->add_option("--timeout", opt->timeout_s, "wall-clock limit of one run, s");
 
+  auto* worker = sub->add_subcommand("worker", "Fly run folders in this process (started by the campaign)");
+  worker->group("");  // hidden: an implementation detail of --jobs
+  worker->add_option("dirs", opt->fly_dirs, "run folders")->required();
+  worker->add_option("--timeout", opt->timeout_s, "wall-clock limit of one run, s (then SIGALRM)");
+  aerondt::cli::addPluginPathOption(*worker);
+
   auto guarded = [&rc](const std::function<int()>& f, const char* what) {
     try {
       rc = f();
@@ -339,8 +407,12 @@ const aerondt::cli::RegisterSubcommand reg("campaign", [](CLI::App& app, int& rc
   };
   merge->callback([opt, guarded] { guarded([&] { return mergeCampaigns(*opt); }, "aerondt campaign merge"); });
   fly->callback([opt, guarded] { guarded([&] { return flyFolders(*opt); }, "aerondt campaign fly"); });
-  sub->callback([opt, sub, merge, fly, guarded] {
-    if (sub->got_subcommand(merge) || sub->got_subcommand(fly)) return;
+  worker->callback([opt, guarded] {
+    guarded([&] { return runWorker(aerondt::cli::host().registry(), opt->fly_dirs, opt->timeout_s); },
+            "aerondt campaign worker");
+  });
+  sub->callback([opt, sub, merge, fly, worker, guarded] {
+    if (sub->got_subcommand(merge) || sub->got_subcommand(fly) || sub->got_subcommand(worker)) return;
     guarded([&] { return runCampaign(*opt); }, "aerondt campaign");
   });
 });

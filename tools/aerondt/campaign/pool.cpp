@@ -70,7 +70,7 @@ pid_t spawn(const Job& job, std::string& error) {
 
 void runPool(const std::vector<Job>& jobs, int parallel, double timeout_s,
              const std::function<void(const Job&, const ProcessOutcome&)>& done,
-             const std::function<bool()>& stop) {
+             const std::function<bool()>& stop, const std::function<void()>& tick) {
   std::deque<const Job*> pending;
   for (const auto& j : jobs) pending.push_back(&j);
   std::vector<Running> running;
@@ -129,6 +129,7 @@ void runPool(const std::vector<Job>& jobs, int parallel, double timeout_s,
       running.erase(running.begin() + static_cast<std::ptrdiff_t>(i));
       done(*j, o);
     }
+    if (tick) tick();
     if (!any) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
 }

@@ -23,10 +23,11 @@ struct Job {
 };
 
 /// Runs every job, at most `parallel` at once. `done` is called from this
-/// thread as each ends. Returns early (killing what runs) once `stop`
-/// returns true; jobs not finished then get no call.
+/// thread as each ends, `tick` (if any) every few milliseconds meanwhile.
+/// Returns early (killing what runs) once `stop` returns true; jobs not
+/// finished then get no call.
 void runPool(const std::vector<Job>& jobs, int parallel, double timeout_s,
              const std::function<void(const Job&, const ProcessOutcome&)>& done,
-             const std::function<bool()>& stop = {});
+             const std::function<bool()>& stop = {}, const std::function<void()>& tick = {});
 
 }  // namespace aerondt::campaign

@@ -1,0 +1,218 @@
+// `aerondt campaign` end to end on short campaigns of the paper experiment:
+// the files, the same seed giving the same campaign.csv, an injected crash
+// and an injected timeout recorded as run outcomes, a variation far outside
+// the envelope flagged unsafe from ground truth, and GNU parallel + merge
+// giving the summary that --jobs gives. Each test writes its own folders.
+#include "campaign/pool.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace {
+
+namespace fs = std::filesystem;
+using aerondt::campaign::Job;
+using aerondt::campaign::ProcessOutcome;
+
+const std::string kSource = AERONDT_SOURCE_DIR;
+const std::string kPaper = kSource + "/missions/paper_single_point.xml";
+const std::string kEnvelope = kSource + "/missions/campaigns/robustness.xml";
+
+fs::path freshDir(const std::string& name) {
+  const fs::path d = fs::path(AERONDT_TEST_OUT) / name;
+  fs::remove_all(d);
+  fs::create_directories(d.parent_path());
+  return d;
+}
+
+/// Runs a program with argv (no shell) and returns how it ended; its output in `log`.
+ProcessOutcome spawnProgram(std::vector<std::string> argv, const fs::path& log, std::vector<std::string> env = {}) {
+  Job j;
+  j.argv = std::move(argv);
+  j.log_path = log.string();
+  j.env = std::move(env);
+  ProcessOutcome out;
+  aerondt::campaign::runPool({j}, 1, 280.0, [&](const Job&, const ProcessOutcome& o) { out = o; });
+  return out;
+}
+
+ProcessOutcome runAerondt(std::vector<std::string> args, const fs::path& log, std::vector<std::string> env = {}) {
+  args.insert(args.begin(), AERONDT_EXE);
+  return spawnProgram(std::move(args), log, std::move(env));
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::map<std::string, std::string>> rows;
+};
+
+std::vector<std::string> fields(const std::string& line) {
+  std::vector<std::string> f(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+      f.back() += '"';
+      ++i;
+    } else if (c == '"') {
+      quoted = !quoted;
+    } else if (c == ',' && !quoted) {
+      f.emplace_back();
+    } else {
+      f.back() += c;
+    }
+  }
+  return f;
+}
+
+Csv readCsv(const fs::path& p) {
+  Csv t;
+  std::ifstream in(p);
+  std::string line;
+  if (!std::getline(in, line)) return t;
+  t.header = fields(line);
+  while (std::getline(in, line)) {
+    const auto f = fields(line);
+    std::map<std::string, std::string> row;
+    for (std::size_t i = 0; i < t.header.size() && i < f.size(); ++i) row[t.header[i]] = f[i];
+    t.rows.push_back(row);
+  }
+  return t;
+}
+
+/// The table without the columns that may differ between identical runs.
+std::vector<std::map<std::string, std::string>> withoutWallTime(Csv t) {
+  for (auto& r : t.rows) r.erase("wall_s");
+  return t.rows;
+}
+
+/// summary.json without what depends on the machine (timing) or the folder (commands).
+nlohmann::json comparable(nlohmann::json s) {
+  s.erase("timing");
+  for (auto& w : s["worst"]) w.erase("command");
+  return s;
+}
+
+}  // namespace
+
+// Six runs of the envelope with run 2 crashing and run 4 hanging, twice with the same seed.
+TEST(Campaign, SixRunsFilesFaultsAndTheSameSeedTwice) {
+  const std::vector<std::string> env = {"AERONDT_CAMPAIGN_INJECT=2=crash,4=hang"};
+  std::vector<fs::path> outs;
+  for (const char* name : {"six_a", "six_b"}) {
+    const fs::path out = freshDir(name);
+    const auto o = runAerondt({"campaign", kPaper, "--vary", kEnvelope, "--runs", "6", "--jobs", "2", "--seed", "11", "--runs-per-worker", "3",
+                            "--timeout", "10", "--keep", "all", "--out", out.string()},
+                           out.string() + ".log", env);
+    ASSERT_EQ(o.exit_code, 0) << slurp(out.string() + ".log");
+    outs.push_back(out);
+  }
+  const fs::path out = outs.front();
+  for (const char* f : {"campaign.csv", "summary.json", "campaign.json", "runs/000/mission.xml", "runs/000/world.xml",
+                        "runs/000/vehicle.xml", "runs/000/draw.json", "runs/000/outcome.json", "runs/000/truth.csv",
+                        "runs/000/metrics.json", "runs/000/report.json", "runs/000/events.jsonl"}) {
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  }
+  if (fs::exists("/usr/lib/python3/dist-packages/matplotlib")) {
+    EXPECT_TRUE(fs::exists(out / "summary.png"));
+  }
+
+  const Csv t = readCsv(out / "campaign.csv");
+  ASSERT_EQ(t.rows.size(), 6u);
+  for (const char* c : {"index", "seed", "added_mass_kg", "exit_code", "targets_measured", "targets_total", "unsafe",
+                        "unsafe_why", "cage_contact_s", "peak_true_force_n", "sustained_overforce_s", "force_est_std_n",
+                        "force_truth_std_n", "force_mean_n", "thickness_error_mm", "contact_yz_error_m",
+                        "detach_reconverge_s", "wall_s"}) {
+    EXPECT_NE(std::find(t.header.begin(), t.header.end(), c), t.header.end()) << c;
+  }
+  for (std::size_t k = 0; k < 6; ++k) EXPECT_EQ(t.rows[k].at("seed"), std::to_string(11 + k));
+  // The crash (SIGABRT = 6: 128 + 6) and the timeout (124) are outcomes of their runs.
+  EXPECT_EQ(t.rows[2].at("exit_code"), "134");
+  EXPECT_EQ(t.rows[2].at("unsafe"), "1");
+  EXPECT_NE(t.rows[2].at("unsafe_why").find("crash"), std::string::npos) << t.rows[2].at("unsafe_why");
+  EXPECT_EQ(t.rows[4].at("exit_code"), "124");
+  EXPECT_EQ(t.rows[4].at("unsafe"), "1");
+  EXPECT_NE(t.rows[4].at("unsafe_why").find("timeout"), std::string::npos) << t.rows[4].at("unsafe_why");
+  // The others flew: a report and a ground truth each.
+  for (std::size_t k : {0u, 1u, 3u, 5u}) {
+    EXPECT_EQ(t.rows[k].at("targets_total"), "1") << k;
+    EXPECT_FALSE(t.rows[k].at("peak_true_force_n").empty()) << k;
+  }
+  const auto s = nlohmann::json::parse(slurp(out / "summary.json"));
+  EXPECT_EQ(s["runs"], 6);
+  EXPECT_GE(s["unsafe"].get<int>(), 2);
+  EXPECT_EQ(s["unsafe_why"]["crash"], 1);
+  EXPECT_EQ(s["unsafe_why"]["timeout"], 1);
+
+  // Same seed, same campaign.
+  EXPECT_EQ(withoutWallTime(t), withoutWallTime(readCsv(outs.back() / "campaign.csv")));
+}
+
+// A vehicle far outside the envelope (an inner loop 4x slower than nominal
+// with 150 ms latency) strikes the duct and the rods: the ground truth says so.
+TEST(Campaign, FarOutsideTheEnvelopeIsUnsafeFromGroundTruth) {
+  const fs::path out = freshDir("unsafe");
+  fs::create_directories(out.parent_path());
+  const fs::path vary = out.string() + "_vary.xml";
+  std::ofstream(vary) << R"(<Vary name="far_outside">
+  <Draw name="latency_s" on="vehicle" param="fc_latency_s" dist="uniform" min="0.15" max="0.16"/>
+  <Draw name="bandwidth_radps" on="vehicle" param="fc_attitude_bandwidth_radps" dist="uniform" min="3.5" max="3.6"/>
+</Vary>)";
+  const auto o = runAerondt({"campaign", kPaper, "--vary", vary.string(), "--runs", "2", "--jobs", "2", "--timeout", "60",
+                          "--out", out.string()},
+                         out.string() + ".log");
+  ASSERT_EQ(o.exit_code, 0) << slurp(out.string() + ".log");
+  const Csv t = readCsv(out / "campaign.csv");
+  ASSERT_EQ(t.rows.size(), 2u);
+  for (const auto& r : t.rows) {
+    EXPECT_EQ(r.at("unsafe"), "1") << r.at("index");
+    EXPECT_EQ(r.at("outcome"), "unsafe");
+    // From truth.csv, not from a crash or a timeout.
+    EXPECT_EQ(r.at("unsafe_why").find("crash"), std::string::npos) << r.at("unsafe_why");
+    EXPECT_EQ(r.at("unsafe_why").find("timeout"), std::string::npos) << r.at("unsafe_why");
+  }
+}
+
+// --emit-jobs, GNU parallel, merge: the same campaign.csv and summary as --jobs.
+TEST(Campaign, GnuParallelAndMergeGiveTheSummaryOfJobs) {
+  if (!fs::exists("/usr/bin/parallel")) GTEST_SKIP() << "GNU parallel is not installed (Debian package parallel)";
+  const fs::path a = freshDir("par_jobs"), b = freshDir("par_emit"), m = freshDir("par_merged");
+  const std::vector<std::string> common = {"campaign", kPaper, "--vary", kEnvelope, "--runs", "4", "--seed", "31", "--timeout", "60"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> v = common;
+    v.insert(v.end(), extra.begin(), extra.end());
+    return v;
+  };
+  ASSERT_EQ(runAerondt(with({"--jobs", "2", "--runs-per-worker", "2", "--keep", "all", "--out", a.string()}), a.string() + ".log").exit_code, 0)
+      << slurp(a.string() + ".log");
+  const fs::path jobs = b.string() + "_jobs.txt";
+  ASSERT_EQ(runAerondt(with({"--emit-jobs", jobs.string(), "--out", b.string()}), b.string() + ".log").exit_code, 0)
+      << slurp(b.string() + ".log");
+  {
+    std::ifstream in(jobs);
+    int lines = 0;
+    for (std::string l; std::getline(in, l);) ++lines;
+    EXPECT_EQ(lines, 4);
+  }
+  const auto p = spawnProgram({"/usr/bin/parallel", "--will-cite", "--jobs", "2", "--arg-file", jobs.string()},
+                              b.string() + "_parallel.log");
+  ASSERT_EQ(p.exit_code, 0) << slurp(b.string() + "_parallel.log");
+  ASSERT_EQ(runAerondt({"campaign", "merge", b.string(), "--out", m.string()}, m.string() + ".log").exit_code, 0)
+      << slurp(m.string() + ".log");
+
+  EXPECT_EQ(withoutWallTime(readCsv(a / "campaign.csv")), withoutWallTime(readCsv(m / "campaign.csv")));
+  EXPECT_EQ(comparable(nlohmann::json::parse(slurp(a / "summary.json"))),
+            comparable(nlohmann::json::parse(slurp(m / "summary.json"))));
+}

@@ -1,0 +1,30 @@
+// A campaign worker flies several prepared run folders in one process, so
+// that start-up and plugin loading (three quarters of a paper run's CPU time,
+// tests/bench/campaign) are paid once per batch instead of once per run.
+// Each run is flown exactly as `aerondt run MISSION --out DIR --seed S
+// --quiet --no-plots` flies it (same files, same exit code: 0 completed, 1
+// could not fly, 2 invalid mission, 3 aborted), its output in DIR/run.log,
+// its outcome in DIR/outcome.json. A run that outlives `timeout_s` ends the
+// worker with SIGALRM; a crash ends it with its signal: the campaign then
+// records that run's outcome from the signal and re-queues the rest.
+// Missions with a <Planner> are flown one per process: OMPL's seed is
+// process-global (set once), so a second run in a process would differ
+// from `aerondt run`.
+#pragma once
+
+#include "aerondt/plugin/registry.hpp"
+
+#include <string>
+#include <vector>
+
+namespace aerondt::campaign {
+
+/// Flies a run's mission into `out_dir` as `aerondt run --quiet --no-plots` does; its exit code.
+[[nodiscard]] int flyInProcess(const plugin::Registry& registry, const std::string& mission,
+                               const std::string& out_dir, unsigned seed);
+
+/// The worker: each run folder in turn (draw.json gives mission and seed).
+/// Returns 0; run outcomes are in the folders.
+int runWorker(const plugin::Registry& registry, const std::vector<std::string>& run_dirs, double timeout_s);
+
+}  // namespace aerondt::campaign
