@@ -18,6 +18,7 @@
 #include "aerondt/mission/report.hpp"
 #include "aerondt/plugin/host.hpp"
 #include "campaign/pool.hpp"
+#include "campaign/worker.hpp"
 
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
@@ -102,7 +103,9 @@ void flight(benchmark::State& state, bool logs) {
       o.on_report = [&](const aerondt::mission::SurveyReport& r) { aerondt::mission::writeReport(out, r); };
     }
     const auto f = aerondt::mission::flyMission(l.mission, l.host->registry(), o);
-    if (!f.ok()) state.SkipWithError(f.status.reason().c_str());
+    if (!aerondt::campaign::detail::flown(f)) {
+      state.SkipWithError(aerondt::campaign::detail::notFlownReason(f).c_str());
+    }
     if (logs) benchmark::DoNotOptimize(aerondt::mission::writeMetrics(out));
   }
   fs::remove_all(out);

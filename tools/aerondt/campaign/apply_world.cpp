@@ -22,7 +22,9 @@ double drawnValue(const Variation& v, const Draw& d) {
 }
 
 double drawnAzimuthRad(const Variation& v, const Draw& d) {
-  return v.directional ? d.value(v.name + "_azimuth_deg") * M_PI / 180.0 : 0.0;
+  // A <Set> of an offset or a tilt acts along the reference tangent (azimuth 0).
+  if (!v.directional || v.dist == Dist::Fixed) return 0.0;
+  return d.value(v.name + "_azimuth_deg") * M_PI / 180.0;
 }
 
 double applyMode(Mode m, double base, double x) {

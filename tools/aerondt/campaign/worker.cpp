@@ -45,8 +45,8 @@ int flyInProcess(const plugin::Registry& registry, const std::string& mission_pa
     }
   };
   const mission::FlightResult f = mission::flyMission(*loaded.mission, registry, o);
-  if (!f.ok()) {
-    std::cerr << "aerondt run: " << f.status.reason() << "\n";
+  if (!detail::flown(f)) {
+    std::cerr << "aerondt run: " << detail::notFlownReason(f) << "\n";
     return 1;
   }
   (void)mission::writeMetrics(out);

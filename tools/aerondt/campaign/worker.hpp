@@ -27,4 +27,21 @@ namespace aerondt::campaign {
 /// Returns 0; run outcomes are in the folders.
 int runWorker(const plugin::Registry& registry, const std::vector<std::string>& run_dirs, double timeout_s);
 
+namespace detail {
+// Whether a mission::FlightResult says the flight took place, and why not.
+// Written for both of its forms, the (ok, error) fields and the Status of
+// the SDK-wide result type (ok(), status) that is replacing them; drop the
+// first branch once every tree has the second.
+template <class R>
+[[nodiscard]] bool flown(const R& r) {
+  if constexpr (requires { r.ok(); }) return r.ok();
+  else return r.ok;
+}
+template <class R>
+[[nodiscard]] std::string notFlownReason(const R& r) {
+  if constexpr (requires { r.status.reason(); }) return r.status.reason();
+  else return r.error;
+}
+}  // namespace detail
+
 }  // namespace aerondt::campaign
