@@ -1,5 +1,6 @@
 #include "fast_insertion.hpp"
 
+#include "parallel.hpp"
 #include "ray_keys.hpp"
 #include "tree_writer.hpp"
 #include "voxel_blocks.hpp"
@@ -148,10 +149,7 @@ InsertionStats insertCloud(octomap::OcTree& tree, const PointCloud& cloud,
         }
       }
     };
-    std::vector<std::thread> pool;
-    for (unsigned w = 1; w < workers; ++w) pool.emplace_back(work, w);
-    work(0);
-    for (auto& th : pool) th.join();
+    runWorkers(workers, abort, work);  // rethrows a worker's std::bad_alloc here
     if (abort.load()) {
       stats.completed = false;
       return stats;

@@ -42,7 +42,9 @@ struct InsertionStats {
 };
 
 /// Inserts every origin group of `cloud` as one scan, in origin order (octomap
-/// users insert scan after scan), into `tree`. Points must be finite.
+/// users insert scan after scan), into `tree`. Points must be finite. Memory
+/// running out on any thread is std::bad_alloc on the caller's (the tree is
+/// then partially updated); no exception ends the process.
 [[nodiscard]] InsertionStats insertCloud(octomap::OcTree& tree, const PointCloud& cloud,
                                          const InsertionOptions& options,
                                          const Deadline& deadline = {},

@@ -1,6 +1,8 @@
 #include "pcd_header.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -38,11 +40,21 @@ PcdCheck checkPcd(const std::string& path) {
   std::size_t width = 0, height = 1;
   bool have_points = false, have_width = false;
   std::string line;
-  std::size_t header_lines = 0;
+  std::size_t header_lines = 0;  // keyword lines: comments do not count
+  std::size_t line_no = 0;       // of the file, for messages
   while (std::getline(in, line)) {
-    if (++header_lines > 64) return fail("no DATA line in the first 64 lines: not a PCD header");
+    ++line_no;
+    if (line.size() > 4096) return fail("line " + std::to_string(line_no) + " is " +
+                                        std::to_string(line.size()) +
+                                        " bytes long before any DATA line: not a PCD header");
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty() || line[0] == '#') continue;
+    // PCL skips comment and blank lines however many there are; a bound on
+    // them keeps a binary file without newlines from being read as a header.
+    if (line.empty() || line[0] == '#') {
+      if (line_no > 100000) return fail("no DATA line in the first 100000 lines: not a PCD header");
+      continue;
+    }
+    if (++header_lines > 64) return fail("no DATA line in the first 64 header lines: not a PCD header");
     std::istringstream ls(line);
     std::string key;
     ls >> key;
@@ -78,7 +90,26 @@ PcdCheck checkPcd(const std::string& path) {
       if (values.size() != 1) return fail("corrupt header: bad DATA line '" + line + "'");
       h.data = values[0];
       break;
-    } else if (key != "VERSION" && key != "TYPE" && key != "VIEWPOINT") {
+    } else if (key == "VIEWPOINT") {
+      const std::string at = "line " + std::to_string(line_no) + ": ";
+      if (values.size() != 7)
+        return fail(at + "VIEWPOINT needs 7 numbers (tx ty tz qw qx qy qz), got " +
+                    std::to_string(values.size()) + ": '" + line.substr(0, 80) + "'");
+      for (std::size_t k = 0; k < 7; ++k) {
+        const char* b = values[k].c_str();
+        char* e = nullptr;
+        const double v = std::strtod(b, &e);
+        if (e == b || *e != '\0' || !std::isfinite(v))
+          return fail(at + "VIEWPOINT value " + std::to_string(k + 1) + " '" + values[k] +
+                      "' is not a finite number");
+        h.viewpoint[k] = v;
+      }
+      const double qn = std::sqrt(h.viewpoint[3] * h.viewpoint[3] + h.viewpoint[4] * h.viewpoint[4] +
+                                  h.viewpoint[5] * h.viewpoint[5] + h.viewpoint[6] * h.viewpoint[6]);
+      if (!(qn > 1e-6) || !std::isfinite(qn))
+        return fail(at + "VIEWPOINT orientation quaternion is zero");
+      h.has_viewpoint = true;
+    } else if (key != "VERSION" && key != "TYPE") {
       return fail("corrupt header: unknown line '" + line.substr(0, 60) + "'");
     }
   }
@@ -127,26 +158,58 @@ PcdCheck checkPcd(const std::string& path) {
       return fail("is truncated: the compressed block has " + std::to_string(sz[0]) +
                   " bytes but only " + std::to_string(data_bytes - 8) + " follow");
   } else if (h.data == "ascii") {
-    std::size_t lines = 0;
-    bool in_line = false;
+    // Every row needs a value per field element: PCL turns missing ones into
+    // zeros without a word, so a short row would become a point at 0.
+    std::size_t values_per_row = 0;
+    for (std::size_t n : counts) values_per_row += n;
+    std::size_t rows = 0, tokens = 0;
+    bool in_token = false;
     char buf[1 << 16];
+    // A line of the file ended (line_no is its number): false if it is a short row.
+    auto row_ok = [&] {
+      if (tokens == 0) return true;  // blank line
+      ++rows;
+      const bool ok = rows > h.points || tokens >= values_per_row;
+      if (ok) tokens = 0;
+      return ok;
+    };
+    auto short_row = [&] {
+      std::string fields;
+      for (const auto& x : h.fields) fields += " " + x;
+      return fail("line " + std::to_string(line_no) + ": ASCII row " + std::to_string(rows) +
+                  " has " + std::to_string(tokens) + " values but the header declares " +
+                  std::to_string(values_per_row) + " per point (FIELDS" + fields + ")");
+    };
     while (in.read(buf, sizeof buf) || in.gcount() > 0) {
       const auto n = static_cast<std::size_t>(in.gcount());
       for (std::size_t i = 0; i < n; ++i) {
         const char ch = buf[i];
         if (ch == '\n') {
-          if (in_line) ++lines;
-          in_line = false;
-        } else if (ch != ' ' && ch != '\t' && ch != '\r') {
-          in_line = true;
+          if (in_token) ++tokens;
+          in_token = false;
+          ++line_no;
+          if (!row_ok()) return short_row();
+        } else if (ch == ' ' || ch == '\t' || ch == '\r') {
+          if (in_token) ++tokens;
+          in_token = false;
+        } else {
+          in_token = true;
         }
       }
       if (n < sizeof buf) break;
     }
-    if (in_line) ++lines;
-    if (lines < h.points)
+    if (in_token) ++tokens;
+    if (tokens > 0) {  // the file ends inside a row: cut off, not short
+      ++line_no;
+      if (!row_ok())
+        return fail("is truncated: it ends inside row " + std::to_string(rows) + " (line " +
+                    std::to_string(line_no) + ", " + std::to_string(tokens) + " of " +
+                    std::to_string(values_per_row) + " values) of the " +
+                    std::to_string(h.points) + " points the header declares");
+    }
+    if (rows < h.points)
       return fail("is truncated: the header declares " + std::to_string(h.points) +
-                  " points but only " + std::to_string(lines) + " data lines follow");
+                  " points but only " + std::to_string(rows) + " data lines follow");
   } else {
     return fail("has an unknown DATA encoding '" + h.data + "'");
   }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "fast_insertion.hpp"
+#include "parallel.hpp"
 #include "voxel_blocks.hpp"
 
 #include <algorithm>
@@ -243,8 +244,10 @@ void buildEmptyTree(OcTree& tree, const Source& source, Value value, unsigned th
   std::vector<std::size_t> made(std::max(1u, threads), 0);
   std::vector<std::size_t> occ(made.size(), 0), fre(made.size(), 0);
   const float thres = tree.getOccupancyThresLog();
+  std::atomic<bool> stop{false};
   auto work = [&](unsigned w) {
-    for (std::size_t g = next.fetch_add(1); g < groups.size(); g = next.fetch_add(1)) {
+    for (std::size_t g = next.fetch_add(1); g < groups.size() && !stop.load(std::memory_order_relaxed);
+         g = next.fetch_add(1)) {
       SubtreeBuilder builder(groups[g].node, p, depth);
       auto f = [&](const OcTreeKey& k, unsigned d, auto payload) {
         const float lo = value(payload);
@@ -257,17 +260,26 @@ void buildEmptyTree(OcTree& tree, const Source& source, Value value, unsigned th
       made[w] += builder.created();
     }
   };
-  std::vector<std::thread> pool;
-  for (unsigned w = 1; w < made.size(); ++w) pool.emplace_back(work, w);
-  work(0);
-  for (auto& th : pool) th.join();
+  // Counted also when a worker's allocation fails (the caller then discards
+  // the tree; only the nodes of the subtree being built go uncounted).
+  struct CountMade {
+    OcTree& tree;
+    std::size_t& created;
+    std::vector<std::size_t>& made;
+    ~CountMade() {
+      for (std::size_t m : made) created += m;
+      TreeAccess::sizeOf(tree) += created;
+      TreeAccess::sizeChanged(tree) = true;
+    }
+  };
+  {
+    const CountMade count{tree, created, made};
+    runWorkers(static_cast<unsigned>(made.size()), stop, work);  // rethrows std::bad_alloc
+  }
   for (std::size_t w = 0; w < made.size(); ++w) {
-    created += made[w];
     stats.occupied_updates += occ[w];
     stats.free_updates += fre[w];
   }
-  TreeAccess::sizeOf(tree) += created;
-  TreeAccess::sizeChanged(tree) = true;
 }
 
 }  // namespace aerondt::octomap_ingest::detail

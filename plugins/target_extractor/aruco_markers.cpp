@@ -34,6 +34,10 @@ const std::vector<std::pair<std::string, cv::aruco::PREDEFINED_DICTIONARY_NAME>>
   return d;
 }
 
+constexpr double kMaxImageSidePx = 100000;  // no camera image is wider
+constexpr double kMaxFocalPx = 1e6;         // a 0.02 deg field of view on 4k pixels
+constexpr double kMaxCameraCoordM = 1e7;    // as the CML locations' bound
+
 struct Camera {
   std::string image;
   double fx = 0, fy = 0, cx = 0, cy = 0;
@@ -66,13 +70,26 @@ std::vector<Camera> readCameras(const std::string& file) {
       throw ConfigError(file, 0, where + ": field \"image\" missing or not a string");
     }
     c.image = e["image"].get<std::string>();
+    // Bounded here, in the types OpenCV and the float k-d tree get them in: a
+    // focal length of 1e300 px is finite but puts a marker at 1e300 m.
+    auto bounded = [&](const char* key, double lo, double hi, const char* unit) {
+      const double v = num(key);
+      if (!(v >= lo && v <= hi)) {
+        throw ConfigError(file, 0, where + ": field \"" + key + "\" = " + std::to_string(v) +
+                                       " is outside [" + std::to_string(lo) + ", " +
+                                       std::to_string(hi) + "] " + unit);
+      }
+      return v;
+    };
     c.fx = num("fx");
     c.fy = num("fy");
-    c.cx = num("cx");
-    c.cy = num("cy");
-    c.width = static_cast<int>(num("width"));
-    c.height = static_cast<int>(num("height"));
     if (c.fx <= 0 || c.fy <= 0) throw ConfigError(file, 0, where + ": fx and fy must be > 0");
+    c.fx = bounded("fx", 1e-3, kMaxFocalPx, "px");
+    c.fy = bounded("fy", 1e-3, kMaxFocalPx, "px");
+    c.cx = bounded("cx", -kMaxImageSidePx, 2 * kMaxImageSidePx, "px");
+    c.cy = bounded("cy", -kMaxImageSidePx, 2 * kMaxImageSidePx, "px");
+    c.width = static_cast<int>(bounded("width", 1, kMaxImageSidePx, "px"));  // checked before the cast
+    c.height = static_cast<int>(bounded("height", 1, kMaxImageSidePx, "px"));
     const auto& T = e.contains("T_world_camera") ? e["T_world_camera"] : nlohmann::json();
     if (!T.is_array() || T.size() != 16) {
       throw ConfigError(file, 0, where + ": \"T_world_camera\" must be 16 numbers (row-major 4x4)");
@@ -86,6 +103,10 @@ std::vector<Camera> readCameras(const std::string& file) {
     const Eigen::Matrix3d R = c.T_world_camera.topLeftCorner<3, 3>();
     if (!c.T_world_camera.allFinite() || (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-3) {
       throw ConfigError(file, 0, where + ": \"T_world_camera\" rotation is not orthonormal");
+    }
+    if (!(c.T_world_camera.topRightCorner<3, 1>().cwiseAbs().maxCoeff() <= kMaxCameraCoordM)) {
+      throw ConfigError(file, 0, where + ": \"T_world_camera\" translation is beyond +-" +
+                                     std::to_string(kMaxCameraCoordM) + " m");
     }
     cams.push_back(std::move(c));
   }
@@ -149,7 +170,15 @@ MarkerScan detectMarkers(const std::string& images_dir, const std::string& dicti
       if (z_cam.dot(t_cam) > 0) z_cam = -z_cam;  // the face looks at the camera
       // Nearer, more frontal views measure the pose better: weight by pixel area.
       const double area = std::abs(cv::contourArea(corners[k]));
-      views[ids[k]].push_back({R_wc * t_cam + t_wc, (R_wc * z_cam).normalized(), std::max(area, 1.0)});
+      const Eigen::Vector3d p_world = R_wc * t_cam + t_wc;
+      // OpenCV's pose is the boundary's output: checked before it reaches the scan's float index.
+      if (!p_world.allFinite() || !z_cam.allFinite() || p_world.cwiseAbs().maxCoeff() > kMaxCameraCoordM ||
+          !std::isfinite(area)) {
+        scan.warnings.push_back("marker " + std::to_string(ids[k]) + " in " + path +
+                                ": pose estimate is not finite or absurdly far, skipped");
+        continue;
+      }
+      views[ids[k]].push_back({p_world, (R_wc * z_cam).normalized(), std::max(area, 1.0)});
     }
   }
   for (const auto& [id, vs] : views) {

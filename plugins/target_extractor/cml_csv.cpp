@@ -5,6 +5,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <string_view>
@@ -27,6 +28,11 @@ bool number(std::string_view s, double& v) {
 }  // namespace
 
 std::vector<CmlPoint> readCmlCsv(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw ConfigError(path, 0, "condition-monitoring CSV does not exist");
+  if (fs::is_directory(path, ec))
+    throw ConfigError(path, 0, "is a directory, not a condition-monitoring CSV");
   std::ifstream in(path);
   if (!in) throw ConfigError(path, 0, "cannot open condition-monitoring CSV");
   static const char* kCols[] = {"id", "x", "y", "z", "nx", "ny", "nz"};
@@ -68,14 +74,28 @@ std::vector<CmlPoint> readCmlCsv(const std::string& path) {
                                           "\" is not a finite number");
       }
     }
+    // The location is searched for in the scan's float k-d tree (FLANN): a
+    // double that is fine here (1e39) is infinite as a float there.
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (!(std::abs(v[k]) <= kMaxCmlCoordM)) {
+        throw ConfigError(path, line, std::string("column ") + kCols[k + 1] + " = \"" +
+                                          std::string(f[k + 1]) + "\" is beyond +-" +
+                                          std::to_string(static_cast<long>(kMaxCmlCoordM)) +
+                                          " m, farther than any scan can reach");
+      }
+    }
     c.position = Eigen::Vector3d(v[0], v[1], v[2]);
     if (f.size() == 7) {
-      const Eigen::Vector3d n(v[3], v[4], v[5]);
-      if (n.norm() < 1e-9) throw ConfigError(path, line, "normal (nx,ny,nz) is a zero vector");
+      Eigen::Vector3d n(v[3], v[4], v[5]);
+      const double big = n.cwiseAbs().maxCoeff();  // scaled first: 1e200 squared overflows
+      if (!(big > 0)) throw ConfigError(path, line, "normal (nx,ny,nz) is a zero vector");
+      n /= big;
       c.normal = n.normalized();
     }
     out.push_back(std::move(c));
   }
+  if (out.empty())
+    throw ConfigError(path, line, "condition-monitoring CSV holds no location (empty file?)");
   return out;
 }
 

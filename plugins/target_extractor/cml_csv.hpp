@@ -18,7 +18,12 @@ struct CmlPoint {
   int line = 0;
 };
 
-/// Throws ConfigError naming file, line, column and value.
+/// Largest |coordinate| of a location: the scan is searched in float (FLANN),
+/// so a location must stay far inside float range; no scan spans this much.
+inline constexpr double kMaxCmlCoordM = 1e7;
+
+/// Throws ConfigError naming file, line, column and value; also for a
+/// directory, a missing file and a file without any location.
 [[nodiscard]] std::vector<CmlPoint> readCmlCsv(const std::string& path);
 
 }  // namespace aerondt::target_extractor

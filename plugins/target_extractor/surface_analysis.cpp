@@ -15,7 +15,10 @@
 #include <pcl/segmentation/region_growing.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
+#include <functional>
 #include <cmath>
 #include <cstdint>
 #include <unordered_map>
@@ -103,6 +106,29 @@ int freeSide(const octomap::OcTree& tree, const Eigen::Vector3d& p) {
 }
 
 }  // namespace
+
+bool fitPlane(const std::vector<SurfacePoint>& pts, const std::vector<int>& idx,
+              const Eigen::Vector3d& outward, Eigen::Vector3d& normal, double& offset,
+              double& rms, double* spread) {
+  if (idx.size() < 3) return false;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (int i : idx) c += pts[static_cast<std::size_t>(i)].position;
+  c /= static_cast<double>(idx.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (int i : idx) {
+    const Eigen::Vector3d d = pts[static_cast<std::size_t>(i)].position - c;
+    cov += d * d.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov / static_cast<double>(idx.size()));
+  if (es.info() != Eigen::Success) return false;
+  if (spread) *spread = std::sqrt(std::max(0.0, es.eigenvalues()(1)));
+  if (!(es.eigenvalues()(1) > 1e-12)) return false;  // a line, not a plane
+  normal = es.eigenvectors().col(0).normalized();
+  if (normal.dot(outward) < 0) normal = -normal;
+  offset = normal.dot(c);
+  rms = std::sqrt(std::max(0.0, es.eigenvalues()(0)));
+  return normal.allFinite() && std::isfinite(offset);
+}
 
 std::unique_ptr<SurfaceAnalysis> SurfaceAnalysis::build(const WorldMap& map, const SurfaceParams& prm,
                                                         const Deadline& deadline,
@@ -311,8 +337,188 @@ std::unique_ptr<SurfaceAnalysis> SurfaceAnalysis::build(const WorldMap& map, con
       remaining = rest;
     }
   }
+  if (deadline.expired()) {
+    error = "deadline expired while fitting surfaces";
+    return nullptr;
+  }
+  report(0.95, "merging");
+  sa->refine(prm);
   report(1.0, "fitting");
   return sa;
+}
+
+// Real scans are noisier than RANSAC's band: one wall comes back as parallel
+// planes a few cm apart (in one region or in several), and flat patches that
+// region growing left too small stay outside every model. Three steps, each
+// bounded by the parameters above:
+//  1. merge plane models that are coplanar (normals within kMergeAngleRad,
+//     each one's centroid within 3 plane_distance_m of the other) and touch
+//     (a point of one within 2 sample voxels of the other), refitting the
+//     union by least squares;
+//  2. grow every plane over the unassigned points next to it (within the
+//     normal radius: far returns are sparse) that lie in its band and share
+//     its normal (within smoothness_rad);
+//  3. cluster the flat points still unassigned (curvature below
+//     region_curvature, normals within smoothness_rad of the seed's) and keep
+//     each cluster of 10 points or more, not beside a cylinder, as wide as a
+//     normal neighbourhood, whose least-squares plane explains it within half
+//     the band.
+void SurfaceAnalysis::refine(const SurfaceParams& prm) {
+  constexpr double kMergeAngleRad = 3.0 * 3.14159265358979323846 / 180.0;
+  auto& pts = points_;
+  const double touch_m = 2.0 * prm.sample_voxel_m;
+  // Far from a scanner the returns are sparser than the sample voxel; every
+  // point with a normal has neighbours within the normal radius.
+  const double reach_m = std::max(touch_m, prm.normal_radius_m);
+  const double band = prm.plane_distance_m;
+  const double cos_smooth = std::cos(prm.smoothness_rad);
+  auto members = [&](int m) {
+    std::vector<int> out;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      if (pts[i].model == m) out.push_back(static_cast<int>(i));
+    }
+    return out;
+  };
+  auto centroid = [&](const std::vector<int>& idx) {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (int i : idx) c += pts[static_cast<std::size_t>(i)].position;
+    return Eigen::Vector3d(c / std::max<double>(1.0, static_cast<double>(idx.size())));
+  };
+  auto refit = [&](SurfaceModel& m, const std::vector<int>& idx) {
+    Eigen::Vector3d n;
+    double d = 0, rms = 0;
+    if (fitPlane(pts, idx, m.normal, n, d, rms)) {
+      m.normal = n;
+      m.offset = d;
+    }
+    m.inliers = idx.size();
+  };
+
+  // 1. coplanar fragments
+  const int n_models = static_cast<int>(models_.size());
+  std::vector<int> parent(static_cast<std::size_t>(n_models));
+  for (int i = 0; i < n_models; ++i) parent[static_cast<std::size_t>(i)] = i;
+  std::function<int(int)> find = [&](int i) {
+    while (parent[static_cast<std::size_t>(i)] != i) i = parent[static_cast<std::size_t>(i)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])];
+    return i;
+  };
+  std::vector<std::vector<int>> idx_of(static_cast<std::size_t>(n_models));
+  std::vector<Eigen::Vector3d> cen(static_cast<std::size_t>(n_models));
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (pts[i].model >= 0) idx_of[static_cast<std::size_t>(pts[i].model)].push_back(static_cast<int>(i));
+  }
+  for (int m = 0; m < n_models; ++m) cen[static_cast<std::size_t>(m)] = centroid(idx_of[static_cast<std::size_t>(m)]);
+  // which models touch: a point's neighbours of another model
+  std::vector<std::pair<int, int>> touching;
+  {
+    std::vector<std::vector<char>> seen(static_cast<std::size_t>(n_models));
+    for (auto& v : seen) v.assign(static_cast<std::size_t>(n_models), 0);
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const int a = pts[i].model;
+      if (a < 0 || models_[static_cast<std::size_t>(a)].type != SurfaceType::Plane) continue;
+      for (int j : radius(pts[i].position, touch_m)) {
+        const int b = pts[static_cast<std::size_t>(j)].model;
+        if (b <= a || models_[static_cast<std::size_t>(b)].type != SurfaceType::Plane) continue;
+        if (!seen[static_cast<std::size_t>(a)][static_cast<std::size_t>(b)]) {
+          seen[static_cast<std::size_t>(a)][static_cast<std::size_t>(b)] = 1;
+          touching.emplace_back(a, b);
+        }
+      }
+    }
+  }
+  for (const auto& [a, b] : touching) {
+    const SurfaceModel& ma = models_[static_cast<std::size_t>(a)];
+    const SurfaceModel& mb = models_[static_cast<std::size_t>(b)];
+    if (ma.normal.dot(mb.normal) < std::cos(kMergeAngleRad)) continue;
+    if (ma.distance(cen[static_cast<std::size_t>(b)]) > 3 * band || mb.distance(cen[static_cast<std::size_t>(a)]) > 3 * band) continue;
+    const int ra = find(a), rb = find(b);
+    if (ra != rb) parent[static_cast<std::size_t>(std::max(ra, rb))] = std::min(ra, rb);
+  }
+  std::vector<int> new_id(static_cast<std::size_t>(n_models), -1);
+  std::vector<SurfaceModel> kept;
+  for (int m = 0; m < n_models; ++m) {
+    if (find(m) != m) continue;
+    new_id[static_cast<std::size_t>(m)] = static_cast<int>(kept.size());
+    kept.push_back(models_[static_cast<std::size_t>(m)]);
+  }
+  for (int m = 0; m < n_models; ++m) new_id[static_cast<std::size_t>(m)] = new_id[static_cast<std::size_t>(find(m))];
+  for (auto& q : pts) {
+    if (q.model >= 0) q.model = new_id[static_cast<std::size_t>(q.model)];
+  }
+  models_ = std::move(kept);
+  merged_ = n_models - static_cast<int>(models_.size());
+  for (int m = 0; m < static_cast<int>(models_.size()); ++m) {
+    if (models_[static_cast<std::size_t>(m)].type == SurfaceType::Plane) refit(models_[static_cast<std::size_t>(m)], members(m));
+  }
+
+  // 2. grow planes over their unassigned neighbours
+  auto grow = [&](std::vector<int> frontier) {
+    std::size_t added = 0;
+    while (!frontier.empty()) {
+      const int i = frontier.back();
+      frontier.pop_back();
+      const int m = pts[static_cast<std::size_t>(i)].model;
+      const SurfaceModel& model = models_[static_cast<std::size_t>(m)];
+      for (int j : radius(pts[static_cast<std::size_t>(i)].position, reach_m)) {
+        SurfacePoint& u = pts[static_cast<std::size_t>(j)];
+        if (u.model >= 0 || !u.has_normal) continue;
+        if (model.distance(u.position) > band || std::abs(u.normal.dot(model.normal)) < cos_smooth) continue;
+        u.model = m;
+        ++added;
+        frontier.push_back(j);
+      }
+    }
+    return added;
+  };
+  std::vector<int> frontier;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const int m = pts[i].model;
+    if (m >= 0 && models_[static_cast<std::size_t>(m)].type == SurfaceType::Plane) frontier.push_back(static_cast<int>(i));
+  }
+  grown_ = grow(std::move(frontier));
+
+  // 3. flat leftovers as planes of their own
+  const std::size_t min_cluster = 10;
+  std::vector<char> visited(pts.size(), 0);
+  for (std::size_t s0 = 0; s0 < pts.size(); ++s0) {
+    const SurfacePoint& seed = pts[s0];
+    if (visited[s0] || seed.model >= 0 || !seed.has_normal || seed.curvature > prm.region_curvature) continue;
+    std::vector<int> cluster{static_cast<int>(s0)};
+    visited[s0] = 1;
+    bool beside_curved = false;  // the unfitted rim of a pipe is no plane
+    for (std::size_t k = 0; k < cluster.size(); ++k) {
+      const SurfacePoint& q = pts[static_cast<std::size_t>(cluster[k])];
+      for (int j : radius(q.position, reach_m)) {
+        SurfacePoint& u = pts[static_cast<std::size_t>(j)];
+        if (u.model >= 0 && models_[static_cast<std::size_t>(u.model)].type != SurfaceType::Plane) beside_curved = true;
+        if (visited[static_cast<std::size_t>(j)] || u.model >= 0 || !u.has_normal) continue;
+        if (u.curvature > prm.region_curvature || u.normal.dot(seed.normal) < cos_smooth) continue;
+        visited[static_cast<std::size_t>(j)] = 1;
+        cluster.push_back(j);
+      }
+    }
+    if (cluster.size() < min_cluster || beside_curved) continue;
+    SurfaceModel m;
+    double rms = 0, spread = 0;
+    // A patch, not a strip (a rod, a ring of a sparse scan): as wide as a normal neighbourhood.
+    if (!fitPlane(pts, cluster, seed.normal, m.normal, m.offset, rms, &spread) || rms > 0.5 * band ||
+        spread < 0.2 * prm.normal_radius_m) {
+      continue;
+    }
+    m.type = SurfaceType::Plane;
+    m.segment = seed.segment;
+    const int id = static_cast<int>(models_.size());
+    std::vector<int> in;
+    for (int i : cluster) {
+      if (m.distance(pts[static_cast<std::size_t>(i)].position) <= band) in.push_back(i);
+    }
+    if (in.size() < min_cluster) continue;
+    for (int i : in) pts[static_cast<std::size_t>(i)].model = id;
+    m.inliers = in.size();
+    models_.push_back(m);
+    ++local_planes_;
+    grow(in);
+  }
 }
 
 std::vector<int> SurfaceAnalysis::radius(const Eigen::Vector3d& p, double r) const {

@@ -55,6 +55,15 @@ struct SurfacePoint {
   bool has_normal = false; ///< enough neighbours for a normal
 };
 
+/// Least-squares plane of points `idx` (PCA): unit normal on the side of
+/// `outward`, offset, RMS distance of the points from it and, if asked, the
+/// spread across its thinner in-plane direction (about 0 for points on a
+/// line, such as one ring of a sparse scan). False for fewer than 3 points or
+/// a line.
+[[nodiscard]] bool fitPlane(const std::vector<SurfacePoint>& pts, const std::vector<int>& idx,
+                            const Eigen::Vector3d& outward, Eigen::Vector3d& normal, double& offset,
+                            double& rms, double* spread = nullptr);
+
 class SurfaceAnalysis {
  public:
   /// Returns null and sets `error` on failure (empty cloud, deadline).
@@ -70,6 +79,11 @@ class SurfaceAnalysis {
   [[nodiscard]] const std::vector<SurfacePoint>& points() const { return points_; }
   [[nodiscard]] const std::vector<SurfaceModel>& models() const { return models_; }
   [[nodiscard]] int segmentCount() const { return segments_; }
+  /// Plane models merged into a coplanar neighbour, points added to planes by
+  /// growing over unassigned neighbours, planes fitted to flat leftovers.
+  [[nodiscard]] int mergedModels() const { return merged_; }
+  [[nodiscard]] std::size_t grownPoints() const { return grown_; }
+  [[nodiscard]] int localPlanes() const { return local_planes_; }
 
   /// Indices of points within r of p (unsorted).
   [[nodiscard]] std::vector<int> radius(const Eigen::Vector3d& p, double r) const;
@@ -81,11 +95,16 @@ class SurfaceAnalysis {
 
  private:
   SurfaceAnalysis();
+  /// After RANSAC: coplanar fragments merged, planes grown, flat leftovers fitted.
+  void refine(const SurfaceParams& params);
   struct Index;
   std::unique_ptr<Index> index_;
   std::vector<SurfacePoint> points_;
   std::vector<SurfaceModel> models_;
   int segments_ = 0;
+  int merged_ = 0;
+  std::size_t grown_ = 0;
+  int local_planes_ = 0;
 };
 
 }  // namespace aerondt::target_extractor

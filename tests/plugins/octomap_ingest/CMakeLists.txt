@@ -5,6 +5,8 @@ add_executable(test_octomap_ingest
   test_cloud_io.cpp
   test_bad_input.cpp
   test_component.cpp
+  test_pcd_robustness.cpp
+  test_alloc_failure.cpp
   fixtures.cpp)
 target_include_directories(test_octomap_ingest PRIVATE
   ${CMAKE_SOURCE_DIR}/plugins/octomap_ingest ${CMAKE_CURRENT_SOURCE_DIR})

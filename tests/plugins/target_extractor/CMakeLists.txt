@@ -6,6 +6,7 @@ add_executable(test_target_extractor
   test_surface_targets.cpp
   test_cml.cpp
   test_aruco.cpp
+  test_bad_side_files.cpp
   test_real_clouds.cpp
   test_sim_worlds.cpp)
 target_include_directories(test_target_extractor SYSTEM PRIVATE
