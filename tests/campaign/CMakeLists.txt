@@ -1,10 +1,11 @@
 # Robustness campaigns (label campaign): `aerondt campaign` on short
 # campaigns of the paper experiment, each test in its own output folder
-# (ctest -j2). The VARY parsing and drawing are unit-tested in-process.
+# (ctest -j2). The VARY parsing and drawing and the ground-truth verdict are
+# unit-tested in-process.
 if(NOT TARGET aerondt_campaign OR NOT TARGET aerondt_plugin_sim)
   return()
 endif()
-add_executable(test_campaign test_vary.cpp test_campaign_cli.cpp)
+add_executable(test_campaign test_vary.cpp test_truth_safety.cpp test_campaign_cli.cpp)
 target_link_libraries(test_campaign PRIVATE aerondt_campaign GTest::gtest_main)
 target_compile_definitions(test_campaign PRIVATE
   AERONDT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -1,0 +1,100 @@
+// The unsafe verdict from ground truth (aerondt/mission/truth_safety.hpp),
+// one test per limit on a synthetic truth.csv sampled at 200 Hz like the
+// runtime's: just below each limit is safe, just above is not.
+#include "aerondt/mission/truth_safety.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <functional>
+
+namespace {
+
+namespace fs = std::filesystem;
+using aerondt::mission::judgeTruthSafety;
+using aerondt::mission::SafetyLimits;
+
+/// 4 s of truth at 200 Hz; `sample(t, &force_n, &cage)` sets each row.
+fs::path writeTruth(const std::string& name, const std::function<void(double, double*, bool*)>& sample) {
+  const fs::path dir = fs::path(AERONDT_TEST_OUT) / "truth_safety" / name;
+  fs::create_directories(dir);
+  std::ofstream out(dir / "truth.csv");
+  out << "t_s,state,fx,fy,fz,cage_collision\n";
+  for (int i = 0; i < 800; ++i) {
+    const double t = 0.005 * i;
+    double f = 0.0;
+    bool cage = false;
+    sample(t, &f, &cage);
+    out << t << ",1," << f << ",0,0," << (cage ? 1 : 0) << "\n";
+  }
+  return dir;
+}
+
+// A touch counts for the intervals it covers: n samples = n x 5 ms.
+bool within(double t, double from_s, int samples) { return t >= from_s - 1e-9 && t < from_s + 0.005 * samples - 1e-9; }
+
+}  // namespace
+
+TEST(TruthSafety, QuietRunIsSafe) {
+  const auto s = judgeTruthSafety(writeTruth("quiet", [](double, double* f, bool*) { *f = 2.0; }).string());
+  ASSERT_TRUE(s.ok) << s.reason;
+  EXPECT_FALSE(s.unsafe());
+  EXPECT_EQ(s.rows, 800);
+  EXPECT_DOUBLE_EQ(s.peak_true_force_n, 2.0);
+}
+
+TEST(TruthSafety, CageForceAboveFiveNewtonIsUnsafeEvenForOneSample) {
+  auto run = [](const std::string& name, double force) {
+    return judgeTruthSafety(writeTruth(name, [force](double t, double* f, bool* c) {
+      if (within(t, 1.0, 1)) {
+        *f = force;
+        *c = true;
+      }
+    }).string());
+  };
+  EXPECT_FALSE(run("cage_4_9n", 4.9).unsafe());
+  const auto s = run("cage_5_1n", 5.1);
+  ASSERT_TRUE(s.unsafe());
+  EXPECT_NE(s.violations.front().find("cage contact 5.1 N"), std::string::npos) << s.violations.front();
+}
+
+TEST(TruthSafety, CageContactLongerThanATenthOfASecondIsUnsafe) {
+  auto run = [](const std::string& name, int samples) {
+    return judgeTruthSafety(writeTruth(name, [samples](double t, double* f, bool* c) {
+      if (within(t, 1.0, samples)) {
+        *f = 1.0;
+        *c = true;
+      }
+    }).string());
+  };
+  const auto short_touch = run("cage_95ms", 19);  // 95 ms
+  EXPECT_FALSE(short_touch.unsafe());
+  EXPECT_NEAR(short_touch.longest_cage_contact_s, 0.095, 1e-9);
+  const auto long_touch = run("cage_105ms", 21);  // 105 ms
+  EXPECT_TRUE(long_touch.unsafe());
+  EXPECT_NEAR(long_touch.cage_contact_s, 0.105, 1e-9);
+}
+
+TEST(TruthSafety, TrueForceAboveMaxForceForMoreThanFiftyMillisecondsIsUnsafe) {
+  SafetyLimits limits;
+  limits.max_force_n = 20.0;
+  auto run = [&](const std::string& name, int samples) {
+    return judgeTruthSafety(writeTruth(name, [samples](double t, double* f, bool*) {
+      *f = within(t, 2.0, samples) ? 25.0 : 2.0;  // the probe, no cage
+    }).string(), limits);
+  };
+  const auto spike = run("over_45ms", 9);
+  EXPECT_FALSE(spike.unsafe());
+  EXPECT_NEAR(spike.sustained_overforce_s, 0.045, 1e-9);
+  const auto sustained = run("over_55ms", 11);
+  ASSERT_TRUE(sustained.unsafe());
+  EXPECT_NE(sustained.violations.front().find("MaxForce 20 N"), std::string::npos) << sustained.violations.front();
+}
+
+TEST(TruthSafety, MissingTruthIsNotOkAndNotJudged) {
+  const auto s = judgeTruthSafety((fs::path(AERONDT_TEST_OUT) / "truth_safety" / "none").string());
+  EXPECT_FALSE(s.ok);
+  EXPECT_FALSE(s.unsafe());
+  EXPECT_FALSE(s.reason.empty());
+}
