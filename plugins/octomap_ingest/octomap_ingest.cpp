@@ -1,6 +1,7 @@
 #include "octomap_ingest.hpp"
 
 #include "aerondt/core/error.hpp"
+#include "aerondt/core/param_bindings.hpp"
 
 #include "octree_io.hpp"
 
@@ -61,101 +62,84 @@ Eigen::AlignedBox3d treeBounds(const octomap::OcTree& t) {
   return b;
 }
 
+using C = IngestConfig;
+
+/// Each parameter once: declaration and the field it sets (checks: ingestConfig).
+ParamBindings<C> bindings() {
+  ParamBindings<C> b;
+  b.real("resolution_m", &C::resolution_m, 0.05, "m", "OctoMap voxel edge; must be > 0", 0.0, 10.0)
+      .real("max_range_m", &C::max_range_m, -1.0, "m",
+            "rays longer than this clear space up to it but mark no endpoint "
+            "(octomap's maxrange); < 0: unlimited")
+      .vec3("origin", &C::origin, Eigen::Vector3d::Zero(), "m",
+            "sensor origin when the file gives none (no vp_x/vp_y/vp_z fields, "
+            "zero VIEWPOINT)")
+      .choice("origin_mode", &C::origin_mode, "auto",
+              "auto: per-point vp fields, else the file's VIEWPOINT, else 'origin'; "
+              "given: always 'origin'",
+              {{"auto", OriginMode::Auto}, {"given", OriginMode::Given}})
+      .real("scale", &C::scale, 1.0, "",
+            "multiplies coordinates and origins on reading (0.001: a cloud in mm)", 1e-9, 1e9)
+      .flag("crop", [](C& c) -> auto& { return c.cleaning.crop; }, false,
+            "keep only points inside [crop_min, crop_max]")
+      .vec3("crop_min", [](C& c) -> auto& { return c.cleaning.crop_min; },
+            Eigen::Vector3d::Constant(-1e3), "m", "crop box corner")
+      .vec3("crop_max", [](C& c) -> auto& { return c.cleaning.crop_max; },
+            Eigen::Vector3d::Constant(1e3), "m", "crop box corner")
+      .real("voxel_m", [](C& c) -> auto& { return c.cleaning.voxel_m; }, 0.0, "m",
+            "voxel downsampling edge (per origin); 0: off", 0.0)
+      .integer("outlier_k", [](C& c) -> auto& { return c.cleaning.outlier_k; }, 0,
+               "neighbours for statistical outlier removal; 0: off", 0, 1000)
+      .real("outlier_std", [](C& c) -> auto& { return c.cleaning.outlier_std; }, 1.0, "",
+            "outlier threshold: mean neighbour distance beyond this many std devs", 0.0)
+      .real("max_extent_m", [](C& c) -> auto& { return c.cleaning.max_extent_m; }, 1e4, "m",
+            "reject clouds whose bounding box is larger", 0.0)
+      .real("max_abs_coord_m", [](C& c) -> auto& { return c.cleaning.max_abs_coord_m; }, 1e6,
+            "m", "reject clouds with a larger coordinate", 0.0)
+      .flag("build_octree", &C::build_octree, true,
+            "build the OctoMap (false: cleaned cloud only)")
+      .choice("insertion", &C::insertion, "fast",
+              "fast: parallel, equal to octomap's insertPointCloud; fast_discrete: one "
+              "ray per endpoint voxel; stock / stock_discrete: octomap's own",
+              {{"fast", Insertion::Fast},
+               {"fast_discrete", Insertion::FastDiscrete},
+               {"stock", Insertion::Stock},
+               {"stock_discrete", Insertion::StockDiscrete}})
+      .integer("threads", &C::threads, 2, "threads for ray casting and tree building", 1, 64)
+      .text("out_bt", &C::out_bt, "", "also write the OctoMap to this .bt file")
+      .real("prob_hit", &C::prob_hit, 0.7, "", "occupancy probability of a hit", 0.5, 1.0)
+      .real("prob_miss", &C::prob_miss, 0.4, "", "occupancy probability of a miss", 0.0, 0.5)
+      .real("clamp_min", &C::clamp_min, 0.1192, "", "lower clamping probability", 0.0, 1.0)
+      .real("clamp_max", &C::clamp_max, 0.971, "", "upper clamping probability", 0.0, 1.0);
+  return b;
+}
+
 }  // namespace
 
-std::vector<ParamDecl> ingestParams() {
-  return {
-      ParamDecl::real("resolution_m", 0.05, "m", "OctoMap voxel edge; must be > 0", 0.0, 10.0),
-      ParamDecl::real("max_range_m", -1.0, "m",
-                      "rays longer than this clear space up to it but mark no endpoint "
-                      "(octomap's maxrange); < 0: unlimited"),
-      ParamDecl::vec3("origin", Eigen::Vector3d::Zero(), "m",
-                      "sensor origin when the file gives none (no vp_x/vp_y/vp_z fields, "
-                      "zero VIEWPOINT)"),
-      ParamDecl::text("origin_mode", "auto",
-                      "auto: per-point vp fields, else the file's VIEWPOINT, else 'origin'; "
-                      "given: always 'origin'",
-                      {"auto", "given"}),
-      ParamDecl::real("scale", 1.0, "",
-                      "multiplies coordinates and origins on reading (0.001: a cloud in mm)", 1e-9,
-                      1e9),
-      ParamDecl::flag("crop", false, "keep only points inside [crop_min, crop_max]"),
-      ParamDecl::vec3("crop_min", Eigen::Vector3d::Constant(-1e3), "m", "crop box corner"),
-      ParamDecl::vec3("crop_max", Eigen::Vector3d::Constant(1e3), "m", "crop box corner"),
-      ParamDecl::real("voxel_m", 0.0, "m", "voxel downsampling edge (per origin); 0: off", 0.0),
-      ParamDecl::integer("outlier_k", 0, "neighbours for statistical outlier removal; 0: off", 0,
-                         1000),
-      ParamDecl::real("outlier_std", 1.0, "",
-                      "outlier threshold: mean neighbour distance beyond this many std devs", 0.0),
-      ParamDecl::real("max_extent_m", 1e4, "m", "reject clouds whose bounding box is larger", 0.0),
-      ParamDecl::real("max_abs_coord_m", 1e6, "m", "reject clouds with a larger coordinate", 0.0),
-      ParamDecl::flag("build_octree", true, "build the OctoMap (false: cleaned cloud only)"),
-      ParamDecl::text("insertion", "fast",
-                      "fast: parallel, equal to octomap's insertPointCloud; fast_discrete: one "
-                      "ray per endpoint voxel; stock / stock_discrete: octomap's own",
-                      {"fast", "fast_discrete", "stock", "stock_discrete"}),
-      ParamDecl::integer("threads", 2, "threads for ray casting and tree building", 1, 64),
-      ParamDecl::text("out_bt", "", "also write the OctoMap to this .bt file"),
-      ParamDecl::real("prob_hit", 0.7, "", "occupancy probability of a hit", 0.5, 1.0),
-      ParamDecl::real("prob_miss", 0.4, "", "occupancy probability of a miss", 0.0, 0.5),
-      ParamDecl::real("clamp_min", 0.1192, "", "lower clamping probability", 0.0, 1.0),
-      ParamDecl::real("clamp_max", 0.971, "", "upper clamping probability", 0.0, 1.0),
-  };
-}
+std::vector<ParamDecl> ingestParams() { return bindings().declarations(); }
 
 IngestConfig ingestConfig(const ParamSet& p) {
   IngestConfig c;
-  const auto decls = ingestParams();
-  ParamSet all = ParamSet::defaults(decls);
-  for (const auto& [k, v] : p.values()) all.set(k, v);
-
-  c.resolution_m = all.real("resolution_m");
+  try {
+    c = bindings().read(p);
+  } catch (const std::invalid_argument& e) {  // unknown name, wrong type, choice
+    throw ConfigError("MapSource 'octomap_ingest'", 0, e.what());
+  }
+  // Set in code, values skip the declared ranges: checked here.
   if (!(c.resolution_m > 0.0) || !std::isfinite(c.resolution_m))
     bad("resolution_m", num(c.resolution_m), "must be a finite number > 0 m");
   if (c.resolution_m > 10.0) bad("resolution_m", num(c.resolution_m), "must be <= 10 m");
-  c.max_range_m = all.real("max_range_m");
   if (!std::isfinite(c.max_range_m)) bad("max_range_m", num(c.max_range_m), "must be finite");
   if (c.max_range_m == 0.0) c.max_range_m = -1.0;  // 0 would clear nothing: treat as unlimited
-  const Eigen::Vector3d o = all.vec3("origin");
-  if (!o.allFinite()) bad("origin", "non-finite", "must be finite");
-  c.origin = o.cast<float>();
-  c.scale = all.real("scale");
+  if (!c.origin.allFinite()) bad("origin", "non-finite", "must be finite");
   if (!(c.scale > 0.0) || !std::isfinite(c.scale)) bad("scale", num(c.scale), "must be > 0");
-  c.origin_mode = all.text("origin_mode") == "given" ? OriginMode::Given : OriginMode::Auto;
-  c.cleaning.crop = all.flag("crop");
-  c.cleaning.crop_min = all.vec3("crop_min").cast<float>();
-  c.cleaning.crop_max = all.vec3("crop_max").cast<float>();
   if (c.cleaning.crop && !(c.cleaning.crop_min.array() < c.cleaning.crop_max.array()).all())
     bad("crop_min", "", "crop_min must be below crop_max on every axis");
-  c.cleaning.voxel_m = all.real("voxel_m");
   if (!(c.cleaning.voxel_m >= 0.0)) bad("voxel_m", num(c.cleaning.voxel_m), "must be >= 0");
-  c.cleaning.outlier_k = static_cast<int>(all.integer("outlier_k"));
   if (c.cleaning.outlier_k < 0)
     bad("outlier_k", std::to_string(c.cleaning.outlier_k), "must be >= 0");
-  c.cleaning.outlier_std = all.real("outlier_std");
-  c.cleaning.max_extent_m = all.real("max_extent_m");
-  c.cleaning.max_abs_coord_m = all.real("max_abs_coord_m");
-  c.build_octree = all.flag("build_octree");
-  const std::string ins = all.text("insertion");
-  if (ins == "fast") {
-    c.insertion = Insertion::Fast;
-  } else if (ins == "fast_discrete") {
-    c.insertion = Insertion::FastDiscrete;
-  } else if (ins == "stock") {
-    c.insertion = Insertion::Stock;
-  } else if (ins == "stock_discrete") {
-    c.insertion = Insertion::StockDiscrete;
-  } else {
-    bad("insertion", ins, "expected fast|fast_discrete|stock|stock_discrete");
-  }
-  const auto threads = all.integer("threads");
-  if (threads < 1 || threads > 64) bad("threads", std::to_string(threads), "must be in [1, 64]");
-  c.threads = static_cast<unsigned>(threads);
-  c.out_bt = all.text("out_bt");
-  c.prob_hit = all.real("prob_hit");
-  c.prob_miss = all.real("prob_miss");
-  c.clamp_min = all.real("clamp_min");
-  c.clamp_max = all.real("clamp_max");
+  if (c.threads < 1 || c.threads > 64)
+    bad("threads", std::to_string(c.threads), "must be in [1, 64]");
   if (!(c.prob_hit > 0.5 && c.prob_hit < 1.0))
     bad("prob_hit", num(c.prob_hit), "must be in (0.5, 1)");
   if (!(c.prob_miss > 0.0 && c.prob_miss < 0.5))

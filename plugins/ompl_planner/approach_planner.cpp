@@ -2,6 +2,8 @@
 #include "approach_planner.hpp"
 #include "escape.hpp"
 
+#include "aerondt/core/param_bindings.hpp"
+
 #include <octomap/OcTree.h>
 
 #include <chrono>
@@ -33,79 +35,70 @@ double trajectoryLength(const SampledTrajectory& t) {
   return l;
 }
 
-}  // namespace
+using C = PlannerConfig;
 
-std::vector<ParamDecl> plannerParams() {
-  return {
-      ParamDecl::text("planner", "rrtconnect",
-                      "OMPL planner: rrtconnect (first solution), informed_rrtstar or bitstar "
-                      "(optimize path length for the whole time budget)",
-                      {"rrtconnect", "informed_rrtstar", "bitstar"}),
-      ParamDecl::real("time_budget_s", 1.0, "s", "search time limit (also bounded by the caller's deadline)",
-                      0.001, 600.0),
-      ParamDecl::real("cage_radius_m", 0.25, "m", "radius of the sphere enclosing the cage", 0.01, 5.0),
-      ParamDecl::real("clearance_margin_m", 0.10, "m",
-                      "added to the cage radius for the planned path", 0.0, 5.0),
-      ParamDecl::real("trajectory_margin_m", 0.05, "m",
-                      "added to the cage radius for the smooth trajectory (<= clearance margin: "
-                      "the polynomial may deviate from the path by the difference)",
-                      0.0, 5.0),
-      ParamDecl::flag("unknown_is_occupied", true,
-                      "treat unobserved space as an obstacle (off: fly through unmapped space)"),
-      ParamDecl::flag("fcl_exact", false,
-                      "decide near-obstacle checks with FCL against the octree instead of the "
-                      "voxel grid (same answers, slower)"),
-      ParamDecl::real("occupancy_threshold", 0.5, "", "voxel occupancy probability counted as occupied",
-                      0.01, 0.99),
-      ParamDecl::integer("attempts", 8,
-                         "rrtconnect: runs after the first solution within improve_time_s, the "
-                         "shortest simplified path is kept (1: first solution only)",
-                         1, 1000),
-      ParamDecl::real("improve_time_s", 0.01, "s", "time for the extra rrtconnect runs", 0.0, 60.0),
-      ParamDecl::real("simplify_time_s", 0.02, "s", "path simplification time limit", 0.0, 10.0),
-      ParamDecl::real("recheck_step_m", 0.02, "m", "sample spacing of the final dense path re-check",
-                      0.001, 1.0),
-      ParamDecl::real("range_m", 0.0, "m", "RRT extension length (0: OMPL's default)", 0.0, 100.0),
-      ParamDecl::real("max_vel_mps", 0.5, "m/s", "trajectory speed limit (Table I)", 0.01, 10.0),
-      ParamDecl::real("max_acc_mps2", 0.25, "m/s^2", "trajectory acceleration limit (Table I)", 0.01,
-                      20.0),
-      ParamDecl::real("max_yaw_rate_radps", 0.8, "rad/s", "trajectory yaw-rate limit", 0.01, 10.0),
-      ParamDecl::integer("max_smoothing_iterations", 12,
-                         "trajectory regenerations with added waypoints before failing", 0, 100),
-      ParamDecl::flag("lattice_search", true,
-                      "also search a lattice with A* (string-pulled); the shorter checked path "
-                      "of it and the OMPL planner wins"),
-      ParamDecl::real("lattice_time_s", 0.05, "s", "time limit of the lattice search", 0.0, 60.0),
-      ParamDecl::flag("reachability_check", true,
-                      "answer no_solution at once when start and goal lie in separate free regions"),
-      ParamDecl::integer("seed", 1, "OMPL random seed (first planner of a process sets it)", 1,
-                         2147483647.0),
-  };
+/// Each parameter once: declaration and the field it sets.
+ParamBindings<C> bindings() {
+  ParamBindings<C> b;
+  b.text("planner", [](C& c) -> auto& { return c.search.planner; }, "rrtconnect",
+         "OMPL planner: rrtconnect (first solution), informed_rrtstar or bitstar "
+         "(optimize path length for the whole time budget)",
+         {"rrtconnect", "informed_rrtstar", "bitstar"})
+      .real("time_budget_s", [](C& c) -> auto& { return c.search.time_budget_s; }, 1.0, "s",
+            "search time limit (also bounded by the caller's deadline)", 0.001, 600.0)
+      .real("cage_radius_m", &C::cage_radius_m, 0.25, "m",
+            "radius of the sphere enclosing the cage", 0.01, 5.0)
+      .real("clearance_margin_m", &C::clearance_margin_m, 0.10, "m",
+            "added to the cage radius for the planned path", 0.0, 5.0)
+      .real("trajectory_margin_m", &C::trajectory_margin_m, 0.05, "m",
+            "added to the cage radius for the smooth trajectory (<= clearance margin: "
+            "the polynomial may deviate from the path by the difference)",
+            0.0, 5.0)
+      .flag("unknown_is_occupied", [](C& c) -> auto& { return c.collision.unknown_is_occupied; },
+            true, "treat unobserved space as an obstacle (off: fly through unmapped space)")
+      .flag("fcl_exact", [](C& c) -> auto& { return c.collision.fcl_exact; }, false,
+            "decide near-obstacle checks with FCL against the octree instead of the "
+            "voxel grid (same answers, slower)")
+      .real("occupancy_threshold", [](C& c) -> auto& { return c.collision.occupancy_threshold; },
+            0.5, "", "voxel occupancy probability counted as occupied", 0.01, 0.99)
+      .integer("attempts", [](C& c) -> auto& { return c.search.attempts; }, 8,
+               "rrtconnect: runs after the first solution within improve_time_s, the "
+               "shortest simplified path is kept (1: first solution only)",
+               1, 1000)
+      .real("improve_time_s", [](C& c) -> auto& { return c.search.improve_time_s; }, 0.01, "s",
+            "time for the extra rrtconnect runs", 0.0, 60.0)
+      .real("simplify_time_s", [](C& c) -> auto& { return c.search.simplify_time_s; }, 0.02, "s",
+            "path simplification time limit", 0.0, 10.0)
+      .real("recheck_step_m", [](C& c) -> auto& { return c.search.recheck_step_m; }, 0.02, "m",
+            "sample spacing of the final dense path re-check", 0.001, 1.0)
+      .real("range_m", [](C& c) -> auto& { return c.search.range_m; }, 0.0, "m",
+            "RRT extension length (0: OMPL's default)", 0.0, 100.0)
+      .real("max_vel_mps", [](C& c) -> auto& { return c.smooth.min_snap.max_vel_mps; }, 0.5,
+            "m/s", "trajectory speed limit (Table I)", 0.01, 10.0)
+      .real("max_acc_mps2", [](C& c) -> auto& { return c.smooth.min_snap.max_acc_mps2; }, 0.25,
+            "m/s^2", "trajectory acceleration limit (Table I)", 0.01, 20.0)
+      .real("max_yaw_rate_radps",
+            [](C& c) -> auto& { return c.smooth.min_snap.max_yaw_rate_radps; }, 0.8, "rad/s",
+            "trajectory yaw-rate limit", 0.01, 10.0)
+      .integer("max_smoothing_iterations", [](C& c) -> auto& { return c.smooth.max_iterations; },
+               12, "trajectory regenerations with added waypoints before failing", 0, 100)
+      .flag("lattice_search", &C::lattice_search, true,
+            "also search a lattice with A* (string-pulled); the shorter checked path "
+            "of it and the OMPL planner wins")
+      .real("lattice_time_s", &C::lattice_time_s, 0.05, "s", "time limit of the lattice search",
+            0.0, 60.0)
+      .flag("reachability_check", &C::reachability_check, true,
+            "answer no_solution at once when start and goal lie in separate free regions");
+  return b;
 }
 
+}  // namespace
+
+std::vector<ParamDecl> plannerParams() { return bindings().declarations(); }
+
 PlannerConfig configFromParams(const ParamSet& p) {
-  PlannerConfig c;
-  c.search.planner = p.text("planner");
-  c.search.time_budget_s = p.real("time_budget_s");
-  c.search.simplify_time_s = p.real("simplify_time_s");
-  c.search.attempts = static_cast<int>(p.integer("attempts"));
-  c.search.improve_time_s = p.real("improve_time_s");
-  c.search.recheck_step_m = p.real("recheck_step_m");
-  c.search.range_m = p.real("range_m");
-  c.cage_radius_m = p.real("cage_radius_m");
-  c.clearance_margin_m = p.real("clearance_margin_m");
-  c.trajectory_margin_m = std::min(p.real("trajectory_margin_m"), c.clearance_margin_m);
-  c.collision.unknown_is_occupied = p.flag("unknown_is_occupied");
-  c.collision.occupancy_threshold = p.real("occupancy_threshold");
-  c.collision.fcl_exact = p.flag("fcl_exact");
-  c.smooth.min_snap.max_vel_mps = p.real("max_vel_mps");
-  c.smooth.min_snap.max_acc_mps2 = p.real("max_acc_mps2");
-  c.smooth.min_snap.max_yaw_rate_radps = p.real("max_yaw_rate_radps");
-  c.smooth.max_iterations = static_cast<int>(p.integer("max_smoothing_iterations"));
-  c.reachability_check = p.flag("reachability_check");
-  c.lattice_search = p.flag("lattice_search");
-  c.lattice_time_s = p.real("lattice_time_s");
-  c.seed = static_cast<unsigned>(p.integer("seed"));
+  PlannerConfig c = bindings().read(p);
+  c.trajectory_margin_m = std::min(c.trajectory_margin_m, c.clearance_margin_m);
   return c;
 }
 
@@ -113,10 +106,12 @@ OmplApproachPlanner::OmplApproachPlanner(PlannerConfig config) : config_(std::mo
   config_.search.radius_m = config_.cage_radius_m + config_.clearance_margin_m;
   config_.smooth.radius_m =
       config_.cage_radius_m + std::min(config_.trajectory_margin_m, config_.clearance_margin_m);
-  seedOmplOnce(config_.seed);
 }
 
-void OmplApproachPlanner::activate(const ComponentContext& /*ctx*/) {}
+void OmplApproachPlanner::activate(const ComponentContext& ctx) {
+  seed_ = ctx.seed;
+  seedOmplOnce(seed_);
+}
 
 void OmplApproachPlanner::setMap(std::shared_ptr<const WorldMap> map) {
   map_ = std::move(map);
@@ -183,6 +178,7 @@ double OmplApproachPlanner::clearance(const Eigen::Vector3d& p, double max_m) co
 
 PlanResult OmplApproachPlanner::plan(const Pose& start_pose, const Pose& goal_pose,
                                      const Deadline& deadline) {
+  seedOmplOnce(seed_);  // not activated (tests): the default seed
   const auto t0 = std::chrono::steady_clock::now();
   PlanResult r;
   auto finish = [&](PlanStatus s, std::string reason) {

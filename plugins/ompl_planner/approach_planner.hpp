@@ -3,9 +3,11 @@
 // minimum-snap smoothing with corner repair (smooth.hpp), and an early
 // "no path" answer from the free-space components (reachability.hpp).
 //
-// Lifecycle: construct with validated params -> setMap (builds the collision
-// checker and the components: O(map size), once per map) -> plan() and
-// clearance() any number of times. plan() never throws; clearance() <= 1 ms.
+// Lifecycle: construct with validated params -> activate (seeds OMPL with
+// ComponentContext::seed; the first planner of a process sets it) -> setMap
+// (builds the collision checker and the components: O(map size), once per
+// map) -> plan() and clearance() any number of times. plan() never throws;
+// clearance() <= 1 ms.
 #pragma once
 
 #include "aerondt/interfaces/approach_planner.hpp"
@@ -31,7 +33,6 @@ struct PlannerConfig {
   bool reachability_check = true;
   bool lattice_search = true;     ///< also try lattice A* (shorter route wins)
   double lattice_time_s = 0.05;
-  unsigned seed = 1;
 };
 
 [[nodiscard]] std::vector<ParamDecl> plannerParams();
@@ -57,6 +58,7 @@ class OmplApproachPlanner final : public ApproachPlanner {
                             const Deadline& deadline, const std::string& why);
 
   PlannerConfig config_;
+  unsigned seed_ = 1;  ///< ComponentContext::seed; seeds OMPL once per process
   std::shared_ptr<const WorldMap> map_;
   std::unique_ptr<CollisionChecker> checker_;
   Eigen::AlignedBox3d bounds_;

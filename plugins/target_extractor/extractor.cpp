@@ -1,6 +1,7 @@
 #include "extractor.hpp"
 
 #include "aerondt/core/error.hpp"
+#include "aerondt/core/param_bindings.hpp"
 #include "aruco_markers.hpp"
 #include "cml_csv.hpp"
 #include "free_space.hpp"
@@ -470,84 +471,64 @@ class SurfaceTargets final : public TargetExtractor {
   double exclusion_m_ = 0.08;
 };
 
-}  // namespace
+using P = Params;
 
-std::vector<ParamDecl> surfaceTargetsParams() {
-  const Params d;
+/// Each parameter once: declaration (default: Params' initializer) and the field it sets.
+ParamBindings<P> bindings() {
+  const P d;
   const std::vector<std::string> backends = {"auto", "fcl", "octree", "cloud"};
-  return {
-      ParamDecl::real("spacing_m", d.spacing_m, "m", "distance between candidate targets (Poisson disk)", 0.01, 100),
-      ParamDecl::integer("count", d.count, "number of targets wanted, spread by farthest-point selection "
-                                           "among feasible candidates (0: use spacing_m)", 0, 1e6),
-      ParamDecl::integer("max_candidates", d.max_candidates, "cap on candidates checked", 1, 1e7),
-      ParamDecl::flag("surface_targets", d.surface_targets, "spread targets over the surfaces (off: only CML/ArUco)"),
-      ParamDecl::real("sample_voxel_m", d.surface.sample_voxel_m, "m", "voxel size of the subsampled cloud", 0.002, 1),
-      ParamDecl::real("normal_radius_m", d.surface.normal_radius_m, "m", "neighbourhood radius of normal estimation", 0.005, 2),
-      ParamDecl::real("smoothness_rad", d.surface.smoothness_rad, "rad", "region growing: max angle between neighbour normals", 0.005, 1.5),
-      ParamDecl::real("region_curvature", d.surface.region_curvature, "", "region growing: curvature below which a point seeds growth", 0, 1),
-      ParamDecl::integer("min_segment_points", d.surface.min_segment_points, "smallest surface region / model, in subsampled points", 3, 1e7),
-      ParamDecl::real("plane_distance_m", d.surface.plane_distance_m, "m", "plane RANSAC inlier distance", 1e-4, 1),
-      ParamDecl::real("cylinder_distance_m", d.surface.cylinder_distance_m, "m", "cylinder RANSAC inlier distance", 1e-4, 1),
-      ParamDecl::real("max_fit_radius_m", d.surface.max_fit_radius_m, "m", "largest cylinder radius fitted (larger curvature counts as plane)", 0.05, 100),
-      ParamDecl::real("probe_footprint_radius_m", d.footprint_radius_m, "m", "radius over which the surface must be flat and covered (at least 2 sample voxels)", 0.005, 1),
-      ParamDecl::real("max_residual_m", d.max_residual_m, "m", "RMS distance of the footprint's points from the fitted surface", 1e-5, 1),
-      ParamDecl::real("max_curvature", d.max_curvature, "", "surface variation allowed on planes (corners, kinks)", 0, 1),
-      ParamDecl::real("min_pipe_radius_m", d.min_pipe_radius_m, "m", "smallest pipe radius the probe can sit on", 0, 100),
-      ParamDecl::real("min_normal_elevation_rad", d.min_elevation_rad, "rad", "lowest reachable normal elevation (asin n_z)", -1.5708, 1.5708),
-      ParamDecl::real("max_normal_elevation_rad", d.max_elevation_rad, "rad", "highest reachable normal elevation (asin n_z)", -1.5708, 1.5708),
-      ParamDecl::real("standoff_m", d.standoff_m, "m", "pre-contact waypoint distance along the normal (paper: 0.5)", 0.05, 10),
-      ParamDecl::real("cage_radius_m", d.cage_radius_m, "m", "vehicle cage sphere radius", 0.01, 5),
-      ParamDecl::real("cage_margin_m", d.cage_margin_m, "m", "extra clearance around the cage at the standoff", 0, 5),
-      ParamDecl::real("corridor_radius_m", d.corridor_radius_m, "m", "radius of the straight approach capsule", 0.001, 5),
-      ParamDecl::real("contact_exclusion_m", d.contact_exclusion_m, "m", "corridor ends this far from the surface plus its radius (the probe touches the wall); at least 1.8 OctoMap voxels", 0, 5),
-      ParamDecl::flag("unknown_is_occupied", d.unknown_is_occupied, "treat unmapped space as occupied in standoff/corridor checks"),
-      ParamDecl::text("collision_backend", d.collision_backend, "auto: fcl with an OctoMap, else cloud", backends),
-      ParamDecl::flag("allow_unknown_surface", d.allow_unknown_surface, "accept targets on regions that fit neither plane nor cylinder"),
-      ParamDecl::text("cml_csv", d.cml_csv, "CSV of condition-monitoring locations id,x,y,z[,nx,ny,nz] (empty: none)"),
-      ParamDecl::real("max_snap_m", d.max_snap_m, "m", "CML/ArUco targets moved farther than this by snapping are flagged", 0, 100),
-      ParamDecl::real("snap_search_m", d.snap_search_m, "m", "search radius for the surface under a CML/ArUco location", 0.001, 100),
-      ParamDecl::text("images_dir", d.images_dir, "directory with images and cameras.json for ArUco targets (empty: none)"),
-      ParamDecl::text("aruco_dictionary", d.aruco_dictionary, "ArUco dictionary", arucoDictionaryNames()),
-      ParamDecl::real("aruco_marker_length_m", d.aruco_marker_length_m, "m", "printed marker side length (black square)", 0.001, 10),
-      ParamDecl::flag("reject_flagged", d.reject_flagged, "reject flagged CML/ArUco targets instead of keeping them with flags"),
-  };
+  ParamBindings<P> b;
+  b.real("spacing_m", &P::spacing_m, d.spacing_m, "m", "distance between candidate targets (Poisson disk)", 0.01, 100)
+      .integer("count", &P::count, d.count, "number of targets wanted, spread by farthest-point selection "
+                                            "among feasible candidates (0: use spacing_m)", 0, 1e6)
+      .integer("max_candidates", &P::max_candidates, d.max_candidates, "cap on candidates checked", 1, 1e7)
+      .flag("surface_targets", &P::surface_targets, d.surface_targets, "spread targets over the surfaces (off: only CML/ArUco)")
+      .real("sample_voxel_m", [](P& p) -> auto& { return p.surface.sample_voxel_m; }, d.surface.sample_voxel_m, "m",
+            "voxel size of the subsampled cloud", 0.002, 1)
+      .real("normal_radius_m", [](P& p) -> auto& { return p.surface.normal_radius_m; }, d.surface.normal_radius_m, "m",
+            "neighbourhood radius of normal estimation", 0.005, 2)
+      .real("smoothness_rad", [](P& p) -> auto& { return p.surface.smoothness_rad; }, d.surface.smoothness_rad, "rad",
+            "region growing: max angle between neighbour normals", 0.005, 1.5)
+      .real("region_curvature", [](P& p) -> auto& { return p.surface.region_curvature; }, d.surface.region_curvature, "",
+            "region growing: curvature below which a point seeds growth", 0, 1)
+      .integer("min_segment_points", [](P& p) -> auto& { return p.surface.min_segment_points; },
+               d.surface.min_segment_points, "smallest surface region / model, in subsampled points", 3, 1e7)
+      .real("plane_distance_m", [](P& p) -> auto& { return p.surface.plane_distance_m; }, d.surface.plane_distance_m, "m",
+            "plane RANSAC inlier distance", 1e-4, 1)
+      .real("cylinder_distance_m", [](P& p) -> auto& { return p.surface.cylinder_distance_m; }, d.surface.cylinder_distance_m,
+            "m", "cylinder RANSAC inlier distance", 1e-4, 1)
+      .real("max_fit_radius_m", [](P& p) -> auto& { return p.surface.max_fit_radius_m; }, d.surface.max_fit_radius_m, "m",
+            "largest cylinder radius fitted (larger curvature counts as plane)", 0.05, 100)
+      .real("probe_footprint_radius_m", &P::footprint_radius_m, d.footprint_radius_m, "m", "radius over which the surface must be flat and covered (at least 2 sample voxels)", 0.005, 1)
+      .real("max_residual_m", &P::max_residual_m, d.max_residual_m, "m", "RMS distance of the footprint's points from the fitted surface", 1e-5, 1)
+      .real("max_curvature", &P::max_curvature, d.max_curvature, "", "surface variation allowed on planes (corners, kinks)", 0, 1)
+      .real("min_pipe_radius_m", &P::min_pipe_radius_m, d.min_pipe_radius_m, "m", "smallest pipe radius the probe can sit on", 0, 100)
+      .real("min_normal_elevation_rad", &P::min_elevation_rad, d.min_elevation_rad, "rad", "lowest reachable normal elevation (asin n_z)", -1.5708, 1.5708)
+      .real("max_normal_elevation_rad", &P::max_elevation_rad, d.max_elevation_rad, "rad", "highest reachable normal elevation (asin n_z)", -1.5708, 1.5708)
+      .real("standoff_m", &P::standoff_m, d.standoff_m, "m", "pre-contact waypoint distance along the normal (paper: 0.5)", 0.05, 10)
+      .real("cage_radius_m", &P::cage_radius_m, d.cage_radius_m, "m", "vehicle cage sphere radius", 0.01, 5)
+      .real("cage_margin_m", &P::cage_margin_m, d.cage_margin_m, "m", "extra clearance around the cage at the standoff", 0, 5)
+      .real("corridor_radius_m", &P::corridor_radius_m, d.corridor_radius_m, "m", "radius of the straight approach capsule", 0.001, 5)
+      .real("contact_exclusion_m", &P::contact_exclusion_m, d.contact_exclusion_m, "m", "corridor ends this far from the surface plus its radius (the probe touches the wall); at least 1.8 OctoMap voxels", 0, 5)
+      .flag("unknown_is_occupied", &P::unknown_is_occupied, d.unknown_is_occupied, "treat unmapped space as occupied in standoff/corridor checks")
+      .text("collision_backend", &P::collision_backend, d.collision_backend, "auto: fcl with an OctoMap, else cloud", backends)
+      .flag("allow_unknown_surface", &P::allow_unknown_surface, d.allow_unknown_surface, "accept targets on regions that fit neither plane nor cylinder")
+      .text("cml_csv", &P::cml_csv, d.cml_csv, "CSV of condition-monitoring locations id,x,y,z[,nx,ny,nz] (empty: none)")
+      .real("max_snap_m", &P::max_snap_m, d.max_snap_m, "m", "CML/ArUco targets moved farther than this by snapping are flagged", 0, 100)
+      .real("snap_search_m", &P::snap_search_m, d.snap_search_m, "m", "search radius for the surface under a CML/ArUco location", 0.001, 100)
+      .text("images_dir", &P::images_dir, d.images_dir, "directory with images and cameras.json for ArUco targets (empty: none)")
+      .text("aruco_dictionary", &P::aruco_dictionary, d.aruco_dictionary, "ArUco dictionary", arucoDictionaryNames())
+      .real("aruco_marker_length_m", &P::aruco_marker_length_m, d.aruco_marker_length_m, "m", "printed marker side length (black square)", 0.001, 10)
+      .flag("reject_flagged", &P::reject_flagged, d.reject_flagged, "reject flagged CML/ArUco targets instead of keeping them with flags");
+  return b;
 }
 
+}  // namespace
+
+std::vector<ParamDecl> surfaceTargetsParams() { return bindings().declarations(); }
+
 std::unique_ptr<TargetExtractor> makeSurfaceTargets(const ParamSet& s) {
-  Params p;
-  p.spacing_m = s.real("spacing_m");
-  p.count = s.integer("count");
-  p.max_candidates = s.integer("max_candidates");
-  p.surface_targets = s.flag("surface_targets");
-  p.surface.sample_voxel_m = s.real("sample_voxel_m");
-  p.surface.normal_radius_m = s.real("normal_radius_m");
-  p.surface.smoothness_rad = s.real("smoothness_rad");
-  p.surface.region_curvature = s.real("region_curvature");
-  p.surface.min_segment_points = static_cast<int>(s.integer("min_segment_points"));
-  p.surface.plane_distance_m = s.real("plane_distance_m");
-  p.surface.cylinder_distance_m = s.real("cylinder_distance_m");
-  p.surface.max_fit_radius_m = s.real("max_fit_radius_m");
-  p.footprint_radius_m = s.real("probe_footprint_radius_m");
-  p.max_residual_m = s.real("max_residual_m");
-  p.max_curvature = s.real("max_curvature");
-  p.min_pipe_radius_m = s.real("min_pipe_radius_m");
-  p.min_elevation_rad = s.real("min_normal_elevation_rad");
-  p.max_elevation_rad = s.real("max_normal_elevation_rad");
-  p.standoff_m = s.real("standoff_m");
-  p.cage_radius_m = s.real("cage_radius_m");
-  p.cage_margin_m = s.real("cage_margin_m");
-  p.corridor_radius_m = s.real("corridor_radius_m");
-  p.contact_exclusion_m = s.real("contact_exclusion_m");
-  p.unknown_is_occupied = s.flag("unknown_is_occupied");
-  p.collision_backend = s.text("collision_backend");
-  p.allow_unknown_surface = s.flag("allow_unknown_surface");
-  p.cml_csv = s.text("cml_csv");
-  p.max_snap_m = s.real("max_snap_m");
-  p.snap_search_m = s.real("snap_search_m");
-  p.images_dir = s.text("images_dir");
-  p.aruco_dictionary = s.text("aruco_dictionary");
-  p.aruco_marker_length_m = s.real("aruco_marker_length_m");
-  p.reject_flagged = s.flag("reject_flagged");
+  Params p = bindings().read(s);
   AERONDT_THROW_UNLESS(p.min_elevation_rad <= p.max_elevation_rad, "min_normal_elevation_rad",
                        p.min_elevation_rad, "max_normal_elevation_rad", p.max_elevation_rad);
   AERONDT_THROW_UNLESS(p.surface.normal_radius_m >= 1.5 * p.surface.sample_voxel_m, "normal_radius_m",

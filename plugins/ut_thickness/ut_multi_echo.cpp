@@ -1,49 +1,49 @@
 #include "ut_multi_echo.hpp"
 
+#include "aerondt/core/param_bindings.hpp"
+
 #include <algorithm>
 #include <cstdio>
 
 namespace aerondt::ut_thickness {
 
-std::vector<ParamDecl> declarations() {
-  return {
-      ParamDecl::real("speed_of_sound_mps", 5920.0, "m/s",
-                      "longitudinal speed of sound of the wall (steel 5920)", 100.0, 20000.0),
-      ParamDecl::real("center_frequency_hz", 5e6, "Hz", "transducer centre frequency", 1e5,
-                      1e8),
-      ParamDecl::real("gate_start_s", 1.2e-6, "s",
-                      "ignore samples before this (excitation ring-down)", 0.0, 1e-3),
-      ParamDecl::real("min_thickness_mm", 1.0, "mm", "thinnest wall to look for", 0.05, 1000.0),
-      ParamDecl::real("max_thickness_mm", 60.0, "mm", "thickest wall to look for", 0.1, 1000.0),
-      ParamDecl::real("echo_snr_min", 6.0, "", "echo peak / noise sigma for an echo to count",
-                      1.0, 1e4),
-      ParamDecl::integer("min_echoes", 3, "back-wall echoes needed for a valid reading", 2, 64),
-      ParamDecl::real("max_residual_samples", 1.0, "samples",
-                      "largest deviation of an echo time from equal spacing", 0.01, 100.0),
-      ParamDecl::real("good_snr", 20.0, "",
-                      "first back-wall echo / noise sigma for a good reading", 1.0, 1e5),
-      ParamDecl::integer("stability_window", 5, "readings that must agree for good-and-stable",
-                         1, StabilityFilter::kMaxWindow),
-      ParamDecl::real("stability_tolerance_mm", 0.02, "mm",
-                      "max spread of thickness over the window", 0.0, 10.0),
-  };
+namespace {
+
+using C = SensorConfig;
+
+/// Each parameter once: declaration and the field it sets.
+ParamBindings<C> bindings() {
+  ParamBindings<C> b;
+  b.real("speed_of_sound_mps", [](C& c) -> auto& { return c.echo.speed_of_sound_mps; }, 5920.0,
+         "m/s", "longitudinal speed of sound of the wall (steel 5920)", 100.0, 20000.0)
+      .real("center_frequency_hz", [](C& c) -> auto& { return c.echo.center_frequency_hz; }, 5e6,
+            "Hz", "transducer centre frequency", 1e5, 1e8)
+      .real("gate_start_s", [](C& c) -> auto& { return c.echo.gate_start_s; }, 1.2e-6, "s",
+            "ignore samples before this (excitation ring-down)", 0.0, 1e-3)
+      .real("min_thickness_mm", [](C& c) -> auto& { return c.echo.min_thickness_mm; }, 1.0, "mm",
+            "thinnest wall to look for", 0.05, 1000.0)
+      .real("max_thickness_mm", [](C& c) -> auto& { return c.echo.max_thickness_mm; }, 60.0, "mm",
+            "thickest wall to look for", 0.1, 1000.0)
+      .real("echo_snr_min", [](C& c) -> auto& { return c.echo.echo_snr_min; }, 6.0, "",
+            "echo peak / noise sigma for an echo to count", 1.0, 1e4)
+      .integer("min_echoes", [](C& c) -> auto& { return c.echo.min_echoes; }, 3,
+               "back-wall echoes needed for a valid reading", 2, 64)
+      .real("max_residual_samples", [](C& c) -> auto& { return c.echo.max_residual_samples; },
+            1.0, "samples", "largest deviation of an echo time from equal spacing", 0.01, 100.0)
+      .real("good_snr", &C::good_snr, 20.0, "",
+            "first back-wall echo / noise sigma for a good reading", 1.0, 1e5)
+      .integer("stability_window", [](C& c) -> auto& { return c.stability.window; }, 5,
+               "readings that must agree for good-and-stable", 1, StabilityFilter::kMaxWindow)
+      .real("stability_tolerance_mm", [](C& c) -> auto& { return c.stability.tolerance_mm; },
+            0.02, "mm", "max spread of thickness over the window", 0.0, 10.0);
+  return b;
 }
 
-SensorConfig fromParamSet(const ParamSet& p) {
-  SensorConfig c;
-  c.echo.speed_of_sound_mps = p.real("speed_of_sound_mps");
-  c.echo.center_frequency_hz = p.real("center_frequency_hz");
-  c.echo.gate_start_s = p.real("gate_start_s");
-  c.echo.min_thickness_mm = p.real("min_thickness_mm");
-  c.echo.max_thickness_mm = p.real("max_thickness_mm");
-  c.echo.echo_snr_min = p.real("echo_snr_min");
-  c.echo.min_echoes = static_cast<int>(p.integer("min_echoes"));
-  c.echo.max_residual_samples = p.real("max_residual_samples");
-  c.good_snr = p.real("good_snr");
-  c.stability.window = static_cast<int>(p.integer("stability_window"));
-  c.stability.tolerance_mm = p.real("stability_tolerance_mm");
-  return c;
-}
+}  // namespace
+
+std::vector<ParamDecl> declarations() { return bindings().declarations(); }
+
+SensorConfig fromParamSet(const ParamSet& p) { return bindings().read(p); }
 
 UtMultiEcho::UtMultiEcho(const SensorConfig& cfg)
     : cfg_(cfg), analyzer_(cfg.echo), stability_(cfg.stability) {}

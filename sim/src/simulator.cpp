@@ -49,6 +49,17 @@ Simulator::Simulator(World world, const SimOptions& opts)
   teleport(p0, yaw0);
 }
 
+void Simulator::reseed(unsigned seed) {
+  if (seed == opts_.seed) return;
+  AERONDT_THROW_UNLESS(step_count_ == 0, "Simulator::reseed after", step_count_, "steps");
+  opts_.seed = seed;
+  dist_ = DisturbanceModel(dist_.params(), stream(seed, 1));
+  odom_ = Odometry(world_.vehicle, stream(seed, 2));
+  imu_ = Imu(world_.vehicle, stream(seed, 3));
+  rotor_sensor_ = RotorSpeedSensor(world_.vehicle, stream(seed, 4));
+  ascan_ = AScanGenerator(world_.vehicle, stream(seed, 5));
+}
+
 void Simulator::teleport(const Eigen::Vector3d& p, double yaw_rad) {
   BodyState s;
   s.p = p;

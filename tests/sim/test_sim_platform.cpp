@@ -65,6 +65,44 @@ TEST(SimPlatform, FindsWorldsByBareNameAndHovers) {
   EXPECT_NEAR(n, 20, 1);
 }
 
+// The seed is the run's (ComponentContext::seed at activate), not a parameter:
+// activating with seed s gives exactly the noise of a simulator built with s.
+TEST(SimPlatform, SeedComesFromTheComponentContext) {
+  const auto fly = [](Platform& p) {
+    Setpoint sp;
+    for (int k = 1; k <= 100; ++k) {
+      p.command(sp);
+      p.update(k * 0.005);
+    }
+    return p.telemetry().pose.position;
+  };
+  const auto activated = [&](unsigned seed) {
+    auto p = makeSim("paper_duct");
+    ComponentContext ctx;
+    ctx.seed = seed;
+    p->activate(ctx);
+    return fly(*p);
+  };
+  SimOptions o;
+  o.seed = 7;
+  auto built = makeSim("paper_duct");  // for its (completed) world
+  SimPlatform direct(dynamic_cast<SimPlatform&>(*built).world(), o);
+  EXPECT_EQ(activated(7), fly(direct));
+  EXPECT_EQ(activated(7), activated(7));
+  EXPECT_NE(activated(7), activated(8));
+
+  plugin::Registry reg;
+  aerondt_plugin_descriptor_sim()->register_components(&reg);
+  ParamSet with_seed;
+  with_seed.set("world", std::string("paper_duct"));
+  with_seed.set("seed", std::int64_t{3});
+  EXPECT_THROW((void)reg.create<Platform>("sim", with_seed), std::runtime_error);
+
+  ComponentContext late;
+  late.seed = 9;
+  EXPECT_THROW(direct.activate(late), std::invalid_argument);  // after the first step
+}
+
 TEST(SimPlatform, ExposesWorldForSetEnabled) {
   auto p = makeSim("paper_duct");
   auto* sp = dynamic_cast<SimPlatform*>(p.get());

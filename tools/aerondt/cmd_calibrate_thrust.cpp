@@ -149,13 +149,12 @@ std::vector<Hover> simulateHovers(const SimSetup& cfg, double& nominal_cf) {
     aerondt::ParamSet pp;
     pp.set("world", cfg.world);
     pp.set("added_mass_kg", added_g[j] / 1000.0);
-    pp.set("seed", static_cast<std::int64_t>(cfg.seed + j));
     auto platform = reg.create<aerondt::Platform>("sim", pp);
     auto ctrl = reg.create<aerondt::InteractionController>("pd_baseline", aerondt::ParamSet{});
     aerondt::SimClock clock(0.0);
     aerondt::ComponentContext ctx;
     ctx.clock = &clock;
-    ctx.seed = cfg.seed + static_cast<unsigned>(j);
+    ctx.seed = cfg.seed + static_cast<unsigned>(j);  // each hover its own noise
     platform->activate(ctx);
     ctrl->activate(ctx);
     const aerondt::VehicleInfo info = platform->info();

@@ -210,7 +210,8 @@ const aerondt::cli::RegisterSubcommand reg("run", [](CLI::App& app, int& rc) {
                   "continue the survey of this output folder: targets already measured are not "
                   "flown again (default --out: the same folder)")
       ->check(CLI::ExistingDirectory);
-  sub->add_option("--seed", opt->seed, "seed for every component that declares one and the runtime");
+  sub->add_option("--seed", opt->seed,
+                  "seed of the run: every component's ComponentContext::seed and the runtime's");
   sub->add_flag("--realtime", opt->realtime, "pace with the wall clock");
   sub->add_flag("-q,--quiet", opt->quiet, "no progress output");
   sub->add_flag("--no-plots", opt->no_plots, "do not draw the PNG plots");

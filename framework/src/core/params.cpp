@@ -1,4 +1,5 @@
 #include "aerondt/core/params.hpp"
+#include "aerondt/core/param_bindings.hpp"
 
 #include <fmt/format.h>
 
@@ -33,34 +34,27 @@ ParamDecl ParamDecl::real(std::string name, double def, std::string unit, std::s
   return d;
 }
 
+// The other builders: a real's fields with another type and default.
 ParamDecl ParamDecl::integer(std::string name, std::int64_t def, std::string help,
                              std::optional<double> min, std::optional<double> max) {
-  ParamDecl d;
-  d.name = std::move(name);
+  ParamDecl d = real(std::move(name), 0.0, "", std::move(help), min, max);
   d.type = ParamType::Int;
   d.default_value = def;
-  d.help = std::move(help);
-  d.min = min;
-  d.max = max;
   return d;
 }
 
 ParamDecl ParamDecl::flag(std::string name, bool def, std::string help) {
-  ParamDecl d;
-  d.name = std::move(name);
+  ParamDecl d = real(std::move(name), 0.0, "", std::move(help));
   d.type = ParamType::Bool;
   d.default_value = def;
-  d.help = std::move(help);
   return d;
 }
 
 ParamDecl ParamDecl::text(std::string name, std::string def, std::string help,
                           std::vector<std::string> choices) {
-  ParamDecl d;
-  d.name = std::move(name);
+  ParamDecl d = real(std::move(name), 0.0, "", std::move(help));
   d.type = ParamType::String;
   d.default_value = std::move(def);
-  d.help = std::move(help);
   d.choices = std::move(choices);
   return d;
 }
@@ -68,14 +62,9 @@ ParamDecl ParamDecl::text(std::string name, std::string def, std::string help,
 ParamDecl ParamDecl::vec3(std::string name, Eigen::Vector3d def, std::string unit,
                           std::string help, std::optional<double> min,
                           std::optional<double> max) {
-  ParamDecl d;
-  d.name = std::move(name);
+  ParamDecl d = real(std::move(name), 0.0, std::move(unit), std::move(help), min, max);
   d.type = ParamType::Vec3;
   d.default_value = def;
-  d.unit = std::move(unit);
-  d.help = std::move(help);
-  d.min = min;
-  d.max = max;
   return d;
 }
 
@@ -143,10 +132,7 @@ ParamValue parseParam(const ParamDecl& d, std::string_view text) {
       if (!d.choices.empty()) {
         for (const auto& c : d.choices)
           if (c == s) return s;
-        std::string all;
-        for (const auto& c : d.choices) all += (all.empty() ? "" : "|") + c;
-        throw std::invalid_argument(
-            fmt::format("'{}' = '{}' is not one of {}", d.name, text, all));
+        detail::throwParamNotAChoice(d, std::string(text));
       }
       return s;
     }
@@ -218,18 +204,62 @@ Eigen::Vector3d ParamSet::vec3(const std::string& name) const {
   return getAs<Eigen::Vector3d>(values_, name, "vec3");
 }
 
-void ParamSet::setFromText(const std::vector<ParamDecl>& decls, const std::string& name,
-                           std::string_view text) {
-  for (const auto& d : decls) {
-    if (d.name == name) {
-      set(name, parseParam(d, text));
-      return;
-    }
-  }
+namespace {
+const ParamDecl* findDecl(const std::vector<ParamDecl>& decls, const std::string& name) {
+  for (const auto& d : decls)
+    if (d.name == name) return &d;
+  return nullptr;
+}
+
+[[noreturn]] void throwUnknownParam(const std::vector<ParamDecl>& decls, const std::string& name) {
   std::string known;
   for (const auto& d : decls) known += (known.empty() ? "" : ", ") + d.name;
   throw std::invalid_argument(fmt::format("unknown parameter '{}' (known: {})", name,
                                           known.empty() ? "none" : known));
 }
+}  // namespace
+
+void ParamSet::setFromText(const std::vector<ParamDecl>& decls, const std::string& name,
+                           std::string_view text) {
+  if (const ParamDecl* d = findDecl(decls, name)) {
+    set(name, parseParam(*d, text));
+    return;
+  }
+  throwUnknownParam(decls, name);
+}
+
+namespace detail {
+
+void checkNewParamName(const std::vector<ParamDecl>& decls, const std::string& name) {
+  if (findDecl(decls, name) != nullptr)
+    throw std::logic_error(fmt::format("parameter '{}' is declared twice", name));
+}
+
+ParamSet completeParamSet(const std::vector<ParamDecl>& decls, const ParamSet& given) {
+  ParamSet all = ParamSet::defaults(decls);
+  for (const auto& [name, value] : given.values()) {
+    if (findDecl(decls, name) == nullptr) throwUnknownParam(decls, name);
+    all.set(name, value);
+  }
+  for (const auto& d : decls) {
+    if (d.required && !all.has(d.name))
+      throw std::invalid_argument(fmt::format("parameter '{}' is required ({})", d.name, d.help));
+  }
+  return all;
+}
+
+void throwParamDoesNotFit(const std::string& name, std::int64_t value) {
+  throw std::invalid_argument(
+      fmt::format("parameter '{}' = {} is out of range of the field it sets", name, value));
+}
+
+void throwParamNotAChoice(const ParamDecl& decl, const std::string& value) {
+  std::string all;
+  for (const auto& c : decl.choices) all += (all.empty() ? "" : "|") + c;
+  throw std::invalid_argument(
+      fmt::format("'{}' = '{}' is not one of {}", decl.name, value, all));
+}
+
+}  // namespace detail
 
 }  // namespace aerondt

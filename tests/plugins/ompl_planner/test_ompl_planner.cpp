@@ -255,9 +255,10 @@ TEST(OmplPlanner, SharedLibraryLoadsAndDeclaresItsParameters) {
                        [&](const ParamDecl& d) { return d.name == name; });
   };
   for (const char* name : {"planner", "time_budget_s", "cage_radius_m", "clearance_margin_m",
-                           "unknown_is_occupied", "seed"}) {
+                           "unknown_is_occupied"}) {
     EXPECT_TRUE(has(name)) << name;
   }
+  EXPECT_FALSE(has("seed"));  // the run's seed comes with activate(ComponentContext)
   ParamSet p;
   EXPECT_THROW(p.setFromText(info->params, "planner", "prm"), std::invalid_argument);
 }

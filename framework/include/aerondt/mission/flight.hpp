@@ -23,7 +23,7 @@ namespace aerondt::mission {
 
 struct FlightOptions {
   std::string out_dir;              ///< logs of the VehicleRuntime (flight.csv, events.jsonl, ...)
-  std::optional<unsigned> seed;     ///< applied to every component declaring an int `seed`
+  std::optional<unsigned> seed;     ///< ComponentContext::seed of every component (unset: 1)
   bool realtime = false;
   std::vector<ReportRow> previous_rows;  ///< resume
   std::function<bool()> stop;
@@ -49,9 +49,5 @@ struct FlightResult {
 /// caught and returned as `error`.
 [[nodiscard]] FlightResult flyMission(const Mission& mission, const plugin::Registry& registry,
                                       const FlightOptions& options);
-
-/// Parameters of a declared component with the seed applied (if it declares one).
-[[nodiscard]] ParamSet componentParams(const plugin::Registry& registry, const ComponentDecl& d,
-                                       const std::optional<unsigned>& seed);
 
 }  // namespace aerondt::mission

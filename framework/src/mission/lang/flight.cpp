@@ -14,17 +14,6 @@
 
 namespace aerondt::mission {
 
-ParamSet componentParams(const plugin::Registry& registry, const ComponentDecl& d,
-                         const std::optional<unsigned>& seed) {
-  ParamSet p = d.params;
-  if (!seed) return p;
-  if (const auto* info = registry.find(d.kind, d.component)) {
-    for (const auto& decl : info->params)
-      if (decl.name == "seed" && decl.type == ParamType::Int) p.set("seed", std::int64_t{*seed});
-  }
-  return p;
-}
-
 namespace {
 
 std::string where(const ComponentDecl& d) {
@@ -41,14 +30,14 @@ FlightResult flyMission(const Mission& m, const plugin::Registry& reg, const Fli
   SimClock setup_clock;
   ComponentContext cctx;
   cctx.clock = &setup_clock;
-  cctx.seed = o.seed.value_or(1);
+  cctx.seed = o.seed.value_or(1);  // the only way a component gets the run's seed
   const ComponentDecl* current = nullptr;
   try {
     // Map and targets first: nothing flies until they are known.
     std::shared_ptr<WorldMap> map;
     if (m.map) {
       current = &*m.map;
-      auto source = reg.create<MapSource>(m.map->component, componentParams(reg, *m.map, o.seed));
+      auto source = reg.create<MapSource>(m.map->component, m.map->params);
       source->activate(cctx);
       say("loading map " + m.map->file);
       auto r = source->load(m.map->file, Deadline::in(600.0), o.setup_progress);
@@ -63,7 +52,7 @@ FlightResult flyMission(const Mission& m, const plugin::Registry& reg, const Fli
     if (m.targets.extractor) {
       const auto& ed = *m.targets.extractor;
       current = &ed;
-      auto ex = reg.create<TargetExtractor>(ed.component, componentParams(reg, ed, o.seed));
+      auto ex = reg.create<TargetExtractor>(ed.component, ed.params);
       ex->activate(cctx);
       auto r = ex->extract(*map, Deadline::in(600.0), o.setup_progress);
       ex->deactivate();
@@ -92,19 +81,19 @@ FlightResult flyMission(const Mission& m, const plugin::Registry& reg, const Fli
     cfg.realtime = o.realtime;
     cfg.seed = o.seed.value_or(1);
     current = &*m.platform;
-    auto platform = reg.create<Platform>(m.platform->component, componentParams(reg, *m.platform, o.seed));
+    auto platform = reg.create<Platform>(m.platform->component, m.platform->params);
     current = &*m.controller;
     auto controller = reg.create<InteractionController>(m.controller->component,
-                                                        componentParams(reg, *m.controller, o.seed));
+                                                        m.controller->params);
     std::unique_ptr<NdtSensor> ndt;
     std::unique_ptr<ApproachPlanner> planner;
     if (m.ndt_sensor) {
       current = &*m.ndt_sensor;
-      ndt = reg.create<NdtSensor>(m.ndt_sensor->component, componentParams(reg, *m.ndt_sensor, o.seed));
+      ndt = reg.create<NdtSensor>(m.ndt_sensor->component, m.ndt_sensor->params);
     }
     if (m.planner) {
       current = &*m.planner;
-      planner = reg.create<ApproachPlanner>(m.planner->component, componentParams(reg, *m.planner, o.seed));
+      planner = reg.create<ApproachPlanner>(m.planner->component, m.planner->params);
     }
     current = nullptr;
     if (!platform || !controller) {

@@ -2,6 +2,7 @@
 // vehicle would look (info().simulated and groundTruth() are the only tells).
 // The `sim` plugin (plugins/sim_platform) creates it from declared params;
 // tests construct it directly and reach the world through simulator().
+// Every noise source is seeded from ComponentContext::seed at activate().
 #pragma once
 
 #include "aerondt/core/params.hpp"
@@ -21,6 +22,8 @@ class SimPlatform final : public Platform {
   /// The declared parameters of the `sim` Platform component.
   static std::vector<ParamDecl> platformParams();
 
+  /// Reseeds the simulator's noise with ctx.seed (before the first update).
+  void activate(const ComponentContext& ctx) override { sim_.reseed(ctx.seed); }
   [[nodiscard]] VehicleInfo info() const override { return sim_.info(); }
   [[nodiscard]] double update_rate_hz() const override { return 1.0 / sim_.dt(); }
   void update(double t_s) override { sim_.advanceTo(t_s); }

@@ -38,6 +38,9 @@ class Simulator {
   void step();
   /// Steps until time() reaches t_s (to within half a step).
   void advanceTo(double t_s);
+  /// Restarts every noise stream from `seed` (as if constructed with it);
+  /// before the first step only, throws otherwise. Same seed: nothing to do.
+  void reseed(unsigned seed);
   [[nodiscard]] double time() const { return t_; }
   [[nodiscard]] double dt() const { return dt_; }
 
