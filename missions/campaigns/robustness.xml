@@ -1,8 +1,9 @@
 <?xml version="1.0"?>
-<!-- The envelope aerondt promises (issue 12): every run of
-       aerondt campaign MISSION.xml --vary missions/campaigns/robustness.xml --runs N --out DIR
-     draws each quantity below from its own generator (run k: seed S+k), so
-     the same seed gives the same vehicle, world and map errors.
+<!-- The envelope aerondt promises (issue 12). Given as the VARY file of
+     `aerondt campaign MISSION.xml` (options vary, runs, out; README.md,
+     section Robustness), every run draws each quantity below from its own
+     generator (run k: seed S+k), so the same seed gives the same vehicle,
+     world and map errors.
 
      VARY format. Root <Vary name="...">; its children, in the order drawn:
        <Draw name="COLUMN" on="WHAT" param="P [P2 ...]" dist="..." [mode="..."] .../>
@@ -34,7 +35,8 @@
        <Set on="WHAT" param="P" value="V"/>   the same value in every run (drawn nothing)
      Nominal values: sim/vehicles/elios3.xml, the mission's world, its <Controller>.
      What the campaign writes per run: DIR/runs/NNN/{mission,world,vehicle}.xml,
-     flown by  aerondt run DIR/runs/NNN/mission.xml --out DIR/runs/NNN --seed S+k -->
+     flown again alone by `aerondt run` on that mission with that folder as its
+     output and seed S+k (the command is in DIR/runs/NNN/draw.json). -->
 <Vary name="robustness">
   <!-- Vehicle: what the real airframe is. -->
   <!-- +-15 % of the nominal 2.3 kg, unknown to the flight controller and the controller -->

@@ -197,7 +197,8 @@ void detail::writeMission(const CampaignInputs& in, const Draw& d, int index, co
       " Run {} of a robustness campaign: {} with the draw of seed {} (VARY file {}).\n", index,
       in.mission_path, d.seed, in.vary.file);
   for (const auto& [name, value] : d.values) note += fmt::format("       {} = {}\n", name, value);
-  note += fmt::format("     Fly it again alone:  aerondt run mission.xml --out . --seed {} ", d.seed);
+  // (No double hyphens in an XML comment: the command itself is in draw.json.)
+  note += fmt::format("     Fly it again alone: aerondt run on this file, this folder as the output, seed {} ", d.seed);
   tinyxml2::XMLComment* comment = doc.NewComment(note.c_str());
   if (doc.FirstChild() && doc.FirstChild()->ToDeclaration()) doc.InsertAfterChild(doc.FirstChild(), comment);
   else doc.InsertFirstChild(comment);
