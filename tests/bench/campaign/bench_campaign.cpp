@@ -11,7 +11,12 @@
 //   BM_FlightWithLogs    the same writing flight.csv, truth.csv, events,
 //                        report and metrics.json
 // Run-time budget (issue 12): 200 runs in 4 min on 2 cores = 2.4 s CPU a run.
-//   build/bin/bench_campaign --benchmark_min_time=3x
+//   build/bin/bench_campaign
+// On the shared 2-core build machine (child_cpu_s; flights: CPU column),
+// with every plugin built: version 0.09 s, validate 0.5-0.8 s (60 % of the
+// samples in ld.so: PCL, VTK, OMPL, OpenCV behind the plugins; 0.19 s with
+// only sim, contact_controller and ut_thickness), run 0.7-0.8 s; the flight
+// 66 ms, with its logs 165 ms. Hence campaign workers fly batches of runs.
 #include "aerondt/mission/flight.hpp"
 #include "aerondt/mission/metrics.hpp"
 #include "aerondt/mission/parser.hpp"
