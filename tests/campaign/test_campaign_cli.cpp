@@ -195,7 +195,10 @@ TEST(Campaign, GnuParallelAndMergeGiveTheSummaryOfJobs) {
     v.insert(v.end(), extra.begin(), extra.end());
     return v;
   };
-  ASSERT_EQ(runAerondt(with({"--jobs", "2", "--runs-per-worker", "2", "--keep", "all", "--out", a.string()}), a.string() + ".log").exit_code, 0)
+  // Run 1 crashes on both routes: in a worker flying runs 0 and 1, and as
+  // the `aerondt run` child of a `campaign fly` line.
+  const std::vector<std::string> crash = {"AERONDT_CAMPAIGN_INJECT=1=crash"};
+  ASSERT_EQ(runAerondt(with({"--jobs", "2", "--runs-per-worker", "2", "--keep", "all", "--out", a.string()}), a.string() + ".log", crash).exit_code, 0)
       << slurp(a.string() + ".log");
   const fs::path jobs = b.string() + "_jobs.txt";
   ASSERT_EQ(runAerondt(with({"--emit-jobs", jobs.string(), "--out", b.string()}), b.string() + ".log").exit_code, 0)
@@ -207,12 +210,15 @@ TEST(Campaign, GnuParallelAndMergeGiveTheSummaryOfJobs) {
     EXPECT_EQ(lines, 4);
   }
   const auto p = spawnProgram({"/usr/bin/parallel", "--will-cite", "--jobs", "2", "--arg-file", jobs.string()},
-                              b.string() + "_parallel.log");
+                              b.string() + "_parallel.log", crash);
   ASSERT_EQ(p.exit_code, 0) << slurp(b.string() + "_parallel.log");
   ASSERT_EQ(runAerondt({"campaign", "merge", b.string(), "--out", m.string()}, m.string() + ".log").exit_code, 0)
       << slurp(m.string() + ".log");
 
-  EXPECT_EQ(withoutWallTime(readCsv(a / "campaign.csv")), withoutWallTime(readCsv(m / "campaign.csv")));
+  const Csv jobs_csv = readCsv(a / "campaign.csv");
+  ASSERT_EQ(jobs_csv.rows.size(), 4u);
+  EXPECT_EQ(jobs_csv.rows[1].at("exit_code"), "134");
+  EXPECT_EQ(withoutWallTime(jobs_csv), withoutWallTime(readCsv(m / "campaign.csv")));
   EXPECT_EQ(comparable(nlohmann::json::parse(slurp(a / "summary.json"))),
             comparable(nlohmann::json::parse(slurp(m / "summary.json"))));
 }
