@@ -8,7 +8,7 @@ set(_rt_out ${CMAKE_CURRENT_BINARY_DIR}/out)
 file(GLOB _rt_unit_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_unit_*.cpp)
 add_executable(test_mission_runtime_unit ${_rt_unit_sources})
 target_link_libraries(test_mission_runtime_unit PRIVATE aerondt::framework GTest::gtest_main
-  nlohmann_json::nlohmann_json)
+  nlohmann_json::nlohmann_json fmt::fmt)
 target_include_directories(test_mission_runtime_unit PRIVATE
   ${PROJECT_SOURCE_DIR}/framework/src/mission/runtime ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(test_mission_runtime_unit PRIVATE AERONDT_TEST_OUT_DIR="${_rt_out}")

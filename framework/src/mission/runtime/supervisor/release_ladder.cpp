@@ -1,0 +1,90 @@
+#include "release_ladder.hpp"
+
+#include "response_table.hpp"
+
+#include "../maneuvers.hpp"
+
+#include "aerondt/interfaces/interaction_controller.hpp"
+
+#include <fmt/format.h>
+
+namespace aerondt::mission::supervisor {
+
+namespace {
+
+void holdAtOdometry(MissionContext& ctx) {
+  ReferenceState h;
+  h.position = ctx.telemetry().pose.position;
+  h.yaw_rad = ctx.telemetry().pose.yaw_rad();
+  ctx.controller().hold(h);
+}
+
+void wait(double s, MissionContext& ctx, const std::function<void()>& advance,
+          const std::function<bool()>& give_up) {
+  const double t0 = ctx.now_s();
+  while (ctx.now_s() - t0 < s && !give_up()) advance();
+}
+
+}  // namespace
+
+ReleaseOutcome releaseProbe(MissionContext& ctx, const Target& target,
+                            const std::function<void()>& advance,
+                            const std::function<bool()>& give_up) {
+  ReleaseOutcome out;
+  const Eigen::Vector3d n = target.normal.normalized();
+  const VehicleInfo& v = ctx.vehicle();
+  const Eigen::Vector3d held_tip = detail::tipFromPose(ctx.telemetry().pose, v);
+  const auto off = [&] { return n.dot(detail::tipFromPose(ctx.telemetry().pose, v) - held_tip); };
+  const auto pull = [&] { return -n.dot(ctx.controller().state().force_estimate_world); };
+  ctx.controller().enableAdmittance(true);  // compliant while it pries
+  for (int k = 1; k <= kReleaseTries && !give_up(); ++k) {
+    out.tries = k;
+    holdAtOdometry(ctx);  // relieve the pull first
+    wait(0.5, ctx, advance, give_up);
+    // The surface where the tip is held (the believed target may be off).
+    Target t = target;
+    t.position = held_tip;
+    detail::DetachShape shape;
+    shape.yaw_deg = (k % 2 == 1 ? 60.0 : -60.0);
+    shape.pull_m = 0.03;
+    shape.standoff_m = 0.5;
+    if (auto err = detail::flyDetach(ctx, t, shape, {})) {
+      out.reason = "release: " + *err;
+      break;
+    }
+    const double t0 = ctx.now_s();
+    double pull_since = -1.0;
+    bool relieved = false;
+    while (ctx.now_s() - t0 < kReleaseTryS && !give_up()) {
+      advance();
+      if (off() > kFreedM) {
+        // Free: fly the rest of the way out to the standoff.
+        while (ctx.now_s() - t0 < kReleaseTryS && !give_up() && !detail::arrived(ctx, 0.1, 0.25))
+          advance();
+        ctx.controller().forgetForceEstimate();
+        out.freed = true;
+        out.reason = fmt::format("probe released on try {} (twist {:+.0f} deg)", k, shape.yaw_deg);
+        return out;
+      }
+      if (pull() > kPullLimitN) {
+        if (pull_since < 0.0) pull_since = ctx.now_s();
+        if (ctx.now_s() - pull_since > kPullLimitS) {
+          relieved = true;
+          break;
+        }
+      } else {
+        pull_since = -1.0;
+      }
+      if (detail::arrived(ctx, 0.1, 0.25)) break;
+    }
+    out.reason = relieved ? fmt::format("try {}: pull above {:.0f} N for {:.1f} s, relieved", k,
+                                        kPullLimitN, kPullLimitS)
+                          : fmt::format("try {}: the twist did not release the probe", k);
+    ctx.event("warning", "release " + out.reason);
+  }
+  holdAtOdometry(ctx);
+  out.reason = fmt::format("probe not released after {} tries ({})", out.tries, out.reason);
+  return out;
+}
+
+}  // namespace aerondt::mission::supervisor

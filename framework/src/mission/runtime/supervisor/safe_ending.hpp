@@ -1,0 +1,36 @@
+// Rungs 3-5 of the ladder, flown by the runtime after a fault that ends the
+// mission: Hold where it is; ReturnHome on a planned path only (the
+// mission's ApproachPlanner, from where the vehicle is to the home pose; no
+// planner or no plan: hold kHoldBeforeLandS, then land in place, since a
+// straight line home is what struck the plant); Land in place (descend at
+// kDescentMps until the descent stops: on the ground or on whatever is below).
+#pragma once
+
+#include "response_table.hpp"
+
+#include "aerondt/core/types.hpp"
+#include "aerondt/interfaces/mission_step.hpp"
+
+#include <functional>
+#include <string>
+
+namespace aerondt::mission::supervisor {
+
+inline constexpr double kHoldBeforeLandS = 2.0;
+inline constexpr double kDescentMps = 0.3;
+inline constexpr double kReturnHomeS = 300.0;  ///< bound on the planned flight home
+inline constexpr double kLandS = 60.0;
+
+/// Flies `rung` (Hold, ReturnHome or Land) to its end; `advance` lets one
+/// base tick pass, `give_up` stops a rung early (a worse fault: then the
+/// caller lands). Returns what was flown, for the event log.
+std::string flySafeEnding(MissionContext& ctx, Rung rung, const Pose& home,
+                          const std::function<void()>& advance,
+                          const std::function<bool()>& give_up);
+
+/// Land in place: descend from the odometry position to the ground (z = 0
+/// plus the cage radius), or until the descent stops on something.
+std::string landInPlace(MissionContext& ctx, const std::function<void()>& advance,
+                        const std::function<bool()>& give_up);
+
+}  // namespace aerondt::mission::supervisor

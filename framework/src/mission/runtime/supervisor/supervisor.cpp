@@ -1,0 +1,46 @@
+#include "supervisor.hpp"
+
+namespace aerondt::mission::supervisor {
+
+const char* toString(Detector d) {
+  switch (d) {
+    case Detector::Oscillation: return "oscillation";
+    case Detector::Collision: return "collision";
+    case Detector::Overforce: return "overforce";
+    case Detector::Telemetry: return "telemetry";
+    case Detector::Tracking: return "tracking";
+    case Detector::HeldProbe: return "held_probe";
+    case Detector::ContactLoss: return "contact_loss";
+    case Detector::Software: return "software";
+  }
+  return "?";
+}
+
+Supervisor::Supervisor(const VehicleInfo& v)
+    : oscillation_(v.max_tilt_rad), collision_(v), held_(v) {}
+
+void Supervisor::reset() {
+  telemetry_.reset();
+  oscillation_.reset();
+  collision_.reset();
+  tracking_.reset();
+  overforce_.reset();
+  held_.reset();
+  contact_loss_.reset();
+}
+
+std::optional<Fault> Supervisor::update(const Sample& s) {
+  if (s.tel == nullptr) return Fault{Detector::Software, "supervisor fed no telemetry", s.t_s};
+  if (auto f = telemetry_.update(s)) return f;
+  std::optional<Fault> out;
+  // Every detector sees every sample (their windows stay current); the
+  // first in table order is reported.
+  for (auto f : {oscillation_.update(s), collision_.update(s), tracking_.update(s),
+                 overforce_.update(s), releasing_ ? std::optional<Fault>() : held_.update(s),
+                 contact_loss_.update(s)}) {
+    if (f && !out) out = std::move(f);
+  }
+  return out;
+}
+
+}  // namespace aerondt::mission::supervisor

@@ -1,0 +1,256 @@
+// Safety supervisor detectors, stepped by hand (as PX4 tests its failsafe
+// state machine): each trips on its fault just past its threshold and stays
+// quiet just below it. The scenario tests (test_scenario_supervisor_*) inject
+// the same faults in the simulator.
+#include "supervisor/response_table.hpp"
+#include "supervisor/supervisor.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+namespace aerondt::mission::supervisor {
+namespace {
+
+constexpr double kDt = 0.005;  // the 200 Hz control tick the runtime feeds
+
+VehicleInfo vehicle() {
+  VehicleInfo v;
+  v.mass_kg = 2.3;
+  v.thrust_coefficient = 1e-5;
+  return v;
+}
+
+/// A hovering vehicle: rotor speeds for m g, the IMU reading +g, tiny noise
+/// in the pose so it is not frozen.
+struct Hover {
+  Telemetry tel;
+  Sample s;
+  int k = 0;
+  explicit Hover(const VehicleInfo& v) {
+    const double w = std::sqrt(v.mass_kg * kGravity / (4.0 * v.thrust_coefficient));
+    tel.rotor_speed_radps = {w, w, w, w};
+    tel.imu_specific_force_body = Eigen::Vector3d(0, 0, kGravity);
+    tel.pose.position = Eigen::Vector3d(1, 0, 1.4);
+    s.tel = &tel;
+    s.p_reference = tel.pose.position;
+    s.p_nominal = tel.pose.position;
+  }
+  Sample& next() {
+    ++k;
+    s.t_s = k * kDt;
+    tel.t_s = s.t_s;
+    tel.pose.position.z() = 1.4 + 1e-4 * ((k % 7) - 3);
+    return s;
+  }
+};
+
+template <class D>
+int ticksUntilTrip(D& d, Hover& h, int max_ticks, const std::function<void(Hover&)>& set) {
+  for (int i = 0; i < max_ticks; ++i) {
+    Sample& s = h.next();
+    set(h);
+    if (d.update(s)) return i + 1;
+  }
+  return -1;
+}
+
+TEST(SupervisorOscillation, GrowingRollOscillationTrips) {
+  OscillationDetector d(0.6);
+  Hover h(vehicle());
+  // 3 Hz roll-rate oscillation growing 30 % per period from 0.3 rad/s.
+  const int n = ticksUntilTrip(d, h, 2000, [](Hover& x) {
+    const double t = x.k * kDt;
+    x.tel.twist.angular_body.x() = 0.3 * std::pow(1.3, 3.0 * t) * std::sin(2 * M_PI * 3.0 * t);
+  });
+  ASSERT_GT(n, 0);
+  EXPECT_LT(n * kDt, 3.0);  // before it reaches 2.5 rad/s (at ~2.7 s)
+}
+
+TEST(SupervisorOscillation, SteadyOscillationBelowTheLimitIsQuiet) {
+  OscillationDetector d(0.6);
+  Hover h(vehicle());
+  EXPECT_EQ(ticksUntilTrip(d, h, 4000, [](Hover& x) {
+              x.tel.twist.angular_body.y() = 0.5 * std::sin(2 * M_PI * 3.0 * x.k * kDt);
+            }),
+            -1);
+}
+
+TEST(SupervisorOscillation, RateBeyondUnstableTripsAtOnce) {
+  OscillationDetector d(0.6);
+  Hover h(vehicle());
+  EXPECT_EQ(ticksUntilTrip(d, h, 10,
+                           [](Hover& x) {
+                             x.tel.twist.angular_body.x() =
+                                 OscillationDetector::kUnstableRateRadps + 0.1;
+                           }),
+            1);
+}
+
+TEST(SupervisorCollision, StrikeSpikeTripsAndHoverIsQuiet) {
+  const VehicleInfo v = vehicle();
+  CollisionDetector d(v);
+  Hover h(v);
+  EXPECT_EQ(ticksUntilTrip(d, h, 400, [](Hover&) {}), -1);
+  // A 15 N cage strike along -x for 20 ms.
+  int n = ticksUntilTrip(d, h, 4, [&](Hover& x) {
+    x.tel.imu_specific_force_body = Eigen::Vector3d(-15.0 / v.mass_kg, 0, kGravity);
+  });
+  EXPECT_EQ(n, CollisionDetector::kSamples);
+}
+
+TEST(SupervisorCollision, ThrustCoefficientErrorIsNoStrike) {
+  // 10 % less thrust than the nominal c_f says: a constant residual of ~1 m/s^2
+  // that the high-pass removes.
+  const VehicleInfo v = vehicle();
+  CollisionDetector d(v);
+  Hover h(v);
+  h.tel.imu_specific_force_body = Eigen::Vector3d(0, 0, 0.9 * kGravity);
+  EXPECT_EQ(ticksUntilTrip(d, h, 2000, [](Hover&) {}), -1);
+}
+
+TEST(SupervisorCollision, ForceEstimateJumpTrips) {
+  const VehicleInfo v = vehicle();
+  CollisionDetector d(v);
+  Hover h(v);
+  (void)ticksUntilTrip(d, h, 100, [](Hover&) {});
+  EXPECT_GT(ticksUntilTrip(d, h, 100,
+                           [](Hover& x) {
+                             x.s.force_est_world = Eigen::Vector3d(CollisionDetector::kJumpN + 1, 0, 0);
+                           }),
+            0);
+}
+
+TEST(SupervisorOverforce, SustainedAboveTheLimitTrips) {
+  OverforceDetector d;
+  Hover h(vehicle());
+  h.s.force_limit_n = 8.0;
+  // A 30 ms excursion is tolerated, a sustained one is not.
+  EXPECT_EQ(ticksUntilTrip(d, h, 6, [](Hover& x) { x.s.force_est_world = Eigen::Vector3d(9, 0, 0); }), -1);
+  EXPECT_EQ(ticksUntilTrip(d, h, 1, [](Hover& x) { x.s.force_est_world = Eigen::Vector3d(7, 0, 0); }), -1);
+  const int n = ticksUntilTrip(d, h, 100, [](Hover& x) { x.s.force_est_world = Eigen::Vector3d(9, 0, 0); });
+  EXPECT_NEAR(n * kDt, OverforceDetector::kSustainS, 1.5 * kDt);
+}
+
+TEST(SupervisorTelemetry, StaleAndFrozenTrip) {
+  {
+    TelemetryWatchdog d;
+    Hover h(vehicle());
+    (void)d.update(h.next());
+    const double t0 = h.tel.t_s;
+    const int n = ticksUntilTrip(d, h, 100, [t0](Hover& x) { x.tel.t_s = t0 - kDt; });
+    EXPECT_NEAR(n * kDt, TelemetryWatchdog::kStaleS, 2 * kDt);
+  }
+  {
+    TelemetryWatchdog d;
+    Hover h(vehicle());
+    EXPECT_EQ(ticksUntilTrip(d, h, 400, [](Hover&) {}), -1);  // live: noisy pose
+    Telemetry frozen = h.tel;
+    // The stamp advances, the pose repeats.
+    const int n = ticksUntilTrip(d, h, 200, [&](Hover& x) {
+      const double t = x.tel.t_s;
+      x.tel = frozen;
+      x.tel.t_s = t + kDt;
+    });
+    ASSERT_GT(n, 0);
+    EXPECT_NEAR(n * kDt, TelemetryWatchdog::kFrozenS, 3 * kDt);
+  }
+  {
+    TelemetryWatchdog d;
+    Hover h(vehicle());
+    Sample& s = h.next();
+    h.tel.pose.position.y() = std::nan("");
+    EXPECT_TRUE(d.update(s));
+  }
+}
+
+TEST(SupervisorTracking, RunawayTripsAndShortExcursionDoesNot) {
+  TrackingDetector d;
+  Hover h(vehicle());
+  const Eigen::Vector3d ref = h.s.p_reference;
+  EXPECT_EQ(ticksUntilTrip(d, h, 150, [&](Hover& x) { x.s.p_reference = ref + Eigen::Vector3d(0, 0.35, 0); }), -1);
+  EXPECT_EQ(ticksUntilTrip(d, h, 10, [&](Hover& x) { x.s.p_reference = ref; }), -1);
+  const int n = ticksUntilTrip(d, h, 400, [&](Hover& x) { x.s.p_reference = ref + Eigen::Vector3d(0, 0.35, 0); });
+  EXPECT_NEAR(n * kDt, TrackingDetector::kSustainS, 3 * kDt);
+  EXPECT_EQ(ticksUntilTrip(d, h, 1, [&](Hover& x) { x.s.p_reference = ref + Eigen::Vector3d(0, 0.7, 0); }), 1);
+}
+
+/// The vehicle facing a wall at x = 2 (normal -x), its probe tip on it.
+void onWall(Hover& h, const VehicleInfo& v) {
+  h.s.has_target = true;
+  h.s.target_position = Eigen::Vector3d(2, 0, 1.4);
+  h.s.target_normal = Eigen::Vector3d(-1, 0, 0);
+  h.tel.pose.position = Eigen::Vector3d(2 - v.probe_tip_body.x(), 0, 1.4);
+  h.s.p_nominal = h.tel.pose.position;
+}
+
+TEST(SupervisorHeldProbe, PullAwayWithoutReleaseTrips) {
+  const VehicleInfo v = vehicle();
+  HeldProbeDetector d(v);
+  Hover h(v);
+  onWall(h, v);
+  h.s.state = InspectionState::MoveForward;  // backing off after no_contact
+  const auto held = [&](Hover& x) {
+    x.tel.pose.position.x() = 2 - v.probe_tip_body.x();
+    x.s.p_nominal = x.tel.pose.position + Eigen::Vector3d(-0.3, 0, 0);
+    x.s.force_est_world = Eigen::Vector3d(3.0, 0, 0);  // pulled toward the wall (+x)
+  };
+  // Contact wanted: never judged.
+  h.s.state = InspectionState::Measure;
+  EXPECT_EQ(ticksUntilTrip(d, h, 800, held), -1);
+  h.s.state = InspectionState::SafeStop;
+  const int n = ticksUntilTrip(d, h, 800, held);
+  EXPECT_NEAR(n * kDt, HeldProbeDetector::kSustainS, 2 * kDt);
+}
+
+TEST(SupervisorHeldProbe, ReleasedProbeIsQuiet) {
+  const VehicleInfo v = vehicle();
+  HeldProbeDetector d(v);
+  Hover h(v);
+  onWall(h, v);
+  h.s.state = InspectionState::Detach;
+  // The body follows the reference: no lag, no pull.
+  EXPECT_EQ(ticksUntilTrip(d, h, 800, [](Hover& x) { x.s.p_nominal = x.tel.pose.position; }), -1);
+}
+
+TEST(SupervisorContactLoss, LostWhileMeasuringTripsBounceDoesNot) {
+  const VehicleInfo v = vehicle();
+  ContactLossDetector d;
+  Hover h(v);
+  onWall(h, v);
+  h.s.state = InspectionState::Measure;
+  const auto press = [](double f) { return [f](Hover& x) { x.s.force_est_world = Eigen::Vector3d(-f, 0, 0); }; };
+  EXPECT_EQ(ticksUntilTrip(d, h, 100, press(2.0)), -1);
+  EXPECT_EQ(ticksUntilTrip(d, h, 200, press(0.0)), -1);  // a 1 s bounce
+  EXPECT_EQ(ticksUntilTrip(d, h, 100, press(2.0)), -1);
+  const int n = ticksUntilTrip(d, h, 800, press(0.0));
+  EXPECT_NEAR(n * kDt, ContactLossDetector::kSustainS, 2 * kDt);
+}
+
+TEST(SupervisorTable, EveryDetectorHasAResponseAndTheLadderClimbs) {
+  for (Detector d : {Detector::Oscillation, Detector::Collision, Detector::Overforce,
+                     Detector::Telemetry, Detector::Tracking, Detector::HeldProbe,
+                     Detector::ContactLoss, Detector::Software}) {
+    const Response r = responseFor(d);
+    EXPECT_LE(static_cast<int>(r.first), static_cast<int>(r.last)) << toString(d);
+  }
+  EXPECT_EQ(responseFor(Detector::Telemetry).first, Rung::Land);  // nothing to hold on
+  EXPECT_FALSE(responseFor(Detector::ContactLoss).ends_mission);
+  EXPECT_TRUE(responseFor(Detector::Collision).ends_mission);
+}
+
+TEST(Supervisor, NominalHoverIsQuietAndTelemetryIsJudgedFirst) {
+  const VehicleInfo v = vehicle();
+  Supervisor sup(v);
+  Hover h(v);
+  for (int i = 0; i < 2000; ++i) ASSERT_FALSE(sup.update(h.next())) << i;
+  h.tel.pose.position.y() = std::nan("");
+  h.s.p_reference.y() = 100.0;  // tracking would trip too
+  const auto f = sup.update(h.next());
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->detector, Detector::Telemetry);
+}
+
+}  // namespace
+}  // namespace aerondt::mission::supervisor
