@@ -1,11 +1,16 @@
-// Survey report: CSV and JSON, written atomically after every target, read
-// back for --resume.
+// Survey report: report.json is the one source of truth, committed as a unit
+// after every target (temp file, fsync, rename, fsync of the folder), and
+// report.csv is derived from it afterwards; so kill -9 at any instant leaves
+// a report.json that is either the previous or the new one, never missing or
+// half-written. readReport reads report.json only (and rewrites a missing or
+// stale report.csv from it).
 #include "aerondt/mission/report.hpp"
 
 #include "aerondt/core/error.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -114,7 +119,10 @@ std::string reportJson(const SurveyReport& r) {
   json j = {{"mission", r.mission},     {"simulated", r.simulated},
             {"complete", r.complete},   {"targets_total", r.rows.size()},
             {"targets_measured", measured}, {"targets", rows}};
-  return j.dump(2) + "\n";
+  // Ids and names that are not UTF-8 are rejected by `validate`; should one
+  // still get here (a plugin's extracted target), the report is written with
+  // the invalid bytes replaced, never thrown away in flight.
+  return j.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
 void writeFileAtomic(const std::string& path, const std::string& content) {
@@ -134,13 +142,22 @@ void writeFileAtomic(const std::string& path, const std::string& content) {
     std::remove(tmp.c_str());
     throw std::runtime_error("cannot rename '" + tmp + "' to '" + path + "'");
   }
+  // The rename is durable only once the folder's entry is on disk.
+  const fs::path parent = fs::path(path).parent_path();
+  const int dfd = ::open(parent.empty() ? "." : parent.c_str(), O_RDONLY | O_DIRECTORY);
+  if (dfd >= 0) {
+    const bool synced = ::fsync(dfd) == 0;
+    ::close(dfd);
+    if (!synced) throw std::runtime_error("cannot sync the folder of '" + path + "'");
+  }
 }
 
 void writeReport(const std::string& dir, const SurveyReport& r) {
   std::error_code ec;
   fs::create_directories(dir, ec);
-  writeFileAtomic((fs::path(dir) / "report.csv").string(), reportCsv(r));
+  // The JSON first: it is the commit; the CSV is derived from it.
   writeFileAtomic((fs::path(dir) / "report.json").string(), reportJson(r));
+  writeFileAtomic((fs::path(dir) / "report.csv").string(), reportCsv(r));
 }
 
 SurveyReport readReport(const std::string& dir) {
