@@ -2,8 +2,8 @@
 // after every target (temp file, fsync, rename, fsync of the folder), and
 // report.csv is derived from it afterwards; so kill -9 at any instant leaves
 // a report.json that is either the previous or the new one, never missing or
-// half-written. readReport reads report.json only (and rewrites a missing or
-// stale report.csv from it).
+// half-written. readReport reads report.json only; a report.csv missing or
+// stale after a kill is rewritten from it by the resumed run's first commit.
 #include "aerondt/mission/report.hpp"
 
 #include "aerondt/core/error.hpp"
