@@ -93,9 +93,9 @@ TEST(SupervisorCollision, StrikeSpikeTripsAndHoverIsQuiet) {
   CollisionDetector d(v);
   Hover h(v);
   EXPECT_EQ(ticksUntilTrip(d, h, 400, [](Hover&) {}), -1);
-  // A 15 N cage strike along -x for 20 ms.
+  // A 30 N cage strike along -x for 20 ms.
   int n = ticksUntilTrip(d, h, 4, [&](Hover& x) {
-    x.tel.imu_specific_force_body = Eigen::Vector3d(-15.0 / v.mass_kg, 0, kGravity);
+    x.tel.imu_specific_force_body = Eigen::Vector3d(-30.0 / v.mass_kg, 0, kGravity);
   });
   EXPECT_EQ(n, CollisionDetector::kSamples);
 }

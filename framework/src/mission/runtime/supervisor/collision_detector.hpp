@@ -24,9 +24,13 @@ class CollisionDetector {
   /// Low-pass whose output is subtracted: slower than a strike (a few ms to
   /// tens of ms), faster than a Table I manoeuvre (0.25 m/s^2 over seconds).
   static constexpr double kHighPassS = 0.3;
-  /// Unexplained specific force; nominal flights and contacts stay below
-  /// ~1.5 m/s^2 (3.5 N on 2.3 kg). A 5 N cage touch is 2.2 m/s^2.
-  static constexpr double kResidualMps2 = 4.0;
+  /// Unexplained specific force. The nominal paper experiment reaches
+  /// 4.4 m/s^2 when the magnet snaps the hood onto the duct (measured with
+  /// the runtime integrated, seed 1), so the threshold sits at twice that:
+  /// 20 N of unexplained force. The strikes of issue 13 were 75-470 N
+  /// (30-200 m/s^2); a gentle touch below 20 N is left to the overforce and
+  /// tracking detectors.
+  static constexpr double kResidualMps2 = 9.0;
   /// Over consecutive samples (200 Hz): one noisy sample is no strike.
   static constexpr int kSamples = 2;
   /// Jump of the force estimate within kJumpWindowS: the probe's 250 N/m

@@ -1,7 +1,8 @@
 // Sustained overforce: the force estimate above the mission's MaxForce for
 // longer than kSustainS, in any phase (the MaxForce guard only watches while a
 // step runs, and trips on a single sample; this one also watches the
-// back-off, the release, the way home and the landing).
+// back-off, the release and the way home; not the landing, where the ground
+// carries the vehicle).
 #pragma once
 
 #include "fault.hpp"
@@ -24,7 +25,9 @@ class OverforceDetector {
 
   [[nodiscard]] std::optional<Fault> update(const Sample& s) {
     const double f = s.force_est_world.norm();
-    if (!(f > s.force_limit_n)) {
+    // Landing: the ground carries the vehicle, which the estimate sees as
+    // a large external force; that is the point of landing, not a fault.
+    if (s.state == InspectionState::Land || !(f > s.force_limit_n)) {
       above_since_ = -1.0;
       return std::nullopt;
     }
