@@ -124,7 +124,8 @@ CleaningResult cleanCloud(PointCloud& c, const CleaningOptions& o, const std::st
       return fail(r, source,
                   "point " + std::to_string(i) + " at " + vec(p) + " has a coordinate beyond " +
                       std::to_string(o.max_abs_coord_m) +
-                      " m: absurd for a scan (wrong units or corrupt data)");
+                      " m: absurd for a scan (wrong units or corrupt data; a georeferenced "
+                      "cloud needs offset=auto or an offset X Y Z)");
     }
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);

@@ -7,6 +7,8 @@
 
 #include <octomap/OcTree.h>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -64,6 +66,85 @@ Eigen::AlignedBox3d treeBounds(const octomap::OcTree& t) {
 
 using C = IngestConfig;
 
+/// "": none; 6 numbers x y z roll pitch yaw (m, rad; R = Rz(yaw) Ry(pitch)
+/// Rx(roll)); 16 numbers, a rigid 4x4 row-major; else a file holding either.
+Eigen::Matrix4d parseTransform(const std::string& text, int depth = 0) {
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos) return T;
+  std::string s = text;
+  for (char& ch : s) {
+    if (ch == ',' || ch == ';' || ch == '[' || ch == ']') ch = ' ';
+  }
+  std::istringstream in(s);
+  std::vector<double> v;
+  std::string tok;
+  bool numeric = true;
+  while (in >> tok) {
+    char* end = nullptr;
+    const double x = std::strtod(tok.c_str(), &end);
+    if (end == tok.c_str() || *end != '\0') {
+      numeric = false;
+      break;
+    }
+    v.push_back(x);
+  }
+  if (!numeric) {
+    std::ifstream f(text);
+    if (depth > 0 || !f) bad("transform", "'" + text + "'", "is neither 6 or 16 numbers nor a readable file");
+    std::stringstream body;
+    body << f.rdbuf();
+    return parseTransform(body.str(), depth + 1);
+  }
+  for (double x : v) {
+    if (!std::isfinite(x)) bad("transform", "'" + text + "'", "holds a non-finite number");
+  }
+  if (v.size() == 6) {
+    if (!(Eigen::Vector3d(v[0], v[1], v[2]).cwiseAbs().maxCoeff() <= 1e7))
+      bad("transform", "'" + text + "'", "translation beyond 1e7");
+    const Eigen::Matrix3d R = (Eigen::AngleAxisd(v[5], Eigen::Vector3d::UnitZ()) *
+                               Eigen::AngleAxisd(v[4], Eigen::Vector3d::UnitY()) *
+                               Eigen::AngleAxisd(v[3], Eigen::Vector3d::UnitX()))
+                                  .toRotationMatrix();
+    T.topLeftCorner<3, 3>() = R;
+    T.topRightCorner<3, 1>() = Eigen::Vector3d(v[0], v[1], v[2]);
+    return T;
+  }
+  if (v.size() != 16)
+    bad("transform", "'" + text.substr(0, 80) + "'",
+        "expected 6 numbers (x y z roll pitch yaw), 16 (a 4x4 matrix) or a file; got " +
+            std::to_string(v.size()) + " numbers");
+  for (int k = 0; k < 16; ++k) T(k / 4, k % 4) = v[static_cast<std::size_t>(k)];
+  const Eigen::Matrix3d R = T.topLeftCorner<3, 3>();
+  if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-4 || R.determinant() < 0 ||
+      !T.row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1)) ||
+      !(T.topRightCorner<3, 1>().cwiseAbs().maxCoeff() <= 1e7))
+    bad("transform", "'" + text.substr(0, 80) + "'",
+        "the 4x4 matrix is not rigid (orthonormal rotation, last row 0 0 0 1, translation <= 1e7)");
+  return T;
+}
+
+/// "" or "none": no offset; "auto"; else 3 finite numbers (file units).
+void parseOffset(const std::string& text, FrameOptions& f) {
+  f.offset_auto = false;
+  f.offset.setZero();
+  if (text.empty() || text == "none") return;
+  if (text == "auto") {
+    f.offset_auto = true;
+    return;
+  }
+  std::string s = text;
+  for (char& ch : s) {
+    if (ch == ',') ch = ' ';
+  }
+  std::istringstream in(s);
+  double x = 0, y = 0, z = 0;
+  std::string rest;
+  if (!(in >> x >> y >> z) || (in >> rest) || !Eigen::Vector3d(x, y, z).allFinite() ||
+      !(Eigen::Vector3d(x, y, z).cwiseAbs().maxCoeff() <= 1e9))
+    bad("offset", "'" + text + "'", "expected auto, none or three finite numbers \"X Y Z\" (|X| <= 1e9)");
+  f.offset = Eigen::Vector3d(x, y, z);
+}
+
 /// Each parameter once: declaration and the field it sets (checks: ingestConfig).
 ParamBindings<C> bindings() {
   ParamBindings<C> b;
@@ -80,6 +161,23 @@ ParamBindings<C> bindings() {
               {{"auto", OriginMode::Auto}, {"given", OriginMode::Given}})
       .real("scale", &C::scale, 1.0, "",
             "multiplies coordinates and origins on reading (0.001: a cloud in mm)", 1e-9, 1e9)
+      .text("offset", [](C& c, const std::string& v) { parseOffset(v, c.frame); }, "none",
+            "subtracted from the file's coordinates first, in double: X Y Z (file units), "
+            "auto (the bounding box's centre, rounded, when a coordinate exceeds 1e5: UTM "
+            "clouds) or none; recorded in the map and the targets file")
+      .flag("viewpoint_orientation", [](C& c) -> auto& { return c.frame.viewpoint_orientation; },
+            true,
+            "rotate the cloud by the PCD VIEWPOINT's orientation about its position (not for "
+            "clouds with per-point vp fields, which are in the world frame)")
+      .choice("up", [](C& c) -> auto& { return c.frame.up; }, "z",
+              "the file's axis that points up (after the VIEWPOINT orientation): it becomes the "
+              "map's +z, against which the probe's inclination is judged",
+              {{"x", UpAxis::PlusX}, {"-x", UpAxis::MinusX}, {"y", UpAxis::PlusY},
+               {"-y", UpAxis::MinusY}, {"z", UpAxis::PlusZ}, {"-z", UpAxis::MinusZ}})
+      .text("transform", [](C& c, const std::string& v) { c.frame.transform = parseTransform(v); },
+            "",
+            "rigid transform applied after the up axis: \"x y z roll pitch yaw\" (m, rad), 16 "
+            "numbers (4x4 row-major) or a file holding either; empty: none")
       .flag("crop", [](C& c) -> auto& { return c.cleaning.crop; }, false,
             "keep only points inside [crop_min, crop_max]")
       .vec3("crop_min", [](C& c) -> auto& { return c.cleaning.crop_min; },
@@ -204,9 +302,17 @@ MapLoadResult OctomapIngest::load(const std::string& path, const Deadline& deadl
       return r;
     }
 
-    CloudReadResult raw = readCloud(path, config_.origin, config_.origin_mode);
+    CloudReadResult raw = readCloud(path, config_.origin, config_.origin_mode, config_.frame);
     if (!raw.ok) return fail(raw.reason);
     st.emplace_back("points_in", double(raw.points_in));
+    map->source_offset = raw.offset;
+    map->T_map_source = raw.T_map_source;
+    if (config_.scale != 1.0) {
+      map->T_map_source.topRows<3>() *= config_.scale;
+    }
+    st.emplace_back("offset_x", raw.offset.x());
+    st.emplace_back("offset_y", raw.offset.y());
+    st.emplace_back("offset_z", raw.offset.z());
     if (config_.scale != 1.0) {
       const auto k = static_cast<float>(config_.scale);
       for (auto& q : raw.cloud.points) q *= k;
@@ -269,7 +375,12 @@ MapLoadResult OctomapIngest::load(const std::string& path, const Deadline& deadl
             << " points lie outside the octree's range of +-" << tree->getResolution() * 32768.0
             << " m at " << config_.resolution_m << " m resolution (cloud bounds "
             << cloud_box.min().transpose() << " - " << cloud_box.max().transpose()
-            << " m); if the cloud is in millimetres, set scale=0.001";
+            << " m); "
+            << (cloud_box.min().cwiseAbs().cwiseMax(cloud_box.max().cwiseAbs()).maxCoeff() >
+                        0.25 * tree->getResolution() * 32768.0 &&
+                    cloud_box.sizes().maxCoeff() < tree->getResolution() * 32768.0
+                    ? "the cloud is small but far from 0 (georeferenced?): set offset=auto"
+                    : "if the cloud is in millimetres, set scale=0.001");
         return fail(why.str());
       }
       const VoxelCounts vc = countVoxels(*tree);

@@ -25,6 +25,7 @@ struct IngestConfig {
   double max_range_m = -1.0;
   Eigen::Vector3f origin = Eigen::Vector3f::Zero();
   double scale = 1.0;  ///< applied to coordinates and origins on reading
+  FrameOptions frame;  ///< offset, VIEWPOINT orientation, up axis, transform (before scale)
   OriginMode origin_mode = OriginMode::Auto;
   CleaningOptions cleaning;
   bool build_octree = true;

@@ -148,8 +148,11 @@ class SurfaceTargets final : public TargetExtractor {
   }
 
   void dumpModels() const {
-    std::fprintf(stderr, "surface_targets: %zu points, %d regions, %zu models, collision backend %s\n",
-                 sa_->points().size(), sa_->segmentCount(), sa_->models().size(), free_->name());
+    std::fprintf(stderr,
+                 "surface_targets: %zu points, %d regions, %zu models (%d merged into coplanar "
+                 "neighbours, %zu points grown, %d flat patches fitted), collision backend %s\n",
+                 sa_->points().size(), sa_->segmentCount(), sa_->models().size(), sa_->mergedModels(),
+                 sa_->grownPoints(), sa_->localPlanes(), free_->name());
     std::vector<int> region_size(static_cast<std::size_t>(sa_->segmentCount()), 0);
     for (const auto& q : sa_->points()) {
       if (q.segment >= 0) ++region_size[static_cast<std::size_t>(q.segment)];
@@ -246,11 +249,19 @@ class SurfaceTargets final : public TargetExtractor {
       Target t;
       std::optional<Verdict> v;
       if (sp.model < 0 && !p_.allow_unknown_surface) {
-        v = Verdict{"unsegmented", sp.segment < 0 ? "not part of any smooth surface region"
-                                                  : "region " + std::to_string(sp.segment) +
-                                                        " fits neither a plane nor a cylinder"};
-        t.position = sp.position;
-        t.normal = sp.normal;
+        // Outside every model: a flat neighbourhood is still a plane (its own
+        // least-squares fit), so only what is sparse or truly curved is turned away here.
+        SurfaceModel local;
+        v = localPlane(sp, local);
+        if (v) {
+          t.position = sp.position;
+          t.normal = sp.normal;
+        } else {
+          local.project(sp.position, t.position, t.normal);
+          t.surface = SurfaceType::Plane;
+          t.metadata["surface_fit"] = "local";
+          v = check(t, -1, &local);
+        }
       } else {
         locate(sp.position, sp.model, t);
         v = check(t, sp.model);
@@ -314,10 +325,63 @@ class SurfaceTargets final : public TargetExtractor {
     }
   }
 
-  /// Probe needs at t (on model m): first failed check, or none.
-  std::optional<Verdict> check(Target& t, int m) const {
+  /// The least-squares plane of the scan around a point outside every model,
+  /// or why there is none: `sparse` (too few points, or points on one line,
+  /// as a far ring of a scanner gives) or `unsegmented` (not flat).
+  std::optional<Verdict> localPlane(const SurfacePoint& sp, SurfaceModel& local) const {
+    const double r = std::max(footprint_m_, p_.surface.normal_radius_m);
+    const std::vector<int> near = sa_->radius(sp.position, r);
+    if (near.size() < 4) {
+      return Verdict{"sparse", fmt2("only %.0f scan points within %.2f m: too sparse to fit a surface",
+                                    static_cast<double>(near.size()), r)};
+    }
+    // Beside a pipe but outside its band (its silhouette, a one-sided
+    // neighbourhood): PCA's plane there is not the surface.
+    std::size_t on_curved = 0;
+    for (int i : near) {
+      const int m = sa_->points()[static_cast<std::size_t>(i)].model;
+      on_curved += (m >= 0 && sa_->models()[static_cast<std::size_t>(m)].type != SurfaceType::Plane) ? 1 : 0;
+    }
+    if (on_curved > 0) {
+      return Verdict{"unsegmented", fmt("beside a fitted cylinder (%.0f of its neighbours) but off it",
+                                        static_cast<double>(on_curved))};
+    }
+    double rms = 0, spread = 0;
+    const bool fitted = fitPlane(sa_->points(), near, sp.normal, local.normal, local.offset, rms, &spread);
+    if (!fitted || spread < 0.25 * p_.surface.sample_voxel_m) {
+      return Verdict{"sparse", fmt("the scan points within %.2f m lie on one line (a scan ring): too sparse "
+                                   "to fit a surface",
+                                   r)};
+    }
+    // A full disc's points spread 0.5 r across each direction, a strip of
+    // width w 0.29 w: a rod or a hanger is no place for the probe.
+    if (spread < 0.2 * r) {
+      return Verdict{"edge", fmt("the scan around it is a strip about %.3f m wide, narrower than the probe "
+                                 "footprint",
+                                 spread * std::sqrt(12.0))};
+    }
+    // Flat as a plane model would be: low curvature, half the RANSAC band,
+    // and the fit agrees with the point's own normal.
+    if (sp.curvature > p_.surface.region_curvature || rms > 0.5 * p_.surface.plane_distance_m ||
+        std::abs(local.normal.dot(sp.normal)) < std::cos(p_.surface.smoothness_rad)) {
+      return Verdict{"unsegmented", sp.segment < 0 ? fmt("not part of any smooth surface region, and not flat "
+                                                         "(RMS %.4f m from its local plane)",
+                                                         rms)
+                                                   : "region " + std::to_string(sp.segment) +
+                                                         " fits neither a plane nor a cylinder, and is not flat "
+                                                         "here (RMS " +
+                                                         fmt("%.4f", rms) + " m from its local plane)"};
+    }
+    local.type = SurfaceType::Plane;
+    local.segment = sp.segment;
+    local.inliers = near.size();
+    return std::nullopt;
+  }
+
+  /// Probe needs at t (on model m, or on `local` when given): first failed check, or none.
+  std::optional<Verdict> check(Target& t, int m, const SurfaceModel* local = nullptr) const {
     const auto& pts = sa_->points();
-    const SurfaceModel* model = m >= 0 ? &sa_->models()[static_cast<std::size_t>(m)] : nullptr;
+    const SurfaceModel* model = local ? local : m >= 0 ? &sa_->models()[static_cast<std::size_t>(m)] : nullptr;
     if (model && model->type == SurfaceType::Cylinder && model->radius_m < p_.min_pipe_radius_m) {
       return Verdict{"pipe_radius", fmt2("pipe radius %.3f m is below min_pipe_radius_m %.3f", model->radius_m,
                                          p_.min_pipe_radius_m)};
@@ -334,12 +398,34 @@ class SurfaceTargets final : public TargetExtractor {
     if (fp.size() < 4) {
       return Verdict{"edge", "only " + std::to_string(fp.size()) + " scan points within the probe footprint"};
     }
+    // On a plane the probe sits where the scan is, not where the model is: a
+    // real wall bows and steps by centimetres over metres, so the target goes
+    // onto its footprint's least-squares plane (the model only segments).
+    if (!model || model->type == SurfaceType::Plane) {
+      Eigen::Vector3d n_fp;
+      double d_fp = 0, rms_fp = 0, spread_fp = 0;
+      const bool fitted = fitPlane(pts, fp, t.normal, n_fp, d_fp, rms_fp, &spread_fp);
+      // A full footprint holds pi (r / voxel)^2 >= 12 sample points: under 8
+      // the fit is a guess (on a far wall, a few rings).
+      if (!fitted || spread_fp < 0.25 * p_.surface.sample_voxel_m || fp.size() < 8) {
+        return Verdict{"sparse", fmt("the probe footprint holds %.0f scan points, fewer than 8 or on one line "
+                                     "(a scan ring): too sparse to place the probe",
+                                     static_cast<double>(fp.size()))};
+      }
+      const double off_deg = angleDeg(n_fp, t.normal);
+      if (off_deg >= 10.0) {
+        return Verdict{"rough", fmt("the probe footprint's plane is %.1f deg off the fitted surface", off_deg)};
+      }
+      t.metadata["model_normal_deg"] = fmt("%.1f", off_deg);
+      t.position -= n_fp * (n_fp.dot(t.position) - d_fp);
+      t.normal = n_fp;
+    }
     std::size_t same = 0;
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
     double sq = 0, curvature = 0;
     for (int i : fp) {
       const SurfacePoint& q = pts[static_cast<std::size_t>(i)];
-      same += (q.model == m) ? 1 : 0;
+      same += (local ? local->distance(q.position) <= p_.surface.plane_distance_m : q.model == m) ? 1 : 0;
       centroid += q.position;
       curvature = std::max(curvature, static_cast<double>(q.curvature));
       const double d = model ? model->distance(q.position) : t.normal.dot(q.position - t.position);

@@ -30,6 +30,9 @@ struct MapArgs {
   std::string crop;
   std::string origin;
   std::string origin_mode = "auto";
+  std::string up;
+  std::string transform;
+  std::string offset;
   int outlier_k = 0;
   double outlier_std = 1.0;
   int threads = 2;
@@ -101,6 +104,9 @@ int runMap(const MapArgs& a) {
     set("origin", fmt::format("{} {} {}", o[0], o[1], o[2]));
   }
   if (has("origin_mode")) set("origin_mode", a.origin_mode);
+  if (!a.up.empty()) set("up", a.up);
+  if (!a.transform.empty()) set("transform", a.transform);
+  if (!a.offset.empty()) set("offset", a.offset);
   if (a.outlier_k > 0) {
     set("outlier_k", std::to_string(a.outlier_k));
     set("outlier_std", fmt::format("{}", a.outlier_std));
@@ -143,6 +149,14 @@ int runMap(const MapArgs& a) {
     }
     std::cout << "\n";
   }
+  if (r.map && (!r.map->source_offset.isZero(0.0) || !r.map->T_map_source.isIdentity(0.0))) {
+    const auto& o = r.map->source_offset;
+    std::cout << fmt::format("  map frame: p_map = T_map_source (p_file - offset), offset {:.3f} {:.3f} {:.3f}\n",
+                             o.x(), o.y(), o.z());
+    std::cout << "  T_map_source:";
+    for (int k = 0; k < 16; ++k) std::cout << fmt::format(" {:.6g}", r.map->T_map_source(k / 4, k % 4));
+    std::cout << "\n";
+  }
   if (r.map && r.map->octree) {
     std::cout << fmt::format("  octree: {} m voxels, {} occupied, {} free, {} nodes\n",
                              r.map->resolution_m, human(get("occupied_voxels")),
@@ -180,6 +194,11 @@ const aerondt::cli::RegisterSubcommand reg("map", [](CLI::App& app, int& rc) {
                   "auto: file's origins first; given: always --origin")
       ->check(CLI::IsMember({"auto", "given"}))
       ->capture_default_str();
+  sub->add_option("--up", a->up, "the file's up axis: x, -x, y, -y, z (default), -z")
+      ->check(CLI::IsMember({"x", "-x", "y", "-y", "z", "-z"}));
+  sub->add_option("--transform", a->transform,
+                  "rigid transform after --up: \"x y z roll pitch yaw\" (m, rad), 16 numbers or a file");
+  sub->add_option("--offset", a->offset, "auto | \"X Y Z\": subtracted first (georeferenced clouds)");
   sub->add_option("--outlier-k", a->outlier_k,
                   "statistical outlier removal with this many neighbours (default: off)");
   sub->add_option("--outlier-std", a->outlier_std, "outlier threshold in std devs")

@@ -3,7 +3,9 @@
 // the MapSource "octomap_ingest", runs the TargetExtractor "surface_targets"
 // (both from the plugin registry), and writes the targets file a mission
 // reads plus CSV, a PLY with normals (CloudCompare / MeshLab), the rejected
-// candidates (CSV) and a summary of rejections per reason (printed and JSON).
+// candidates (CSV, and a PLY coloured by reason), a summary of rejections per
+// reason (printed and JSON) and, when --offset/--up/--transform moved the
+// cloud, the targets in the file's own frame (_source_frame.csv).
 #include "aerondt/core/deadline.hpp"
 #include "aerondt/interfaces/map_source.hpp"
 #include "aerondt/interfaces/target_extractor.hpp"
@@ -16,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -38,6 +41,9 @@ struct TargetsArgs {
   double resolution_m = 0.05;
   double scale = 1.0;
   std::string origin;
+  std::string up;
+  std::string transform;
+  std::string offset;
   double timeout_s = 600.0;
   std::string source = "octomap_ingest";
   std::string extractor = "surface_targets";
@@ -129,6 +135,58 @@ std::string targetsPly(const std::vector<aerondt::Target>& ts, const std::string
   return s;
 }
 
+/// A colour per rejection reason (stable: the reasons in the order the checks
+/// run, then any other in a fixed fallback).
+std::array<int, 3> reasonColour(const std::string& reason) {
+  static const std::map<std::string, std::array<int, 3>> k = {
+      {"unsegmented", {128, 128, 128}}, {"sparse", {200, 200, 200}},  {"pipe_radius", {255, 0, 255}},
+      {"inclination", {0, 0, 255}},     {"edge", {255, 160, 0}},      {"rough", {160, 80, 0}},
+      {"curvature", {255, 255, 0}},     {"standoff_blocked", {255, 0, 0}},
+      {"corridor_blocked", {150, 0, 0}}, {"no_surface", {0, 0, 0}}};
+  const auto it = k.find(reason);
+  return it != k.end() ? it->second : std::array<int, 3>{0, 200, 200};
+}
+
+/// ASCII PLY of the rejected candidates, coloured by reason (legend in the
+/// header comments), with normals and the reason as an index, so a viewer
+/// shows why each part of the scan has no target.
+std::string rejectedPly(const std::vector<aerondt::RejectedCandidate>& rs, const std::string& source) {
+  std::map<std::string, int> index;
+  for (const auto& r : rs) index.emplace(r.reason, 0);
+  int i = 0;
+  std::string legend;
+  for (auto& [reason, n] : index) {
+    n = i++;
+    const auto c = reasonColour(reason);
+    legend += fmt::format("comment reason {} = {} (rgb {} {} {})\n", n, reason, c[0], c[1], c[2]);
+  }
+  std::string s = fmt::format(
+      "ply\nformat ascii 1.0\ncomment aerondt rejected candidates from {}\n{}element vertex {}\n"
+      "property float x\nproperty float y\nproperty float z\n"
+      "property float nx\nproperty float ny\nproperty float nz\n"
+      "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty uchar reason\nend_header\n",
+      source, legend, rs.size());
+  for (const auto& r : rs) {
+    const auto c = reasonColour(r.reason);
+    s += fmt::format("{:.6f} {:.6f} {:.6f} {:.6f} {:.6f} {:.6f} {} {} {} {}\n", r.position.x(), r.position.y(),
+                     r.position.z(), r.normal.x(), r.normal.y(), r.normal.z(), c[0], c[1], c[2], index.at(r.reason));
+  }
+  return s;
+}
+
+/// The targets in the source file's frame (WorldMap::sourceFromMap), full precision.
+std::string sourceFrameCsv(const std::vector<aerondt::Target>& ts, const aerondt::WorldMap& map) {
+  const Eigen::Matrix3d R = map.T_map_source.topLeftCorner<3, 3>().inverse();
+  std::string s = "id,x,y,z,nx,ny,nz\n";
+  for (const auto& t : ts) {
+    const Eigen::Vector3d p = map.sourceFromMap(t.position);
+    const Eigen::Vector3d n = (R * t.normal).normalized();
+    s += fmt::format("{},{:.4f},{:.4f},{:.4f},{:.6f},{:.6f},{:.6f}\n", csvField(t.id), p.x(), p.y(), p.z(), n.x(),
+                     n.y(), n.z());
+  }
+  return s;
+}
+
 int runTargets(const TargetsArgs& a) {
   namespace fs = std::filesystem;
   using Clock = std::chrono::steady_clock;
@@ -146,6 +204,9 @@ int runTargets(const TargetsArgs& a) {
   setParam(mp, map_info, "resolution_m", fmt::format("{}", a.resolution_m));
   if (a.scale != 1.0) setParam(mp, map_info, "scale", fmt::format("{}", a.scale));
   if (!a.origin.empty()) setParam(mp, map_info, "origin", a.origin);
+  if (!a.up.empty()) setParam(mp, map_info, "up", a.up);
+  if (!a.transform.empty()) setParam(mp, map_info, "transform", a.transform);
+  if (!a.offset.empty()) setParam(mp, map_info, "offset", a.offset);
   setPairs(mp, map_info, a.map_params, "--map-param");
 
   aerondt::ParamSet ep;
@@ -189,10 +250,14 @@ int runTargets(const TargetsArgs& a) {
     return 1;
   }
 
-  writeTargetsFile(a.out, r.targets, a.scan);
+  const aerondt::WorldMap& wm = *map.map;
+  const bool moved = !wm.source_offset.isZero(0.0) || !wm.T_map_source.isIdentity(0.0);
+  writeTargetsFile(a.out, r.targets, a.scan, wm.source_offset, wm.T_map_source);
   writeAtomically(stem + ".csv", targetsCsv(r.targets));
   writeAtomically(stem + ".ply", targetsPly(r.targets, a.scan));
   writeAtomically(stem + "_rejected.csv", rejectedCsv(r.rejected));
+  writeAtomically(stem + "_rejected.ply", rejectedPly(r.rejected, a.scan));
+  if (moved) writeAtomically(stem + "_source_frame.csv", sourceFrameCsv(r.targets, wm));
 
   std::map<std::string, int> by_source, flagged;
   for (const auto& t : r.targets) {
@@ -213,7 +278,11 @@ int runTargets(const TargetsArgs& a) {
   j["flagged_by_source"] = flagged;
   j["rejected"] = r.rejected.size();
   j["rejected_by_reason"] = r.rejected_by_reason;
-  j["note"] = r.reason;
+  j["note"] = r.note;
+  j["source_offset"] = {wm.source_offset.x(), wm.source_offset.y(), wm.source_offset.z()};
+  nlohmann::json Tj = nlohmann::json::array();
+  for (int k = 0; k < 16; ++k) Tj.push_back(wm.T_map_source(k / 4, k % 4));
+  j["T_map_source"] = Tj;
   j["load_s"] = load_s;
   j["extract_s"] = extract_s;
   writeAtomically(stem + "_summary.json", j.dump(2) + "\n");
@@ -224,10 +293,17 @@ int runTargets(const TargetsArgs& a) {
     std::cout << fmt::format("  {:>5} from {}{}\n", n, src,
                              flagged.count(src) ? fmt::format(" ({} flagged)", flagged.at(src)) : std::string());
   }
-  if (!r.reason.empty()) std::cout << "  note: " << r.reason << "\n";
+  if (!r.note.empty()) std::cout << "  note: " << r.note << "\n";
+  if (moved) {
+    std::cout << fmt::format("  map frame: source offset {:.3f} {:.3f} {:.3f}{}\n", wm.source_offset.x(),
+                             wm.source_offset.y(), wm.source_offset.z(),
+                             wm.T_map_source.isIdentity(0.0) ? "" : ", rotated/transformed (T_map_source in the targets file)");
+  }
   std::cout << fmt::format("  {} candidates rejected:\n", r.rejected.size());
   for (const auto& [reason, n] : reasons) std::cout << fmt::format("  {:>5} {}\n", n, reason);
-  std::cout << fmt::format("  wrote {0}.csv, {0}.ply, {0}_rejected.csv, {0}_summary.json\n", stem);
+  std::cout << fmt::format("  wrote {0}.csv, {0}.ply, {0}_rejected.csv, {0}_rejected.ply (coloured by reason), "
+                           "{0}_summary.json{1}\n",
+                           stem, moved ? fmt::format(", {}_source_frame.csv", stem) : std::string());
   return 0;
 }
 
@@ -246,7 +322,13 @@ const aerondt::cli::RegisterSubcommand reg("targets", [](CLI::App& app, int& rc)
   sub->add_option("--marker-length", a->marker_length_m, "ArUco marker side in m (default 0.1)");
   sub->add_option("--resolution", a->resolution_m, "OctoMap voxel edge in m")->capture_default_str();
   sub->add_option("--scale", a->scale, "multiply coordinates on reading (0.001: the cloud is in mm)");
-  sub->add_option("--origin", a->origin, "sensor origin \"x y z\" when the file gives none");
+  sub->add_option("--origin", a->origin, "sensor origin \"x y z\" (map frame) when the file gives none");
+  sub->add_option("--up", a->up, "the file's up axis: x, -x, y, -y, z (default), -z (an RGB-D frame: y)")
+      ->check(CLI::IsMember({"x", "-x", "y", "-y", "z", "-z"}));
+  sub->add_option("--transform", a->transform,
+                  "rigid transform after --up: \"x y z roll pitch yaw\" (m, rad), 16 numbers or a file");
+  sub->add_option("--offset", a->offset,
+                  "auto | \"X Y Z\": subtracted first (georeferenced clouds); recorded in the targets file");
   sub->add_option("--timeout-s", a->timeout_s, "compute time limit, map and extraction")->capture_default_str();
   sub->add_option("--source", a->source, "MapSource component")->capture_default_str();
   sub->add_option("--extractor", a->extractor, "TargetExtractor component")->capture_default_str();

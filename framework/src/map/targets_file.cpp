@@ -42,7 +42,7 @@ class Reader {
     if (std::string_view(root->Name()) != "targets") {
       throw fail(root, std::string("root element is <") + root->Name() + ">, expected <targets>");
     }
-    checkAttributes(root, {"version", "source", "frame"});
+    checkAttributes(root, {"version", "source", "frame", "source_offset", "T_map_source"});
     if (const char* v = root->Attribute("version"); v != nullptr && std::string_view(v) != kVersion) {
       throw fail(root, std::string("<targets> version=\"") + v + "\" is not supported (expected \"" +
                            kVersion + "\")");
@@ -211,16 +211,19 @@ std::vector<Target> readTargetsFile(const std::string& path) { return Reader(pat
 
 void writeTargetsFile(const std::string& path, const std::vector<Target>& targets,
                       const std::string& source) {
+  writeTargetsFile(path, targets, source, Eigen::Vector3d::Zero(), Eigen::Matrix4d::Identity());
+}
+
+void writeTargetsFile(const std::string& path, const std::vector<Target>& targets,
+                      const std::string& source, const Eigen::Vector3d& source_offset,
+                      const Eigen::Matrix4d& T_map_source) {
   std::set<std::string> ids;
   for (const Target& t : targets) {
-    if (t.id.empty()) throw std::invalid_argument("writeTargetsFile: a target has an empty id");
-    if (!ids.insert(t.id).second) {
-      throw std::invalid_argument("writeTargetsFile: duplicate target id '" + t.id + "'");
-    }
-    if (!t.position.allFinite() || !t.normal.allFinite() || t.normal.norm() < 1e-9) {
-      throw std::invalid_argument("writeTargetsFile: target '" + t.id +
-                                  "' has a non-finite position or a zero normal");
-    }
+    AERONDT_THROW_UNLESS(!t.id.empty(), "writeTargetsFile: a target has an empty id");
+    AERONDT_THROW_UNLESS(ids.insert(t.id).second, "writeTargetsFile: duplicate target id", t.id);
+    AERONDT_THROW_UNLESS(t.position.allFinite() && t.normal.allFinite() && t.normal.norm() >= 1e-9,
+                         "writeTargetsFile: target", t.id, "position", t.position.transpose(),
+                         "normal", t.normal.transpose());
   }
 
   tinyxml2::XMLDocument doc;
@@ -229,6 +232,19 @@ void writeTargetsFile(const std::string& path, const std::vector<Target>& target
   root->SetAttribute("version", kVersion);
   root->SetAttribute("source", source.c_str());
   root->SetAttribute("frame", "world");
+  if (!source_offset.isZero(0.0) || !T_map_source.isIdentity(0.0)) {
+    // Full precision: a UTM offset needs more digits than a position.
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g", source_offset.x(), source_offset.y(),
+                  source_offset.z());
+    root->SetAttribute("source_offset", buf);
+    std::string m;
+    for (int k = 0; k < 16; ++k) {
+      std::snprintf(buf, sizeof buf, "%s%.17g", k ? " " : "", T_map_source(k / 4, k % 4));
+      m += buf;
+    }
+    root->SetAttribute("T_map_source", m.c_str());
+  }
   doc.InsertEndChild(root);
   for (const Target& t : targets) {
     tinyxml2::XMLElement* e = doc.NewElement("target");

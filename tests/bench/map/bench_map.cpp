@@ -48,6 +48,30 @@ const PointCloud* dataset(const std::string& name) {
         }
       }
     }
+  } else if (name == "rgbd" || name == "terrain") {
+    // The RGB-D frame (NaN where no return, camera at 0) and the UTM terrain,
+    // moved by its bounding-box centre first (at 5e5 / 5.4e6 m it is outside
+    // any octree, as `--offset auto` does).
+    const std::string path = aerondt::test::realDataPath(
+        name == "rgbd" ? "kinect_capture0002.pcd" : "terrain_csite2_utm.pcd");
+    if (std::filesystem::exists(path)) {
+      auto r = oi::readCloud(path, Eigen::Vector3f::Zero(), oi::OriginMode::Auto);
+      if (r.ok) {
+        c = std::make_unique<PointCloud>();
+        Eigen::AlignedBox3d box;
+        for (const auto& p : r.cloud.points) {
+          if (p.allFinite()) box.extend(p.cast<double>());
+        }
+        const Eigen::Vector3d shift =
+            name == "terrain" ? Eigen::Vector3d(box.center().x(), box.center().y(), box.min().z())
+                              : Eigen::Vector3d::Zero();
+        for (const auto& p : r.cloud.points) {
+          if (p.allFinite()) c->points.push_back((p.cast<double>() - shift).cast<float>());
+        }
+        // The airborne sensor: 100 m above the terrain's centre.
+        c->origins = {name == "terrain" ? Eigen::Vector3f(0, 0, 100) : Eigen::Vector3f::Zero()};
+      }
+    }
   } else if (name == "scan1M") {
     const char* env = std::getenv("AERONDT_BENCH_SCAN");
     if (env != nullptr && *env != '\0') {
@@ -172,6 +196,9 @@ void registerCase(const std::string& data, double res, int slow_iterations) {
 int main(int argc, char** argv) {
   registerCase("room", 0.1, 3);
   registerCase("room", 0.05, 3);
+  registerCase("rgbd", 0.05, 3);
+  registerCase("rgbd", 0.1, 3);
+  registerCase("terrain", 0.1, 1);
   // AERONDT_BENCH_SCAN_RES: resolution of the 1M case (a large world at 0.05 m
   // has ~15M nodes; octomap's stock insertion then takes many minutes)
   const char* res = std::getenv("AERONDT_BENCH_SCAN_RES");

@@ -37,6 +37,17 @@ struct WorldMap {
   PointCloud cloud;                                 ///< cleaned cloud
   std::shared_ptr<const octomap::OcTree> octree;    ///< may be null (cloud only)
   Eigen::AlignedBox3d bounds;                       ///< of known space
+  /// The frame the map is in, from the source file's coordinates:
+  /// p_map = T_map_source * (p_source - source_offset), the offset taken off
+  /// first, in double (georeferenced clouds); identity and zero when the file's
+  /// frame is the map's. A point goes back with sourceFromMap().
+  Eigen::Vector3d source_offset = Eigen::Vector3d::Zero();
+  Eigen::Matrix4d T_map_source = Eigen::Matrix4d::Identity();
+
+  [[nodiscard]] Eigen::Vector3d sourceFromMap(const Eigen::Vector3d& p_map) const {
+    const Eigen::Vector4d q = T_map_source.inverse() * p_map.homogeneous();
+    return q.head<3>() / q.w() + source_offset;
+  }
 };
 
 }  // namespace aerondt
