@@ -399,26 +399,31 @@ class SurfaceTargets final : public TargetExtractor {
       return Verdict{"edge", "only " + std::to_string(fp.size()) + " scan points within the probe footprint"};
     }
     // On a plane the probe sits where the scan is, not where the model is: a
-    // real wall bows and steps by centimetres over metres, so the target goes
-    // onto its footprint's least-squares plane (the model only segments).
+    // real wall bows and steps by centimetres over metres, so the target
+    // moves along the normal to its footprint's centroid.
     if (!model || model->type == SurfaceType::Plane) {
       Eigen::Vector3d n_fp;
       double d_fp = 0, rms_fp = 0, spread_fp = 0;
       const bool fitted = fitPlane(pts, fp, t.normal, n_fp, d_fp, rms_fp, &spread_fp);
-      // A full footprint holds pi (r / voxel)^2 >= 12 sample points: under 8
-      // the fit is a guess (on a far wall, a few rings).
-      if (!fitted || spread_fp < 0.25 * p_.surface.sample_voxel_m || fp.size() < 8) {
-        return Verdict{"sparse", fmt("the probe footprint holds %.0f scan points, fewer than 8 or on one line "
-                                     "(a scan ring): too sparse to place the probe",
+      if (!fitted || spread_fp < 0.25 * p_.surface.sample_voxel_m) {
+        return Verdict{"sparse", fmt("the probe footprint's %.0f sample points lie on one line (a scan ring): "
+                                     "too sparse to place the probe",
                                      static_cast<double>(fp.size()))};
       }
+      // The model's normal is the better estimate (thousands of points, not a
+      // dozen); the footprint says only where the surface is along it.
       const double off_deg = angleDeg(n_fp, t.normal);
       if (off_deg >= 10.0) {
         return Verdict{"rough", fmt("the probe footprint's plane is %.1f deg off the fitted surface", off_deg)};
       }
       t.metadata["model_normal_deg"] = fmt("%.1f", off_deg);
-      t.position -= n_fp * (n_fp.dot(t.position) - d_fp);
-      t.normal = n_fp;
+      Eigen::Vector3d c_fp = Eigen::Vector3d::Zero();
+      for (int i : fp) c_fp += pts[static_cast<std::size_t>(i)].position;
+      c_fp /= static_cast<double>(fp.size());
+      // Within the model's band: farther, the footprint is another surface.
+      const double shift = std::clamp(t.normal.dot(c_fp - t.position), -0.5 * p_.surface.plane_distance_m,
+                                      0.5 * p_.surface.plane_distance_m);
+      t.position += t.normal * shift;
     }
     std::size_t same = 0;
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
