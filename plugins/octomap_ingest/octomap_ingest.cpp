@@ -14,6 +14,7 @@
 #include <chrono>
 #include <exception>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <thread>
 
@@ -253,24 +254,29 @@ MapLoadResult OctomapIngest::load(const std::string& path, const Deadline& deadl
   MapLoadResult r;
   auto& st = r.stats;
   const ProgressFn progress = progress_in ? progress_in : [](double, const std::string&) {};
-  auto fail = [&](std::string why) {
-    r.ok = false;
-    r.reason = std::move(why);
+  // Past the checks that the file is there and readable, a failure is the
+  // content's (InvalidInput) unless said otherwise.
+  auto fail = [&](std::string why, StatusCode code = StatusCode::InvalidInput) {
+    r.status = Status(code, std::move(why));
     r.map.reset();
     return r;
   };
   auto expired = [&](const char* phase) {
-    return fail(path + ": deadline expired while " + phase + " (after " + num(secondsSince(t0)) +
-                " s)");
+    return fail(
+        path + ": deadline expired while " + phase + " (after " + num(secondsSince(t0)) + " s)",
+        StatusCode::Timeout);
   };
 
   try {
     namespace fs = std::filesystem;
     std::error_code ec;
     if (path.empty()) return fail("no map file given");
-    if (!fs::exists(path, ec)) return fail(path + ": file does not exist");
-    if (fs::is_directory(path, ec)) return fail(path + ": is a directory, not a map file");
+    if (!fs::exists(path, ec)) return fail(path + ": file does not exist", StatusCode::IoError);
+    if (fs::is_directory(path, ec))
+      return fail(path + ": is a directory, not a map file", StatusCode::IoError);
     if (fs::file_size(path, ec) == 0 || ec) return fail(path + ": file is empty (0 bytes)");
+    if (!std::ifstream(path, std::ios::binary))
+      return fail(path + ": cannot be opened for reading", StatusCode::IoError);
     const std::string ext = lower(fs::path(path).extension().string());
     const bool octree_file = ext == ".bt" || ext == ".ot";
     if (!octree_file && ext != ".pcd" && ext != ".ply")
@@ -292,12 +298,12 @@ MapLoadResult OctomapIngest::load(const std::string& path, const Deadline& deadl
       st.emplace_back("octree_nodes", double(tr.tree->size()));
       if (!config_.out_bt.empty()) {
         const std::string w = writeOctreeBinary(*tr.tree, config_.out_bt);
-        if (!w.empty()) return fail(w);
+        if (!w.empty()) return fail(w, StatusCode::IoError);
       }
       map->octree = std::move(tr.tree);
       st.emplace_back("total_s", secondsSince(t0));
       progress(1.0, "done");
-      r.ok = true;
+      r.status = Status::success();
       r.map = std::move(map);
       return r;
     }
@@ -392,20 +398,20 @@ MapLoadResult OctomapIngest::load(const std::string& path, const Deadline& deadl
         progress(0.96, "writing " + config_.out_bt);
         const auto t_write = Clock::now();
         const std::string w = writeOctreeBinary(*tree, config_.out_bt);
-        if (!w.empty()) return fail(w);
+        if (!w.empty()) return fail(w, StatusCode::IoError);
         st.emplace_back("write_s", secondsSince(t_write));
       }
       map->octree = std::move(tree);
     }
     st.emplace_back("total_s", secondsSince(t0));
     progress(1.0, "done");
-    r.ok = true;
+    r.status = Status::success();
     r.map = std::move(map);
     return r;
   } catch (const std::bad_alloc&) {
     return fail(path + ": out of memory while loading (is the cloud or resolution absurd?)");
   } catch (const std::exception& e) {
-    return fail(path + ": loading failed: " + e.what());
+    return fail(path + ": loading failed: " + e.what(), StatusCode::Internal);
   }
 }
 

@@ -1,7 +1,7 @@
 // MapSource "octomap_ingest": a scan file (.pcd, .ply) or an OctoMap (.bt,
 // .ot) -> a WorldMap with the cleaned cloud, its sensor origins and an OcTree
 // with free space ray-cast from those origins (fast_insertion.hpp). Every bad
-// input is a MapLoadResult with a reason naming the file; nothing throws from
+// input is a MapLoadResult whose status names the file; nothing throws from
 // load().
 #pragma once
 

@@ -147,16 +147,17 @@ PlanResult OmplApproachPlanner::planWithEscape(const Pose& start_pose, const Eig
   const std::string esc = "escaped " + fmtNum((via - start_pose.position).norm()) + " m to " +
                           fmtVec(via) + " (" + why + ")";
   if (!r.ok()) {
-    r.reason = r.reason + " [after: " + esc + "]";
+    r.status = Status(r.status.code(), r.status.reason() + " [after: " + esc + "]");
     return r;
   }
   trajectory::MinSnapResult out = trajectory::generateMinSnap(
       {trajectory::Waypoint{start_pose.position, yaw, std::nullopt},
        trajectory::Waypoint{via, yaw, std::nullopt}},
       config_.smooth.min_snap);
-  if (!out.ok || out.trajectory.dt_s != r.trajectory.dt_s) {
-    r.status = PlanStatus::InvalidStart;
-    r.reason = "escape trajectory: " + (out.ok ? std::string("sample rates differ") : out.reason);
+  if (!out.ok() || out.trajectory.dt_s != r.trajectory.dt_s) {
+    r.status =
+        Status::invalidStart("escape trajectory: " +
+                             (out.ok() ? std::string("sample rates differ") : out.status.reason()));
     r.trajectory = {};
     return r;
   }
@@ -166,7 +167,7 @@ PlanResult OmplApproachPlanner::planWithEscape(const Pose& start_pose, const Eig
   r.trajectory.samples = std::move(s);
   r.waypoints.insert(r.waypoints.begin(), start_pose.position);
   r.length_m += (via - start_pose.position).norm();
-  r.reason = esc;
+  r.note = esc;
   r.planning_time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }
@@ -181,21 +182,20 @@ PlanResult OmplApproachPlanner::plan(const Pose& start_pose, const Pose& goal_po
   seedOmplOnce(seed_);  // not activated (tests): the default seed
   const auto t0 = std::chrono::steady_clock::now();
   PlanResult r;
-  auto finish = [&](PlanStatus s, std::string reason) {
-    r.status = s;
-    r.reason = std::move(reason);
+  auto finish = [&](Status s) {
+    r.status = std::move(s);
     r.planning_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return r;
   };
-  if (!checker_) return finish(PlanStatus::NoMap, "no map with an octree was set");
+  if (!checker_) return finish(Status::unavailable("no map with an octree was set"));
   const Eigen::Vector3d start = start_pose.position;
   const Eigen::Vector3d goal = goal_pose.position;
   const double rad = config_.search.radius_m;
-  if (!start.allFinite()) return finish(PlanStatus::InvalidStart, "start is not finite");
-  if (!goal.allFinite()) return finish(PlanStatus::InvalidGoal, "goal is not finite");
+  if (!start.allFinite()) return finish(Status::invalidStart("start is not finite"));
+  if (!goal.allFinite()) return finish(Status::invalidGoal("goal is not finite"));
   if (!bounds_.contains(start)) {
-    return finish(PlanStatus::InvalidStart, "start " + fmtVec(start) + " is outside the map");
+    return finish(Status::invalidStart("start " + fmtVec(start) + " is outside the map"));
   }
   if (!checker_->sphereFree(start, rad)) {
     const std::string where = "start " + fmtVec(start) + " in collision: clearance " +
@@ -206,28 +206,26 @@ PlanResult OmplApproachPlanner::plan(const Pose& start_pose, const Pose& goal_po
     eo.cage_radius_m = config_.cage_radius_m;
     eo.tolerance_m = map_->octree->getResolution();
     const auto q = escapePoint(*checker_, bounds_, start, eo);
-    if (!q) return finish(PlanStatus::InvalidStart, where + ", and no straight move away frees it");
+    if (!q) return finish(Status::invalidStart(where + ", and no straight move away frees it"));
     return planWithEscape(start_pose, *q, goal_pose, deadline, where);
   }
   if (!bounds_.contains(goal)) {
-    return finish(PlanStatus::GoalOutsideMap,
-                  "goal " + fmtVec(goal) + " is outside the map " + fmtVec(bounds_.min()) + "-" +
-                      fmtVec(bounds_.max()));
+    return finish(Status::invalidGoal("goal " + fmtVec(goal) + " is outside the map " +
+                                      fmtVec(bounds_.min()) + "-" + fmtVec(bounds_.max())));
   }
   if (!checker_->sphereFree(goal, rad)) {
-    return finish(PlanStatus::InvalidGoal,
-                  "goal " + fmtVec(goal) + " in collision: clearance " +
-                      fmtNum(checker_->clearance(goal, rad)) + " m < " + fmtNum(rad) +
-                      " m (cage + margin)");
+    return finish(Status::invalidGoal("goal " + fmtVec(goal) + " in collision: clearance " +
+                                      fmtNum(checker_->clearance(goal, rad)) + " m < " +
+                                      fmtNum(rad) + " m (cage + margin)"));
   }
   if (!components_.empty()) {
     const auto ls = components_.label(start);
     const auto lg = components_.label(goal);
     if (ls != 0 && lg != 0 && ls != lg) {
-      return finish(PlanStatus::NoSolution,
-                    "goal unreachable: start and goal lie in separate free regions of the " +
-                        std::string(config_.collision.unknown_is_occupied ? "known " : "") +
-                        "map for a " + fmtNum(rad) + " m sphere");
+      return finish(Status::noSolution(
+          "goal unreachable: start and goal lie in separate free regions of the " +
+          std::string(config_.collision.unknown_is_occupied ? "known " : "") + "map for a " +
+          fmtNum(rad) + " m sphere"));
     }
   }
 
@@ -243,17 +241,16 @@ PlanResult OmplApproachPlanner::plan(const Pose& start_pose, const Pose& goal_po
       if (!lp.empty()) lp = shortenPolyline(*checker_, std::move(lp), rad);
       if (!lp.empty() && !polylineFree(*checker_, lp, rad, config_.search.recheck_step_m)) lp.clear();
     }
-    if (s.status == PlanStatus::Success) {
+    if (s.status.ok()) {
       std::vector<Eigen::Vector3d> sp = shortenPolyline(*checker_, s.path, rad);
       if (polylineFree(*checker_, sp, rad, config_.search.recheck_step_m)) s.path = std::move(sp);
     }
-    if (!lp.empty() && (s.status != PlanStatus::Success ||
-                        polylineLength(lp) < polylineLength(s.path))) {
+    if (!lp.empty() && (!s.status.ok() || polylineLength(lp) < polylineLength(s.path))) {
       path = std::move(lp);
-    } else if (s.status == PlanStatus::Success) {
+    } else if (s.status.ok()) {
       path = std::move(s.path);
     } else {
-      return finish(s.status, s.reason);
+      return finish(s.status);
     }
   }
 
@@ -264,19 +261,19 @@ PlanResult OmplApproachPlanner::plan(const Pose& start_pose, const Pose& goal_po
     st.yaw_rad = goal_pose.yaw_rad();
     r.trajectory.samples = {st};
     r.length_m = 0.0;
-    return finish(PlanStatus::Success, "");
+    return finish(Status::success());
   }
   SmoothResult sm = smoothTrajectory(*checker_, std::move(path), start_pose.yaw_rad(),
                                      goal_pose.yaw_rad(), config_.smooth, deadline);
   if (!sm.ok) {
     r.waypoints = std::move(sm.waypoints);
-    return finish(deadline.expired() ? PlanStatus::Timeout : PlanStatus::NoSolution,
-                  "trajectory: " + sm.reason);
+    return finish(Status(deadline.expired() ? StatusCode::Timeout : StatusCode::NoSolution,
+                         "trajectory: " + sm.reason));
   }
   r.waypoints = std::move(sm.waypoints);
   r.trajectory = std::move(sm.trajectory);
   r.length_m = trajectoryLength(r.trajectory);
-  return finish(PlanStatus::Success, "");
+  return finish(Status::success());
 }
 
 }  // namespace aerondt::ompl_planner

@@ -171,15 +171,14 @@ SearchResult search(const CollisionChecker& checker, const Eigen::Vector3d& star
 
   if (st != ob::PlannerStatus::EXACT_SOLUTION || !pdef->hasExactSolution()) {
     if (st == ob::PlannerStatus::APPROXIMATE_SOLUTION || pdef->hasApproximateSolution()) {
-      r.status = PlanStatus::NoSolution;
-      r.reason = "only an approximate solution (" + std::to_string(pdef->getSolutionDifference()) +
-                 " m short of the goal) within " + std::to_string(budget) + " s";
+      r.status = Status::noSolution(
+          "only an approximate solution (" + std::to_string(pdef->getSolutionDifference()) +
+          " m short of the goal) within " + std::to_string(budget) + " s");
     } else if (st == ob::PlannerStatus::TIMEOUT) {
-      r.status = PlanStatus::Timeout;
-      r.reason = "no path found within " + std::to_string(budget) + " s (" + o.planner + ")";
+      r.status = Status::timeout("no path found within " + std::to_string(budget) + " s (" +
+                                 o.planner + ")");
     } else {
-      r.status = PlanStatus::NoSolution;
-      r.reason = std::string("planner: ") + st.asString();
+      r.status = Status::noSolution(std::string("planner: ") + st.asString());
     }
     return r;
   }
@@ -244,13 +243,12 @@ SearchResult search(const CollisionChecker& checker, const Eigen::Vector3d& star
   }
   r.solve_time_s = seconds(t0) - r.simplify_time_s;
   if (best.empty()) {
-    r.status = PlanStatus::NoSolution;
-    r.reason = "planned path failed the dense re-check";
+    r.status = Status::noSolution("planned path failed the dense re-check");
     return r;
   }
   r.path = std::move(best);
   r.length_m = best_len;
-  r.status = PlanStatus::Success;
+  r.status = Status::success();
   return r;
 }
 

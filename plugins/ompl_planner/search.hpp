@@ -38,8 +38,7 @@ struct SearchOptions {
 };
 
 struct SearchResult {
-  PlanStatus status = PlanStatus::NoSolution;
-  std::string reason;
+  Status status = Status::noSolution("not searched");  ///< as PlanResult::status
   std::vector<Eigen::Vector3d> path;   ///< start ... goal, re-checked
   double solve_time_s = 0.0;
   double simplify_time_s = 0.0;

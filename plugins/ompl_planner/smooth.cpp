@@ -77,8 +77,8 @@ SmoothResult smoothTrajectory(const CollisionChecker& checker, std::vector<Eigen
     }
     const trajectory::MinSnapResult ms =
         trajectory::generateMinSnap(withYaw(path, yaw_start_rad, yaw_goal_rad), o.min_snap);
-    if (!ms.ok) {
-      r.reason = "minimum-snap generation failed: " + ms.reason;
+    if (!ms.ok()) {
+      r.reason = "minimum-snap generation failed: " + ms.status.reason();
       return r;
     }
     // Collect every polyline segment the trajectory leaves the free space

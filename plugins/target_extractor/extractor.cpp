@@ -86,9 +86,10 @@ class SurfaceTargets final : public TargetExtractor {
     ExtractionResult r;
     try {
       run(map, deadline, progress, r);
+    } catch (const ConfigError& e) {  // a bad side file (cameras.json, CML list)
+      r.status = Status::invalidInput(e.what());
     } catch (const std::exception& e) {
-      r.ok = false;
-      r.reason = e.what();
+      r.status = Status::internal(e.what());
     }
     for (const auto& c : r.rejected) ++r.rejected_by_reason[c.reason];
     return r;
@@ -107,7 +108,7 @@ class SurfaceTargets final : public TargetExtractor {
       report(progress, 0.0, "aruco");
       markers = detectMarkers(p_.images_dir, p_.aruco_dictionary, p_.aruco_marker_length_m);
       if (markers.images == 0) {
-        r.reason = "no readable image in " + p_.images_dir;
+        r.status = Status::invalidInput("no readable image in " + p_.images_dir);
         return;
       }
     }
@@ -115,10 +116,15 @@ class SurfaceTargets final : public TargetExtractor {
     auto scaled = [&](double f, const std::string& phase) { report(progress, 0.5 * f, phase); };
     sa_ = SurfaceAnalysis::build(map, p_.surface, deadline, scaled, error);
     if (!sa_) {
-      r.reason = error;
+      r.status = deadline.expired() ? Status::timeout(error) : Status::invalidInput(error);
       return;
     }
-    free_ = FreeSpace::make(map, p_.collision_backend, p_.unknown_is_occupied, *sa_);
+    auto free_space = FreeSpace::make(map, p_.collision_backend, p_.unknown_is_occupied, *sa_);
+    if (!free_space.ok()) {
+      r.status = free_space.status();
+      return;
+    }
+    free_ = std::move(*free_space);
     if (std::getenv("AERONDT_TARGETS_DEBUG") != nullptr) dumpModels();
     footprint_m_ = std::max(p_.footprint_radius_m, 2.0 * p_.surface.sample_voxel_m);
     // A surface voxel's box reaches up to sqrt(3) voxels off the surface it
@@ -144,7 +150,7 @@ class SurfaceTargets final : public TargetExtractor {
       }
     }
     report(progress, 1.0, "done");
-    r.ok = true;
+    r.status = Status::success();
   }
 
   void dumpModels() const {
@@ -174,8 +180,7 @@ class SurfaceTargets final : public TargetExtractor {
   }
 
   static void expired(ExtractionResult& r, const std::string& during) {
-    r.ok = false;
-    r.reason = "deadline expired while " + during;
+    r.status = Status::timeout("deadline expired while " + during);
   }
 
   /// Poisson-disk candidates over every point with a normal, each checked;
@@ -282,8 +287,8 @@ class SurfaceTargets final : public TargetExtractor {
       r.targets.push_back(std::move(accepted[k]));
     }
     if (p_.count > 0 && static_cast<std::int64_t>(r.targets.size()) < p_.count) {
-      r.reason = "only " + std::to_string(r.targets.size()) + " of the " + std::to_string(p_.count) +
-                 " requested targets are feasible";
+      r.note = "only " + std::to_string(r.targets.size()) + " of the " + std::to_string(p_.count) +
+               " requested targets are feasible";
     }
     return true;
   }

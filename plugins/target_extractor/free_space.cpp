@@ -94,27 +94,36 @@ class CheckerFreeSpace final : public FreeSpace {
 
 }  // namespace
 
-std::unique_ptr<FreeSpace> FreeSpace::make(const WorldMap& map, const std::string& backend,
-                                           bool unknown_is_occupied, const SurfaceAnalysis& surface) {
+Result<std::unique_ptr<FreeSpace>> FreeSpace::make(const WorldMap& map, const std::string& backend,
+                                                   bool unknown_is_occupied,
+                                                   const SurfaceAnalysis& surface) {
+  // The parameter's choices are validated when the component is made.
+  AERONDT_THROW_UNLESS(
+      backend == "auto" || backend == "fcl" || backend == "octree" || backend == "cloud",
+      "unknown collision_backend", backend);
+  std::unique_ptr<FreeSpace> out;
   if (backend == "cloud" || (backend == "auto" && !map.octree)) {
-    return std::make_unique<CloudFreeSpace>(surface);
+    out = std::make_unique<CloudFreeSpace>(surface);
+    return out;
   }
   if (!map.octree) {
-    throw std::invalid_argument("collision_backend \"" + backend + "\" needs an OctoMap; the map from " +
-                                map.source + " has none");
+    return Status::invalidInput("collision_backend \"" + backend +
+                                "\" needs an OctoMap; the map from " + map.source + " has none");
   }
-  if (backend == "octree") return std::make_unique<OctreeFreeSpace>(map.octree, unknown_is_occupied);
+  if (backend == "octree") {
+    out = std::make_unique<OctreeFreeSpace>(map.octree, unknown_is_occupied);
+    return out;
+  }
 #ifdef AERONDT_TARGETS_HAVE_COLLISION_CHECKER
-  if (backend == "fcl" || backend == "auto") {
-    return std::make_unique<CheckerFreeSpace>(map.octree, unknown_is_occupied);
-  }
+  out = std::make_unique<CheckerFreeSpace>(map.octree, unknown_is_occupied);  // fcl or auto
 #else
-  if (backend == "auto") return std::make_unique<OctreeFreeSpace>(map.octree, unknown_is_occupied);
   if (backend == "fcl") {
-    throw std::invalid_argument("collision_backend \"fcl\": built without aerondt::CollisionChecker");
+    return Status::unavailable(
+        "collision_backend \"fcl\": built without aerondt::CollisionChecker");
   }
+  out = std::make_unique<OctreeFreeSpace>(map.octree, unknown_is_occupied);  // auto
 #endif
-  throw std::invalid_argument("unknown collision_backend \"" + backend + "\"");
+  return out;
 }
 
 }  // namespace aerondt::target_extractor

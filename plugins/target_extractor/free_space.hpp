@@ -4,6 +4,7 @@
 // without an OctoMap).
 #pragma once
 
+#include "aerondt/core/status.hpp"
 #include "aerondt/map/world_map.hpp"
 
 #include <Eigen/Core>
@@ -24,11 +25,13 @@ class FreeSpace {
   [[nodiscard]] virtual const char* name() const = 0;
 
   /// backend: "auto" (fcl if the map has an OctoMap, else cloud), "fcl",
-  /// "octree" or "cloud". Throws std::invalid_argument if the backend needs an
-  /// OctoMap the map does not have. `surface` must outlive the result.
-  [[nodiscard]] static std::unique_ptr<FreeSpace> make(const WorldMap& map, const std::string& backend,
-                                                       bool unknown_is_occupied,
-                                                       const SurfaceAnalysis& surface);
+  /// "octree" or "cloud" (anything else is a broken precondition). InvalidInput
+  /// if the backend needs an OctoMap the map does not have, Unavailable for
+  /// "fcl" in a build without the CollisionChecker. `surface` must outlive the result.
+  [[nodiscard]] static Result<std::unique_ptr<FreeSpace>> make(const WorldMap& map,
+                                                               const std::string& backend,
+                                                               bool unknown_is_occupied,
+                                                               const SurfaceAnalysis& surface);
 };
 
 }  // namespace aerondt::target_extractor

@@ -3,6 +3,8 @@
 // PNG encoding.
 #include "aerondt/sim/camera.hpp"
 
+#include "aerondt/core/error.hpp"
+
 #include <opencv2/aruco.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -22,7 +24,7 @@ cv::aruco::PREDEFINED_DICTIONARY_NAME dictionaryByName(const std::string& n) {
       {"DICT_6X6_250", cv::aruco::DICT_6X6_250},   {"DICT_6X6_1000", cv::aruco::DICT_6X6_1000},
       {"DICT_ARUCO_ORIGINAL", cv::aruco::DICT_ARUCO_ORIGINAL}};
   auto it = names.find(n);
-  if (it == names.end()) throw std::invalid_argument("unknown ArUco dictionary '" + n + "'");
+  AERONDT_THROW_UNLESS(it != names.end(), "unknown ArUco dictionary", n);
   return it->second;
 }
 }  // namespace

@@ -1,5 +1,7 @@
 #include "aerondt/sim/lidar.hpp"
 
+#include "aerondt/core/error.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -10,25 +12,22 @@
 namespace aerondt::sim {
 
 void validate(const ScanOptions& o) {
-  auto need = [](bool ok, const std::string& what) {
-    if (!ok) throw std::invalid_argument(what);
-  };
-  need(o.points >= 100 && o.points <= 5000000,
-       "--points " + std::to_string(o.points) + ": expected 100..5000000");
-  need(std::isfinite(o.range_noise_m) && o.range_noise_m >= 0 && o.range_noise_m <= 0.5,
-       "range noise " + std::to_string(o.range_noise_m) + " m: expected 0..0.5");
-  need(std::isfinite(o.dropout) && o.dropout >= 0 && o.dropout < 0.95,
-       "dropout " + std::to_string(o.dropout) + ": expected 0 <= dropout < 0.95");
-  need(o.min_range_m >= 0 && o.max_range_m > o.min_range_m && o.max_range_m <= 1000,
-       "range limits: expected 0 <= min < max <= 1000 m");
+  AERONDT_THROW_UNLESS(o.points >= 100 && o.points <= 5000000, "--points", o.points,
+                       "(expected 100..5000000)");
+  AERONDT_THROW_UNLESS(
+      std::isfinite(o.range_noise_m) && o.range_noise_m >= 0 && o.range_noise_m <= 0.5,
+      "range noise", o.range_noise_m, "m (expected 0..0.5)");
+  AERONDT_THROW_UNLESS(std::isfinite(o.dropout) && o.dropout >= 0 && o.dropout < 0.95, "dropout",
+                       o.dropout, "(expected 0 <= dropout < 0.95)");
+  AERONDT_THROW_UNLESS(o.min_range_m >= 0 && o.max_range_m > o.min_range_m && o.max_range_m <= 1000,
+                       "range limits", o.min_range_m, o.max_range_m,
+                       "m (expected 0 <= min < max <= 1000 m)");
 }
 
 ScanResult scanWorld(const World& world, const ScanOptions& o, const Deadline& deadline,
                      const ProgressFn& progress) {
   validate(o);
-  if (world.scan_poses.empty()) {
-    throw std::invalid_argument("world '" + world.name + "' has no <scan_pose>");
-  }
+  AERONDT_THROW_UNLESS(!world.scan_poses.empty(), "world", world.name, "has no <scan_pose>");
   ScanResult r;
   r.points.reserve(static_cast<std::size_t>(o.points));
   r.first_viewpoint = world.scan_poses.front().position;

@@ -157,8 +157,8 @@ std::optional<RawNdtReading> Simulator::takeNdtReading() {
   return ndt_;
 }
 
-bool Simulator::dispenseCouplant(double volume_ml, std::string* reason) {
-  return couplant_.dispense(volume_ml, reason);
+Status Simulator::dispenseCouplant(double volume_ml) {
+  return couplant_.dispense(volume_ml);
 }
 
 GroundTruth Simulator::groundTruth() const {

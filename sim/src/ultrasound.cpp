@@ -15,20 +15,17 @@ double smoothstep(double e0, double e1, double x) {
 
 Couplant::Couplant(const VehicleParams& p) : p_(p), reservoir_ml_(p.couplant_capacity_ml) {}
 
-bool Couplant::dispense(double volume_ml, std::string* reason) {
+Status Couplant::dispense(double volume_ml) {
   if (!(volume_ml > 0.0) || volume_ml > 5.0) {
-    if (reason) *reason = "volume must be in (0, 5] ml";
-    return false;
+    return Status::invalidInput("volume " + std::to_string(volume_ml) +
+                                " ml: must be in (0, 5] ml");
   }
-  if (reservoir_ml_ <= 1e-9) {
-    if (reason) *reason = "couplant reservoir empty";
-    return false;
-  }
+  if (reservoir_ml_ <= 1e-9) return Status::unavailable("couplant reservoir empty");
+  // The last of the reservoir still counts as dispensed (less than asked).
   const double v = std::min(volume_ml, reservoir_ml_);
   reservoir_ml_ -= v;
   film_ml_ += v;
-  if (reason) *reason = v < volume_ml ? "reservoir ran out: dispensed less" : "";
-  return true;
+  return {};
 }
 
 void Couplant::update(double dt, const CouplingInputs& in) {

@@ -44,7 +44,7 @@ TEST(ThrustCalibration, RecoversCoefficientWithinOnePercent) {
     pairs.push_back(p);
   }
   const ThrustCalibration r = estimateThrustCoefficient(pairs);
-  ASSERT_TRUE(r.ok) << r.reason;
+  ASSERT_TRUE(r.ok()) << r.status.reason();
   // Noise of 5 rad/s on ~850 rad/s averaged over 750 samples: ~0.03% per
   // pair; the tilt's horizontal thrust is not balanced in this synthetic hover
   // (~0.04% of |b|). 1% is the paper-level requirement, 0.2% what the model gives.
@@ -67,22 +67,22 @@ TEST(ThrustCalibration, ExactOnNoiseFreeData) {
     }
   }
   const ThrustCalibration r = estimateThrustCoefficient(pairs);
-  ASSERT_TRUE(r.ok);
+  ASSERT_TRUE(r.ok());
   EXPECT_NEAR(r.thrust_coefficient, cf, 1e-12 * cf);
   EXPECT_NEAR(r.residual_rms_n, 0.0, 1e-9);
 }
 
 TEST(ThrustCalibration, BadDataIsAValue) {
-  EXPECT_FALSE(estimateThrustCoefficient({}).ok);
+  EXPECT_FALSE(estimateThrustCoefficient({}).ok());
   ThrustPair zero;
   zero.weight_n = Eigen::Vector3d(0, 0, 20);
-  EXPECT_FALSE(estimateThrustCoefficient({zero}).ok);
+  EXPECT_FALSE(estimateThrustCoefficient({zero}).ok());
   ThrustPair nan = zero;
   nan.rotor_term = Eigen::Vector3d(0, 0, std::nan(""));
-  EXPECT_FALSE(estimateThrustCoefficient({nan}).ok);
+  EXPECT_FALSE(estimateThrustCoefficient({nan}).ok());
   ThrustPair upside = zero;
   upside.rotor_term = Eigen::Vector3d(0, 0, -1e6);
-  EXPECT_FALSE(estimateThrustCoefficient({upside}).ok);
+  EXPECT_FALSE(estimateThrustCoefficient({upside}).ok());
   ThrustPair out;
   EXPECT_FALSE(averagePair({}, out));
 }

@@ -1,9 +1,10 @@
-# Framework unit tests (label: framework): value types, params, registry,
+# Framework unit tests (label: framework): value types, Status/Result, params, registry,
 # executor, logs, and the loader against real fixture libraries.
 add_subdirectory(fixtures)
 
 add_executable(test_framework
   test_types.cpp
+  test_status.cpp
   test_params.cpp
   test_registry.cpp
   test_executor.cpp

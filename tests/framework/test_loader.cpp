@@ -84,23 +84,24 @@ TEST_F(HostWithFixtures, FactoryThrowingInsideAPluginIsAnErrorNotACrash) {
 TEST_F(HostWithFixtures, WrongAbiNamesBothVersions) {
   const RejectedLibrary* r = rejection(loader, "b_bad_abi");
   ASSERT_NE(r, nullptr);
-  EXPECT_CONTAINS(r->reason, "ABI version mismatch");
-  EXPECT_CONTAINS(r->reason, "ABI 99");
-  EXPECT_CONTAINS(r->reason, "ABI " + std::to_string(AERONDT_PLUGIN_ABI_VERSION));
+  EXPECT_EQ(r->status.code(), StatusCode::InvalidInput);
+  EXPECT_CONTAINS(r->status.reason(), "ABI version mismatch");
+  EXPECT_CONTAINS(r->status.reason(), "ABI 99");
+  EXPECT_CONTAINS(r->status.reason(), "ABI " + std::to_string(AERONDT_PLUGIN_ABI_VERSION));
 }
 
 TEST_F(HostWithFixtures, MissingEntrySymbolIsNotAPlugin) {
   const RejectedLibrary* r = rejection(loader, "c_no_entry");
   ASSERT_NE(r, nullptr);
-  EXPECT_CONTAINS(r->reason, "not an aerondt plugin");
-  EXPECT_CONTAINS(r->reason, AERONDT_PLUGIN_ENTRY_SYMBOL);
+  EXPECT_CONTAINS(r->status.reason(), "not an aerondt plugin");
+  EXPECT_CONTAINS(r->status.reason(), AERONDT_PLUGIN_ENTRY_SYMBOL);
 }
 
 TEST_F(HostWithFixtures, ThrowingRegisterFunctionIsRolledBack) {
   const RejectedLibrary* r = rejection(loader, "d_throws");
   ASSERT_NE(r, nullptr);
-  EXPECT_CONTAINS(r->reason, "fixture_throws");
-  EXPECT_CONTAINS(r->reason, "fixture cannot find its calibration table");
+  EXPECT_CONTAINS(r->status.reason(), "fixture_throws");
+  EXPECT_CONTAINS(r->status.reason(), "fixture cannot find its calibration table");
   EXPECT_EQ(host.registry().find<NdtSensor>("HalfRegisteredSensor"), nullptr);
   EXPECT_EQ(loadedPlugin(loader, "fixture_throws"), nullptr);
 }
@@ -108,8 +109,8 @@ TEST_F(HostWithFixtures, ThrowingRegisterFunctionIsRolledBack) {
 TEST_F(HostWithFixtures, DuplicatePluginNameNamesTheFirstLibrary) {
   const RejectedLibrary* r = rejection(loader, "e_dup2");
   ASSERT_NE(r, nullptr);
-  EXPECT_CONTAINS(r->reason, "duplicate plugin name 'fixture_dup'");
-  EXPECT_CONTAINS(r->reason, lib("e_dup1"));
+  EXPECT_CONTAINS(r->status.reason(), "duplicate plugin name 'fixture_dup'");
+  EXPECT_CONTAINS(r->status.reason(), lib("e_dup1"));
   EXPECT_NE(host.registry().find<NdtSensor>("DupSensor1"), nullptr);
   EXPECT_EQ(host.registry().find<NdtSensor>("DupSensor2"), nullptr);
 }
@@ -117,8 +118,8 @@ TEST_F(HostWithFixtures, DuplicatePluginNameNamesTheFirstLibrary) {
 TEST_F(HostWithFixtures, DuplicateComponentRollsBackTheWholePlugin) {
   const RejectedLibrary* r = rejection(loader, "f_dup_component");
   ASSERT_NE(r, nullptr);
-  EXPECT_CONTAINS(r->reason, "duplicate NdtSensor component 'FixtureSensor'");
-  EXPECT_CONTAINS(r->reason, "'fixture_good'");
+  EXPECT_CONTAINS(r->status.reason(), "duplicate NdtSensor component 'FixtureSensor'");
+  EXPECT_CONTAINS(r->status.reason(), "'fixture_good'");
   EXPECT_EQ(host.registry().find<NdtSensor>("UniqueBeforeClash"), nullptr);
   EXPECT_EQ(host.registry().find<NdtSensor>("FixtureSensor")->plugin, "fixture_good");
 }
@@ -126,24 +127,26 @@ TEST_F(HostWithFixtures, DuplicateComponentRollsBackTheWholePlugin) {
 TEST_F(HostWithFixtures, MissingDependencyNamesTheMissingLibrary) {
   const RejectedLibrary* r = rejection(loader, "g_missing_dep");
   ASSERT_NE(r, nullptr);
-  EXPECT_CONTAINS(r->reason, "cannot load library");
-  EXPECT_CONTAINS(r->reason, "libaerondt_fixture_dep.so");
-  EXPECT_CONTAINS(r->reason, "cannot open shared object file");
+  EXPECT_CONTAINS(r->status.reason(), "cannot load library");
+  EXPECT_CONTAINS(r->status.reason(), "libaerondt_fixture_dep.so");
+  EXPECT_CONTAINS(r->status.reason(), "cannot open shared object file");
 }
 
 TEST_F(HostWithFixtures, MissingFileAndDirectoryAreReported) {
-  EXPECT_FALSE(loader.loadLibrary(kDir + "/libaerondt_plugin_nope.so"));
-  EXPECT_EQ(loader.rejected().back().reason, "file not found");
+  const Status nope = loader.loadLibrary(kDir + "/libaerondt_plugin_nope.so");
+  EXPECT_EQ(nope.code(), StatusCode::IoError);
+  EXPECT_EQ(nope.reason(), "file not found");
+  EXPECT_EQ(loader.rejected().back().status, nope);
   EXPECT_EQ(loader.rejected().back().library, kDir + "/libaerondt_plugin_nope.so");
   loader.loadAll({kDir + "/no_such_dir"});
   EXPECT_CONTAINS(loader.rejected().back().library, "no_such_dir");
-  EXPECT_CONTAINS(loader.rejected().back().reason, "does not exist");
+  EXPECT_CONTAINS(loader.rejected().back().status.reason(), "does not exist");
 }
 
 TEST_F(HostWithFixtures, SameLibraryTwiceIsLoadedOnce) {
   const auto n_loaded = loader.loaded().size();
   const auto n_rejected = loader.rejected().size();
-  EXPECT_TRUE(loader.loadLibrary(lib("a_good")));
+  EXPECT_TRUE(loader.loadLibrary(lib("a_good")).ok());
   loader.loadAll({kDir + "/./"});
   EXPECT_EQ(loader.loaded().size(), n_loaded);
   // The failing ones fail again, for the same reasons (the good ones are skipped).
@@ -164,7 +167,7 @@ TEST(Loader, GarbageFileNamedLikeAPluginIsRejected) {
   fs::remove_all(dir);
   ASSERT_EQ(l.rejected().size(), 1u);
   EXPECT_CONTAINS(l.rejected()[0].library, "libaerondt_plugin_garbage.so");
-  EXPECT_CONTAINS(l.rejected()[0].reason, "cannot load library");
+  EXPECT_CONTAINS(l.rejected()[0].status.reason(), "cannot load library");
   EXPECT_TRUE(l.loaded().empty());
 }
 
@@ -177,7 +180,7 @@ TEST(Loader, SameDirectoryGivesTheSameResultEveryTime) {
   ASSERT_EQ(a.rejected().size(), b.rejected().size());
   for (std::size_t i = 0; i < a.rejected().size(); ++i) {
     EXPECT_EQ(a.rejected()[i].library, b.rejected()[i].library);
-    EXPECT_EQ(a.rejected()[i].reason, b.rejected()[i].reason);
+    EXPECT_EQ(a.rejected()[i].status, b.rejected()[i].status);
   }
 }
 
@@ -199,27 +202,27 @@ TEST(Loader, StaticDescriptorsGetTheSameChecks) {
   Loader l(reg);
   auto d = validDescriptor();
   d.descriptor_size += 8;
-  EXPECT_FALSE(l.loadStatic(&d, "bigger"));
-  EXPECT_CONTAINS(l.rejected().back().reason, "layout mismatch");
-  EXPECT_CONTAINS(l.rejected().back().reason, std::to_string(d.descriptor_size));
+  EXPECT_FALSE(l.loadStatic(&d, "bigger").ok());
+  EXPECT_CONTAINS(l.rejected().back().status.reason(), "layout mismatch");
+  EXPECT_CONTAINS(l.rejected().back().status.reason(), std::to_string(d.descriptor_size));
   d = validDescriptor();
   d.descriptor_align = 1;
-  EXPECT_FALSE(l.loadStatic(&d, "unaligned"));
-  EXPECT_CONTAINS(l.rejected().back().reason, "align 1");
+  EXPECT_FALSE(l.loadStatic(&d, "unaligned").ok());
+  EXPECT_CONTAINS(l.rejected().back().status.reason(), "align 1");
   d = validDescriptor();
   d.abi_version = 0;
-  EXPECT_FALSE(l.loadStatic(&d, "old"));
-  EXPECT_CONTAINS(l.rejected().back().reason, "ABI 0");
-  EXPECT_FALSE(l.loadStatic(nullptr, "null"));
+  EXPECT_FALSE(l.loadStatic(&d, "old").ok());
+  EXPECT_CONTAINS(l.rejected().back().status.reason(), "ABI 0");
+  EXPECT_FALSE(l.loadStatic(nullptr, "null").ok());
   d = validDescriptor();
   d.register_components = nullptr;
-  EXPECT_FALSE(l.loadStatic(&d, "noreg"));
+  EXPECT_FALSE(l.loadStatic(&d, "noreg").ok());
   EXPECT_EQ(l.rejected().back().library, "noreg");
   d = validDescriptor();
-  EXPECT_TRUE(l.loadStatic(&d, "ok"));
+  EXPECT_TRUE(l.loadStatic(&d, "ok").ok());
   EXPECT_EQ(l.loaded().back().library, "ok");
-  EXPECT_FALSE(l.loadStatic(&d, "again"));  // same name
-  EXPECT_CONTAINS(l.rejected().back().reason, "already provided by ok");
+  EXPECT_FALSE(l.loadStatic(&d, "again").ok());  // same name
+  EXPECT_CONTAINS(l.rejected().back().status.reason(), "already provided by ok");
 }
 
 TEST(Loader, DefaultSearchPathReadsTheEnvironmentFirstWithoutRepeats) {

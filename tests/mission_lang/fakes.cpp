@@ -20,7 +20,7 @@ class FakePlatform final : public Platform {
   void update(double) override {}
   const Telemetry& telemetry() const override { return w_.telemetry; }
   void command(const Setpoint&) override {}
-  bool dispenseCouplant(double, std::string*) override { return true; }
+  Status dispenseCouplant(double) override { return {}; }
   std::optional<RawNdtReading> takeNdtReading() override { return std::nullopt; }
 
  private:
@@ -125,7 +125,7 @@ class WallPlanner final : public ApproachPlanner {
   void setMap(std::shared_ptr<const WorldMap>) override {}
   PlanResult plan(const Pose&, const Pose&, const Deadline&) override {
     PlanResult r;
-    r.reason = "fake";
+    r.status = Status::noSolution("fake");
     return r;
   }
   double clearance(const Eigen::Vector3d& p, double max_m) const override {
@@ -241,20 +241,20 @@ StepResult FakeRuntime::run(MissionStep& step, double timeout_s, const std::func
   for (;;) {
     advance(kTick_s);
     for (const auto& [name, g] : guards_) {
-      if (auto why = g(*this)) {
+      if (const Status why = g(*this); !why.ok()) {
         step.halt(*this);
-        return StepResult::failure("guard " + name + ": " + *why);
+        return StepResult::failure(Status(why.code(), "guard " + name + ": " + why.reason()));
       }
     }
     if (stop && stop()) {
       step.halt(*this);
-      return StepResult::failure("stopped");
+      return StepResult::failure(Status::cancelled("stopped"));
     }
     StepResult r = step.tick(*this);
-    if (r.status != StepStatus::Running) return r;
+    if (r.state != StepState::Running) return r;
     if (now_s() - t0 >= timeout_s - 1e-9) {
       step.halt(*this);
-      return StepResult::failure("timeout");
+      return StepResult::failure(Status::timeout("timeout"));
     }
   }
 }

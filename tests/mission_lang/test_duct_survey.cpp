@@ -25,7 +25,7 @@ TEST(DuctSurvey, MeasuresEveryReachableTargetAndReportsTheUnreachable) {
   const auto loaded = loadMission(AERONDT_SOURCE_DIR "/missions/duct_survey.xml", host.registry());
   std::string diags;
   for (const auto& d : loaded.diagnostics) diags += d.text() + "\n";
-  for (const auto& r : host.loader().rejected()) diags += "rejected " + r.library + ": " + r.reason + "\n";
+  for (const auto& r : host.loader().rejected()) diags += "rejected " + r.library + ": " + r.status.reason() + "\n";
   ASSERT_TRUE(loaded.ok()) << diags;
 
   const fs::path out = fs::temp_directory_path() / "aerondt_mission_lang" / "duct_survey";
@@ -46,9 +46,9 @@ TEST(DuctSurvey, MeasuresEveryReachableTargetAndReportsTheUnreachable) {
     writeReport(out.string(), r);
   };
   const FlightResult f = flyMission(*loaded.mission, host.registry(), o);
-  ASSERT_TRUE(f.ok) << f.error;
+  ASSERT_TRUE(f.ok()) << f.status;
   EXPECT_TRUE(f.simulated);
-  EXPECT_TRUE(f.outcome.completed) << f.outcome.reason;
+  EXPECT_TRUE(f.outcome.completed) << f.outcome.status;
 
   const SurveyReport rep = readReport(out.string());
   const std::size_t n = loaded.mission->targets.listed.size() + 1;

@@ -43,8 +43,8 @@ TEST_P(PlantSurvey, FliesEveryTargetWithoutCageContact) {
   o.seed = GetParam();
   o.on_report = [&](const SurveyReport& r) { writeReport(out.string(), r); };
   const FlightResult f = flyMission(*loaded.mission, host.registry(), o);
-  ASSERT_TRUE(f.ok) << f.error;
-  EXPECT_TRUE(f.outcome.completed) << f.outcome.reason;
+  ASSERT_TRUE(f.ok()) << f.status;
+  EXPECT_TRUE(f.outcome.completed) << f.outcome.status;
 
   const SurveyReport rep = readReport(out.string());
   ASSERT_EQ(rep.rows.size(), loaded.mission->targets.listed.size());

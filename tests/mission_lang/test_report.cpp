@@ -140,7 +140,7 @@ TEST(Resume, StoppedRunResumesWithoutRepeatingTargets) {
     opt.on_report = [&](const SurveyReport& r) { writeReport(dir, r); };
     MissionRunner runner(m, reg, rt, m.targets.listed, opt);
     const auto o = runner.run();
-    EXPECT_TRUE(o.success) << o.reason;
+    EXPECT_TRUE(o.ok()) << o.status;
   }
   EXPECT_EQ(world.flown_targets, (std::vector<std::string>{"T3", "T4", "T5"}));
   const SurveyReport done = readReport(dir);

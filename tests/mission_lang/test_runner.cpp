@@ -58,40 +58,42 @@ const char* kThreeTargets = R"(<Targets>
 TEST_F(RunnerTest, SequenceStopsAtTheFirstFailure) {
   const auto o = run(R"(<TestStep duration_s="1"/><TestStep outcome="fail"/><TestMeasure/>)");
   EXPECT_TRUE(o.completed);
-  EXPECT_FALSE(o.success);
+  EXPECT_FALSE(o.ok());
+  EXPECT_EQ(o.status.code(), StatusCode::Aborted);  // the step's own failure
   EXPECT_EQ(world.starts["TestStep"], 2);
   EXPECT_EQ(world.starts["TestMeasure"], 0);
-  EXPECT_NE(o.reason.find("<TestStep>: failed on purpose"), std::string::npos) << o.reason;
+  EXPECT_NE(o.status.reason().find("<TestStep>: failed on purpose"), std::string::npos) << o.status.reason();
   EXPECT_NEAR(world.clock.now_s(), 2.0, 0.05);  // two 1 s steps on the 50 Hz grid
 }
 
 TEST_F(RunnerTest, FallbackTriesAlternativesInOrder) {
   auto o = run(R"(<Fallback><TestStep outcome="fail"/><TestMeasure/><TestMove/></Fallback>)");
-  EXPECT_TRUE(o.success) << o.reason;
+  EXPECT_TRUE(o.ok()) << o.status.reason();
   EXPECT_EQ(world.starts["TestStep"], 1);
   EXPECT_EQ(world.starts["TestMeasure"], 1);
   EXPECT_EQ(world.starts["TestMove"], 0);
   o = run(R"(<Fallback><TestStep outcome="fail"/><Approach outcome="fail"/></Fallback>)");
-  EXPECT_FALSE(o.success);
-  EXPECT_NE(o.reason.find("every alternative"), std::string::npos) << o.reason;
-  EXPECT_NE(o.reason.find("failed on purpose; <Approach>: no path"), std::string::npos) << o.reason;
+  EXPECT_FALSE(o.ok());
+  EXPECT_NE(o.status.reason().find("every alternative"), std::string::npos) << o.status.reason();
+  EXPECT_NE(o.status.reason().find("failed on purpose; <Approach>: no path"), std::string::npos) << o.status.reason();
 }
 
 TEST_F(RunnerTest, RetryRunsUntilSuccessOrAttemptsExhausted) {
   auto o = run(R"(<Retry attempts="3"><FailTimes key="a" failures="2"/></Retry>)");
-  EXPECT_TRUE(o.success) << o.reason;
+  EXPECT_TRUE(o.ok()) << o.status.reason();
   EXPECT_EQ(world.starts["FailTimes"], 3);
   world.starts.clear();
   o = run(R"(<Retry attempts="2"><FailTimes key="b" failures="5"/></Retry>)");
-  EXPECT_FALSE(o.success);
+  EXPECT_FALSE(o.ok());
   EXPECT_EQ(world.starts["FailTimes"], 2);
-  EXPECT_NE(o.reason.find("failed 2 attempts"), std::string::npos) << o.reason;
+  EXPECT_NE(o.status.reason().find("failed 2 attempts"), std::string::npos) << o.status.reason();
 }
 
 TEST_F(RunnerTest, TimeoutHaltsTheRunningStepOnMissionTime) {
   const auto o = run(R"(<Timeout seconds="2.5"><TestStep duration_s="1"/><TestStep duration_s="5"/></Timeout><TestMeasure/>)");
-  EXPECT_FALSE(o.success);
-  EXPECT_NE(o.reason.find("<Timeout seconds=\"2.5\"> expired during <TestStep>"), std::string::npos) << o.reason;
+  EXPECT_FALSE(o.ok());
+  EXPECT_EQ(o.status.code(), StatusCode::Timeout);
+  EXPECT_NE(o.status.reason().find("<Timeout seconds=\"2.5\"> expired during <TestStep>"), std::string::npos) << o.status.reason();
   EXPECT_NEAR(world.clock.now_s(), 2.5, 0.03);  // one 20 ms tick of slack
   EXPECT_NE(std::find(world.log.begin(), world.log.end(), "halt:TestStep"), world.log.end());
   EXPECT_EQ(world.starts["TestMeasure"], 0);
@@ -99,12 +101,12 @@ TEST_F(RunnerTest, TimeoutHaltsTheRunningStepOnMissionTime) {
 
 TEST_F(RunnerTest, TimeoutAroundFastChildrenSucceeds) {
   const auto o = run(R"(<Timeout seconds="3"><TestStep duration_s="1"/><TestStep duration_s="1"/></Timeout>)");
-  EXPECT_TRUE(o.success) << o.reason;
+  EXPECT_TRUE(o.ok()) << o.status.reason();
 }
 
 TEST_F(RunnerTest, StepTimeoutFromMission) {
   const auto o = run(R"(<TestMove duration_s="500"/>)");  // no own timeout_s: step_timeout_s = 120
-  EXPECT_FALSE(o.success);
+  EXPECT_FALSE(o.ok());
   EXPECT_NEAR(world.clock.now_s(), 120.0, 0.05);
 }
 
@@ -112,7 +114,7 @@ TEST_F(RunnerTest, ForEachTargetSkipRecordsFailureAndGoesOn) {
   const auto o = run(std::string(kThreeTargets) + R"(
   <ForEachTarget on_failure="skip"><FailTimes key="k" failures="0"/><TestStep outcome="fail" duration_s="0.1"/></ForEachTarget>)");
   // every target fails in the TestStep; the survey still visits all of them
-  EXPECT_TRUE(o.success);
+  EXPECT_TRUE(o.ok());
   EXPECT_EQ(world.flown_targets, (std::vector<std::string>{"A", "B", "C"}));
   ASSERT_EQ(o.report.rows.size(), 3u);
   for (const auto& r : o.report.rows) {
@@ -124,7 +126,7 @@ TEST_F(RunnerTest, ForEachTargetSkipRecordsFailureAndGoesOn) {
 TEST_F(RunnerTest, ForEachTargetMeasuresAndOrdersNearest) {
   const auto o = run(std::string(kThreeTargets) + R"(
   <ForEachTarget order="nearest"><TestMeasure thickness_mm="3.1"/></ForEachTarget>)");
-  EXPECT_TRUE(o.success) << o.reason;
+  EXPECT_TRUE(o.ok()) << o.status.reason();
   EXPECT_EQ(world.flown_targets, (std::vector<std::string>{"A", "C", "B"}));  // from the origin
   ASSERT_EQ(o.report.rows.size(), 3u);
   EXPECT_EQ(o.report.rows[0].target_id, "A");  // report keeps the listed order
@@ -147,7 +149,7 @@ TEST_F(RunnerTest, OptimizedOrderVisitsEveryTargetOnce) {
 TEST_F(RunnerTest, ForEachTargetAbortSkipsTheRest) {
   const auto o = run(std::string(kThreeTargets) + R"(
   <ForEachTarget on_failure="abort"><FailTimes key="x" failures="2"/><TestMeasure/></ForEachTarget>)");
-  EXPECT_FALSE(o.success);
+  EXPECT_FALSE(o.ok());
   EXPECT_TRUE(o.aborted);
   EXPECT_EQ(world.flown_targets, (std::vector<std::string>{"A"}));
   EXPECT_EQ(row(o, "A").status, TargetStatus::Failed);
@@ -158,7 +160,7 @@ TEST_F(RunnerTest, ForEachTargetAbortSkipsTheRest) {
 TEST_F(RunnerTest, ForEachTargetRetryRepeatsATarget) {
   const auto o = run(std::string(kThreeTargets) + R"(
   <ForEachTarget on_failure="retry" attempts="3"><FailTimes key="r" failures="2"/><TestMeasure/></ForEachTarget>)");
-  EXPECT_TRUE(o.success) << o.reason;
+  EXPECT_TRUE(o.ok()) << o.status.reason();
   EXPECT_EQ(row(o, "A").status, TargetStatus::Measured);
   EXPECT_EQ(row(o, "A").attempts, 3);  // failed twice, then measured
   EXPECT_EQ(row(o, "B").attempts, 1);
@@ -174,7 +176,7 @@ TEST_F(RunnerTest, FailedApproachMeansUnreachableAndIsNotFatal) {
   <ForEachTarget><Fallback><Call procedure="inspect"/><Sequence><Approach/><TestMeasure/></Sequence></Fallback></ForEachTarget>
   <ForEachTarget><Approach outcome="fail"/><TestMeasure/></ForEachTarget>)");
   // the second survey: every approach fails -> unreachable rows, mission goes on
-  EXPECT_TRUE(o.success) << o.reason;
+  EXPECT_TRUE(o.ok()) << o.status.reason();
   EXPECT_EQ(row(o, "A").status, TargetStatus::Unreachable);
   EXPECT_NE(row(o, "A").reason.find("no path"), std::string::npos);
 }
@@ -224,7 +226,7 @@ TEST_F(RunnerTest, MinClearanceLetsAStepThatStartsTooCloseMoveAwayNotCloser) {
   const auto away = run(R"(<Planner component="fake_planner"/>
   <Guards><MinClearance distance_m="0.25"/></Guards>
   <TestMove velocity="-0.1 0 0" duration_s="2"/>)");
-  EXPECT_TRUE(away.success) << away.reason;
+  EXPECT_TRUE(away.ok()) << away.status.reason();
   EXPECT_NEAR(world.telemetry.pose.position.x(), 1.65, 0.01);
   // Starting too close and coming 2 cm closer breaches; so does a step that
   // starts clear and comes within the limit.
@@ -232,16 +234,16 @@ TEST_F(RunnerTest, MinClearanceLetsAStepThatStartsTooCloseMoveAwayNotCloser) {
   const auto closer = run(R"(<Planner component="fake_planner"/>
   <Guards><MinClearance distance_m="0.25"/></Guards>
   <TestMove velocity="0.05 0 0" duration_s="2"/>)");
-  EXPECT_FALSE(closer.success);
-  EXPECT_NE(closer.reason.find("it started at 0.15 m, inside the limit, and came closer"),
-            std::string::npos) << closer.reason;
+  EXPECT_FALSE(closer.ok());
+  EXPECT_NE(closer.status.reason().find("it started at 0.15 m, inside the limit, and came closer"),
+            std::string::npos) << closer.status.reason();
   EXPECT_NEAR(world.telemetry.pose.position.x(), 1.87, 0.01);
   world.telemetry.pose.position = Eigen::Vector3d(1.5, 0, 1);
   const auto clear = run(R"(<Planner component="fake_planner"/>
   <Guards><MinClearance distance_m="0.25"/></Guards>
   <TestMove velocity="0.1 0 0" duration_s="5"/>)");
-  EXPECT_FALSE(clear.success);
-  EXPECT_NE(clear.reason.find("clearance 0.2"), std::string::npos) << clear.reason;
+  EXPECT_FALSE(clear.ok());
+  EXPECT_NE(clear.status.reason().find("clearance 0.2"), std::string::npos) << clear.status.reason();
   EXPECT_NEAR(world.telemetry.pose.position.x(), 1.75, 0.01);
 }
 
@@ -252,8 +254,8 @@ TEST_F(RunnerTest, ForceGuardBacksOffAndTheSurveyGoesOn) {
   <TestPush force_n="7"/>)");
   EXPECT_EQ(row(o, "A").status, TargetStatus::Failed);  // FailTimes
   EXPECT_EQ(row(o, "B").status, TargetStatus::Measured);
-  EXPECT_FALSE(o.success);  // the final 7 N push breaches the guard
-  EXPECT_NE(o.reason.find("guard <MaxForce>: contact force 7.00 N exceeds 5.00 N during <TestPush>"), std::string::npos) << o.reason;
+  EXPECT_FALSE(o.ok());  // the final 7 N push breaches the guard
+  EXPECT_NE(o.status.reason().find("guard <MaxForce>: contact force 7.00 N exceeds 5.00 N during <TestPush>"), std::string::npos) << o.status.reason();
   EXPECT_FALSE(o.aborted);  // back_off: no return home
   EXPECT_EQ(world.starts["ReturnHome"], 0);
   EXPECT_EQ(world.safe_stops, 1);
@@ -290,6 +292,7 @@ TEST_F(RunnerTest, UserStopBacksOffHoversAndWritesEverything) {
   const auto o = run(std::string(kThreeTargets) + R"(
   <ForEachTarget><TestMeasure duration_s="2"/></ForEachTarget>)", opt);
   EXPECT_TRUE(o.stopped_by_user);
+  EXPECT_EQ(o.status.code(), StatusCode::Cancelled);
   EXPECT_EQ(row(o, "A").status, TargetStatus::Measured);
   EXPECT_EQ(row(o, "B").status, TargetStatus::Failed);
   EXPECT_NE(row(o, "B").reason.find("stopped by the user"), std::string::npos);

@@ -113,9 +113,9 @@ class FakePlatform final : public Platform {
     log_->add('C', sp.t_s);
     ++commands;
   }
-  bool dispenseCouplant(double, std::string*) override {
+  Status dispenseCouplant(double) override {
     ++couplant;
-    return true;
+    return {};
   }
   [[nodiscard]] std::optional<RawNdtReading> takeNdtReading() override {
     RawNdtReading r;

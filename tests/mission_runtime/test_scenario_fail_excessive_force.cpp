@@ -20,7 +20,7 @@ TEST(ScenarioExcessiveForce, ReportsForceLimitAndBacksOff) {
   std::printf("%s", describe(r).c_str());
   const StepRecord* f = r.failed();
   ASSERT_NE(f, nullptr);
-  EXPECT_EQ(f->result.reason.rfind("force_limit", 0), 0u) << f->element << ": " << f->result.reason;
+  EXPECT_EQ(f->result.status.reason().rfind("force_limit", 0), 0u) << f->element << ": " << f->result.status.reason();
   EXPECT_EQ(r.metrics.outcome, "force_limit");
   EXPECT_TRUE(hasEvent(r, "backoff:"));
   // Off the wall, free of the magnet, at about the standoff (from the real

@@ -19,7 +19,7 @@ TEST(ScenarioMissingWall, ReportsNoContactAndBacksOff) {
   const StepRecord* f = r.failed();
   ASSERT_NE(f, nullptr);
   EXPECT_EQ(f->element, "MoveForward");
-  EXPECT_EQ(f->result.reason.rfind("no_contact", 0), 0u) << f->result.reason;
+  EXPECT_EQ(f->result.status.reason().rfind("no_contact", 0), 0u) << f->result.status.reason();
   EXPECT_EQ(r.metrics.outcome, "no_contact");
   EXPECT_TRUE(hasEvent(r, "backoff: MoveForward: no_contact"));
   // Backed off: the probe tip back at the 0.5 m standoff (tolerance: the

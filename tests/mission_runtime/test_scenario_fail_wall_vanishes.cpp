@@ -25,7 +25,7 @@ TEST(ScenarioWallVanishes, ReportsContactLostAndBacksOff) {
   std::printf("%s", describe(r).c_str());
   const StepRecord* f = r.failed();
   ASSERT_NE(f, nullptr);
-  EXPECT_EQ(f->result.reason.rfind("contact_lost", 0), 0u) << f->element << ": " << f->result.reason;
+  EXPECT_EQ(f->result.status.reason().rfind("contact_lost", 0), 0u) << f->element << ": " << f->result.status.reason();
   EXPECT_EQ(r.metrics.outcome, "contact_lost");
   EXPECT_TRUE(hasEvent(r, "contact: contact at"));
   EXPECT_TRUE(hasEvent(r, "backoff:"));

@@ -55,8 +55,8 @@ Flight fly(unsigned seed, const std::string& prefix = "paper_seed") {
 void expectMetTargets(const Flight& run) {
   const ScenarioResult& r = run.r;
   const auto& m = run.m();
-  ASSERT_TRUE(m.ok) << m.reason;
-  ASSERT_TRUE(r.allSucceeded()) << (r.failed() ? r.failed()->element + ": " + r.failed()->result.reason : "");
+  ASSERT_TRUE(m.ok()) << m.status.reason();
+  ASSERT_TRUE(r.allSucceeded()) << (r.failed() ? r.failed()->element + ": " + r.failed()->result.status.reason() : "");
   EXPECT_EQ(m.outcome, "success");
   ASSERT_EQ(m.targets.size(), 1u);
   // Tracking over the whole procedure no worse than the paper's flight 1.

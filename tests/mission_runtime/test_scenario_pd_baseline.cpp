@@ -33,7 +33,7 @@ TEST(ScenarioPdBaseline, AdmittanceTracksWhereThePdBaselineFightsTheWall) {
   std::printf("admittance:\n%spd_baseline:\n%s", describe(ra).c_str(), describe(rb).c_str());
   std::printf("force RMS deviation from 2 N: admittance %.3f N, pd_baseline %.3f N\n",
               forceRms(ra.metrics), forceRms(rb.metrics));
-  ASSERT_TRUE(ra.metrics.ok && rb.metrics.ok);
+  ASSERT_TRUE(ra.metrics.ok() && rb.metrics.ok());
   ASSERT_TRUE(ra.summary.measured);
   // Contact axis tracking: the baseline's p_r - p during contact is the full
   // goal depth (force_n / (m Kp_x) = 6 cm), the admittance's a few mm; over

@@ -103,7 +103,7 @@ TEST(Metrics, KnownAnswersFromSyntheticFiles) {
   writeCsv(dir + "/truth.csv", FlightRecorder::truthColumns(), s.truth);
   writeEvents(dir, false);
   const ExperimentMetrics m = writeMetrics(dir);
-  ASSERT_TRUE(m.ok) << m.reason;
+  ASSERT_TRUE(m.ok()) << m.status.reason();
   // Detach rows before 7 s carry a 0.2 m x error: 100 of the 1000 procedure rows.
   EXPECT_NEAR(m.rmse_m.x(), std::sqrt((900 * 0.01 * 0.01 + 100 * 0.2 * 0.2) / 1000.0), 1e-9);
   EXPECT_NEAR(m.rmse_m.y(), 0.02, 1e-9);
@@ -142,7 +142,7 @@ TEST(Metrics, FailureOutcomeIsTheReasonCode) {
   writeCsv(dir + "/flight.csv", FlightRecorder::flightColumns(), s.flight);
   writeEvents(dir, true);  // and no truth.csv
   const ExperimentMetrics m = computeMetrics(dir);
-  ASSERT_TRUE(m.ok) << m.reason;
+  ASSERT_TRUE(m.ok()) << m.status.reason();
   EXPECT_EQ(m.outcome, "contact_lost");
   EXPECT_EQ(m.targets.at(0).outcome_detail, "contact_lost: force 0.1 N");
   EXPECT_TRUE(std::isnan(m.detach_reconverge_s));  // no truth: no release time
@@ -152,12 +152,14 @@ TEST(Metrics, FailureOutcomeIsTheReasonCode) {
 TEST(Metrics, MissingOrBrokenFilesAreAResultNotACrash) {
   const std::string dir = dirFor("metrics_missing");
   ExperimentMetrics m = writeMetrics(dir);
-  EXPECT_FALSE(m.ok);
-  EXPECT_NE(m.reason.find("flight.csv"), std::string::npos);
+  EXPECT_FALSE(m.ok());
+  EXPECT_NE(m.status.reason().find("flight.csv"), std::string::npos);
+  EXPECT_EQ(m.status.code(), StatusCode::IoError);
   std::ofstream(dir + "/flight.csv") << "t_s,foo\n1,2\n3";
   m = computeMetrics(dir);
-  EXPECT_FALSE(m.ok);
-  EXPECT_NE(m.reason.find("missing column"), std::string::npos);
+  EXPECT_FALSE(m.ok());
+  EXPECT_NE(m.status.reason().find("missing column"), std::string::npos);
+  EXPECT_EQ(m.status.code(), StatusCode::InvalidInput);
 }
 
 }  // namespace

@@ -80,7 +80,7 @@ TEST(VehicleRuntime, RunsModulesInTheDocumentedOrderAndRates) {
   rig.log.calls.clear();
   CountingStep step(50);  // 50 ticks at 50 Hz = 1 s
   const StepResult r = rig.rt->run(step, 10.0);
-  EXPECT_EQ(r.status, StepStatus::Success);
+  EXPECT_EQ(r.state, StepState::Success);
   EXPECT_EQ(step.ticks, 50);
   // 1 s at 1 kHz: platform every tick, estimator 100 Hz, reference 50 Hz,
   // control 200 Hz (the step succeeds in the tick at t = 0.98 s).
@@ -136,20 +136,22 @@ TEST(VehicleRuntime, TimeoutGuardAndStopHaltTheStep) {
   {
     CountingStep step(-1);
     const StepResult r = rig.rt->run(step, 0.5);
-    EXPECT_EQ(r.status, StepStatus::Failure);
-    EXPECT_EQ(r.reason.rfind("timeout", 0), 0u) << r.reason;
+    EXPECT_EQ(r.state, StepState::Failure);
+    EXPECT_EQ(r.status.reason().rfind("timeout", 0), 0u) << r.status.reason();
+    EXPECT_EQ(r.status.code(), StatusCode::Timeout);
     EXPECT_EQ(step.halts, 1);
     EXPECT_NEAR(step.ticks, 25, 1);
   }
   {
     const double t0 = rig.rt->now_s();
-    rig.rt->addGuard("geofence", [t0](const MissionContext& c) -> std::optional<std::string> {
-      if (c.now_s() - t0 > 0.2) return std::string("outside the box");
-      return std::nullopt;
+    rig.rt->addGuard("geofence", [t0](const MissionContext& c) -> Status {
+      if (c.now_s() - t0 > 0.2) return Status::aborted("outside the box");
+      return {};
     });
     CountingStep step(-1);
     const StepResult r = rig.rt->run(step, 10.0);
-    EXPECT_EQ(r.reason, "guard geofence: outside the box");
+    EXPECT_EQ(r.status.reason(), "guard geofence: outside the box");
+    EXPECT_EQ(r.status.code(), StatusCode::Aborted);  // the guard's code
     EXPECT_EQ(step.halts, 1);
   }
 }
@@ -159,7 +161,8 @@ TEST(VehicleRuntime, StopRequestHaltsSafely) {
   CountingStep step(-1);
   int polls = 0;
   const StepResult r = rig.rt->run(step, 10.0, [&] { return ++polls > 100; });
-  EXPECT_EQ(r.reason, "stopped");
+  EXPECT_EQ(r.status.reason(), "stopped");
+  EXPECT_EQ(r.status.code(), StatusCode::Cancelled);
   EXPECT_EQ(step.halts, 1);
 }
 
@@ -188,10 +191,10 @@ TEST(BuiltinSteps, AreRegisteredWithTimeoutsAndUnits) {
 TEST(BuiltinSteps, FullInspectionOnAKinematicVehicle) {
   Rig rig(outDir("kinematic"));
   rig.rt->setCurrentTarget(&rig.target);
-  EXPECT_EQ(rig.run("Approach").status, StepStatus::Success);
+  EXPECT_EQ(rig.run("Approach").state, StepState::Success);
   // Standoff: tip 0.5 m off x = 2, facing +x.
   EXPECT_NEAR(rig.rt->telemetry().pose.position.x() + 0.25, 1.5, 0.05);
-  EXPECT_EQ(rig.run("PrepareContact").status, StepStatus::Success);
+  EXPECT_EQ(rig.run("PrepareContact").state, StepState::Success);
   EXPECT_EQ(rig.ctrl->bias_begin, 1);
   EXPECT_EQ(rig.ctrl->bias_end, 1);
   EXPECT_TRUE(rig.ctrl->state().admittance_enabled);
@@ -199,17 +202,17 @@ TEST(BuiltinSteps, FullInspectionOnAKinematicVehicle) {
   ParamSet rigid;
   rigid.set("mount_stiffness_npm", 0.0);
   const StepResult mf = rig.run("MoveForward", rigid);
-  ASSERT_EQ(mf.status, StepStatus::Success) << mf.reason;
+  ASSERT_EQ(mf.state, StepState::Success) << mf.status.reason();
   // Goal depth force_n / K = 2 / 30 m beyond the surface: the wall spring
   // (30 N/m) then pushes 2 N.
   EXPECT_NEAR(-rig.ctrl->state().force_estimate_world.x(), 2.0, 0.05);
   const StepResult ms = rig.run("Measure");
-  ASSERT_EQ(ms.status, StepStatus::Success) << ms.reason;
+  ASSERT_EQ(ms.state, StepState::Success) << ms.status.reason();
   EXPECT_EQ(rig.plat->couplant, 1);
   // The detach twist ends back at the standoff with the yaw restored.
   rig.ctrl->wall_x_m = 1e9;  // a kinematic vehicle has no magnet: release at once
   const StepResult dt = rig.run("Detach");
-  ASSERT_EQ(dt.status, StepStatus::Success) << dt.reason;
+  ASSERT_EQ(dt.state, StepState::Success) << dt.status.reason();
   EXPECT_NEAR(rig.rt->telemetry().pose.position.x() + 0.25, 1.5, 0.1);
   EXPECT_FALSE(rig.ctrl->state().admittance_enabled);
   const mission::TargetSummary s = rig.rt->takeTargetSummary();
@@ -220,18 +223,18 @@ TEST(BuiltinSteps, FullInspectionOnAKinematicVehicle) {
   EXPECT_LT(s.contact_yz_error_m, 1e-3);
   EXPECT_GT(s.good_stable_fraction, 0.8);
   EXPECT_DOUBLE_EQ(s.thickness_truth_mm, 3.0);
-  EXPECT_EQ(rig.run("ReturnHome").status, StepStatus::Success);
+  EXPECT_EQ(rig.run("ReturnHome").state, StepState::Success);
   EXPECT_NEAR((rig.rt->telemetry().pose.position - rig.rt->homePose().position).norm(), 0.0, 0.1);
 }
 
 TEST(BuiltinSteps, NoWallMeansNoContactAndABackOff) {
   Rig rig(outDir("nowall"), true, /*wall_x=*/1e9);
   rig.rt->setCurrentTarget(&rig.target);
-  ASSERT_EQ(rig.run("Approach").status, StepStatus::Success);
-  ASSERT_EQ(rig.run("PrepareContact").status, StepStatus::Success);
+  ASSERT_EQ(rig.run("Approach").state, StepState::Success);
+  ASSERT_EQ(rig.run("PrepareContact").state, StepState::Success);
   const StepResult r = rig.run("MoveForward");
-  EXPECT_EQ(r.status, StepStatus::Failure);
-  EXPECT_EQ(r.reason.rfind("no_contact", 0), 0u) << r.reason;
+  EXPECT_EQ(r.state, StepState::Failure);
+  EXPECT_EQ(r.status.reason().rfind("no_contact", 0), 0u) << r.status.reason();
   // Backed off: the probe tip at the standoff again.
   EXPECT_NEAR(rig.rt->telemetry().pose.position.x() + 0.25, 1.5, 0.1);
 }
@@ -239,13 +242,13 @@ TEST(BuiltinSteps, NoWallMeansNoContactAndABackOff) {
 TEST(BuiltinSteps, ExcessiveForceBacksOff) {
   Rig rig(outDir("force"));
   rig.rt->setCurrentTarget(&rig.target);
-  ASSERT_EQ(rig.run("Approach").status, StepStatus::Success);
-  ASSERT_EQ(rig.run("PrepareContact").status, StepStatus::Success);
+  ASSERT_EQ(rig.run("Approach").state, StepState::Success);
+  ASSERT_EQ(rig.run("PrepareContact").state, StepState::Success);
   ParamSet p;
   p.set("force_n", 6.0);
   p.set("max_force_n", 3.0);
   const StepResult r = rig.run("MoveForward", p);
-  EXPECT_EQ(r.reason.rfind("force_limit", 0), 0u) << r.reason;
+  EXPECT_EQ(r.status.reason().rfind("force_limit", 0), 0u) << r.status.reason();
   EXPECT_NEAR(rig.ctrl->state().force_estimate_world.x(), 0.0, 1e-9);  // off the wall
   EXPECT_GT(rig.rt->takeTargetSummary().max_force_n, 3.0);
 }
@@ -254,8 +257,8 @@ TEST(BuiltinSteps, StepsWithoutATargetFailCleanly) {
   Rig rig(outDir("notarget"));
   for (const char* e : {"Approach", "MoveForward", "Measure", "Detach"}) {
     const StepResult r = rig.run(e);
-    EXPECT_EQ(r.status, StepStatus::Failure) << e;
-    EXPECT_EQ(r.reason.rfind("no_target", 0), 0u) << r.reason;
+    EXPECT_EQ(r.state, StepState::Failure) << e;
+    EXPECT_EQ(r.status.reason().rfind("no_target", 0), 0u) << r.status.reason();
   }
 }
 

@@ -85,7 +85,7 @@ TEST(AScan, CouplingFactorDegradations) {
   Couplant gel(p);
   CouplingInputs good{true, 8.0, 2.0, 0.0};
   const double dry = couplingFactor(p, good, gel.factor());
-  ASSERT_TRUE(gel.dispense(0.2, nullptr));
+  ASSERT_TRUE(gel.dispense(0.2).ok());
   const double wet = couplingFactor(p, good, gel.factor());
   EXPECT_GT(wet, 0.95);
   EXPECT_LT(dry, 0.15);  // no couplant
@@ -123,7 +123,7 @@ TEST(AScan, CleanEchoesWithPushMagnetAndCouplantInFlight) {
   test::fly(sim, hold, 0.1);
   auto dry = sim.takeNdtReading();
   ASSERT_TRUE(dry.has_value());
-  ASSERT_TRUE(sim.dispenseCouplant(0.2, nullptr));
+  ASSERT_TRUE(sim.dispenseCouplant(0.2).ok());
   test::fly(sim, hold, 1.0);
   auto wet = sim.takeNdtReading();
   ASSERT_TRUE(wet.has_value());

@@ -33,7 +33,7 @@ TEST(HotPath, StepDoesNotAllocate) {
   SimOptions o;
   o.start_position = Eigen::Vector3d(1.72, 0, 1.5);
   Simulator sim(std::move(w), o);
-  ASSERT_TRUE(sim.dispenseCouplant(0.2, nullptr));
+  ASSERT_TRUE(sim.dispenseCouplant(0.2).ok());
   Setpoint sp;
   sp.thrust_acceleration_world = Eigen::Vector3d(2.0 / 2.3, 0, kGravity);
   for (int i = 0; i < 500; ++i) sim.step();  // warm up, touch the wall

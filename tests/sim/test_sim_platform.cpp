@@ -113,14 +113,15 @@ TEST(SimPlatform, ExposesWorldForSetEnabled) {
 
 TEST(SimPlatform, CouplantReservoirRunsOut) {
   auto p = makeSim("plant");
-  std::string why;
-  EXPECT_FALSE(p->dispenseCouplant(-1.0, &why));
-  EXPECT_FALSE(why.empty());
+  const Status bad = p->dispenseCouplant(-1.0);
+  EXPECT_EQ(bad.code(), StatusCode::InvalidInput);
+  EXPECT_FALSE(bad.reason().empty());
   int ok = 0;
-  for (int i = 0; i < 20 && p->dispenseCouplant(1.0, &why); ++i) ++ok;
+  for (int i = 0; i < 20 && p->dispenseCouplant(1.0).ok(); ++i) ++ok;
   EXPECT_EQ(ok, 10);  // 10 ml reservoir
-  EXPECT_FALSE(p->dispenseCouplant(1.0, &why));
-  EXPECT_NE(why.find("empty"), std::string::npos);
+  const Status empty = p->dispenseCouplant(1.0);
+  EXPECT_EQ(empty.code(), StatusCode::Unavailable);
+  EXPECT_NE(empty.reason().find("empty"), std::string::npos) << empty;
 }
 
 }  // namespace

@@ -35,7 +35,7 @@ std::vector<double> boundaries(const MinSnapResult& r) {
 TEST(MinSnap, PassesThroughWaypointsRestToRest) {
   const auto w = zigzag();
   const MinSnapResult r = generateMinSnap(w);
-  ASSERT_TRUE(r.ok) << r.reason;
+  ASSERT_TRUE(r.ok()) << r.status.reason();
   ASSERT_EQ(r.segment_times_s.size(), 3u);
   const auto& p = r.polynomial;
   double t = 0.0;
@@ -58,7 +58,7 @@ TEST(MinSnap, PassesThroughWaypointsRestToRest) {
 
 TEST(MinSnap, ContinuousUpToSnapAndOptimalityCondition) {
   const MinSnapResult r = generateMinSnap(zigzag());
-  ASSERT_TRUE(r.ok) << r.reason;
+  ASSERT_TRUE(r.ok()) << r.status.reason();
   const auto& p = r.polynomial;
   for (double tb : boundaries(r)) {
     // Derivatives 0..4 are shared by construction; 5 and 6 are continuous only
@@ -77,7 +77,7 @@ TEST(MinSnap, ContinuousUpToSnapAndOptimalityCondition) {
 TEST(MinSnap, LimitsRespectedAndBinding) {
   MinSnapOptions o;  // Table I: 0.5 m/s, 0.25 m/s^2
   const MinSnapResult r = generateMinSnap(zigzag(), o);
-  ASSERT_TRUE(r.ok) << r.reason;
+  ASSERT_TRUE(r.ok()) << r.status.reason();
   double vmax = 0.0, amax = 0.0;
   for (const auto& s : r.trajectory.samples) {
     vmax = std::max(vmax, s.velocity.norm());
@@ -112,7 +112,7 @@ TEST(MinSnap, RescalesWhenInitialAllocationViolates) {
   o.max_vel_mps = 0.3;
   o.max_acc_mps2 = 0.1;
   const MinSnapResult r = generateMinSnap(w, o);
-  ASSERT_TRUE(r.ok) << r.reason;
+  ASSERT_TRUE(r.ok()) << r.status.reason();
   EXPECT_GE(r.rescale_iterations, 1);
   EXPECT_LE(r.max_speed_mps, 0.3 * 1.0001);
   EXPECT_LE(r.max_acc_mps2, 0.1 * 1.0001);
@@ -127,7 +127,7 @@ TEST(MinSnap, YawTakesTheShortWayWithinRateLimit) {
   MinSnapOptions o;
   o.max_yaw_rate_radps = 0.1;
   const MinSnapResult r = generateMinSnap(w, o);
-  ASSERT_TRUE(r.ok) << r.reason;
+  ASSERT_TRUE(r.ok()) << r.status.reason();
   const double dyaw = 2 * M_PI - 6.0;
   EXPECT_NEAR(r.polynomial.evaluate(r.polynomial.duration_s(), 0)(3), 3.0 + dyaw, 1e-9);
   EXPECT_NEAR(std::remainder(r.trajectory.samples.back().yaw_rad - (-3.0), 2 * M_PI), 0.0, 1e-9);
@@ -145,7 +145,7 @@ TEST(MinSnap, FixedInnerVelocityIsHonoured) {
   auto w = zigzag();
   w[1].velocity = Eigen::Vector3d(0.2, 0.0, 0.0);
   const MinSnapResult r = generateMinSnap(w);
-  ASSERT_TRUE(r.ok) << r.reason;
+  ASSERT_TRUE(r.ok()) << r.status.reason();
   const double t1 = r.segment_times_s[0];
   EXPECT_NEAR((r.polynomial.evaluate(t1, 1).head<3>() - *w[1].velocity).norm(), 0.0, 1e-9);
   EXPECT_LE(r.max_speed_mps, 0.5 * 1.0001);
@@ -155,31 +155,31 @@ TEST(MinSnap, DuplicatesMergedAndDegenerateHold) {
   auto w = zigzag();
   w.insert(w.begin() + 1, w[0]);
   const MinSnapResult r = generateMinSnap(w);
-  ASSERT_TRUE(r.ok) << r.reason;
+  ASSERT_TRUE(r.ok()) << r.status.reason();
   EXPECT_EQ(r.segment_times_s.size(), 3u);
 
   std::vector<Waypoint> same(3);
   const MinSnapResult h = generateMinSnap(same);
-  ASSERT_TRUE(h.ok) << h.reason;
+  ASSERT_TRUE(h.ok()) << h.status.reason();
   EXPECT_EQ(h.trajectory.samples.size(), 1u);
 }
 
 TEST(MinSnap, BadInputIsAValueNotACrash) {
-  EXPECT_FALSE(generateMinSnap({}).ok);
-  EXPECT_FALSE(generateMinSnap(std::vector<Waypoint>(1)).ok);
+  EXPECT_FALSE(generateMinSnap({}).ok());
+  EXPECT_FALSE(generateMinSnap(std::vector<Waypoint>(1)).ok());
   auto w = zigzag();
   w[2].position.x() = std::nan("");
   const MinSnapResult r = generateMinSnap(w);
-  EXPECT_FALSE(r.ok);
-  EXPECT_NE(r.reason.find("waypoint 2"), std::string::npos) << r.reason;
+  EXPECT_FALSE(r.ok());
+  EXPECT_NE(r.status.reason().find("waypoint 2"), std::string::npos) << r.status.reason();
   MinSnapOptions o;
   o.max_vel_mps = 0.0;
-  EXPECT_FALSE(generateMinSnap(zigzag(), o).ok);
+  EXPECT_FALSE(generateMinSnap(zigzag(), o).ok());
   std::vector<Waypoint> far(2);
   far[1].position = {1e5, 0, 0};  // would take ~55 h at 0.5 m/s
   const MinSnapResult f = generateMinSnap(far);
-  EXPECT_FALSE(f.ok);
-  EXPECT_FALSE(f.reason.empty());
+  EXPECT_FALSE(f.ok());
+  EXPECT_FALSE(f.status.reason().empty());
 }
 
 }  // namespace

@@ -54,7 +54,8 @@ plugin::Host& host() {
 
 void warnRejected(plugin::Host& h) {
   for (const auto& r : h.loader().rejected()) {
-    std::cerr << "aerondt: warning: plugin " << r.library << " rejected: " << r.reason << "\n";
+    std::cerr << "aerondt: warning: plugin " << r.library << " rejected: " << r.status.reason()
+              << "\n";
   }
 }
 

@@ -230,8 +230,8 @@ int run(const std::vector<std::string>& files, bool simulate, const SimSetup& si
     pairs.push_back(p);
   }
   const auto r = aerondt::calibration::estimateThrustCoefficient(pairs);
-  if (!r.ok) {
-    std::cerr << "calibrate-thrust: " << r.reason << "\n";
+  if (!r.ok()) {
+    std::cerr << "calibrate-thrust: " << r.status.reason() << "\n";
     return 1;
   }
   std::printf("c_f = %.6e N/(rad/s)^2 from %zu pairs, residual %.4f N rms (%.3f%% of weight)\n",

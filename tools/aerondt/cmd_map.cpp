@@ -131,8 +131,8 @@ int runMap(const MapArgs& a) {
 
   std::map<std::string, double> s(r.stats.begin(), r.stats.end());
   auto get = [&](const char* k) { return s.count(k) ? s.at(k) : 0.0; };
-  if (!r.ok) {
-    std::cerr << "aerondt map: error: " << r.reason << "\n";
+  if (!r.ok()) {
+    std::cerr << "aerondt map: error: " << r.status.reason() << "\n";
     return 1;
   }
   std::cout << "map: " << a.scan << " -> " << a.out << "\n";

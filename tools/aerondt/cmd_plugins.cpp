@@ -94,7 +94,9 @@ void printJson(plugin::Host& h, const std::vector<std::string>& search) {
   }
   root["rejected"] = nlohmann::ordered_json::array();
   for (const auto& r : h.loader().rejected()) {
-    root["rejected"].push_back({{"library", r.library}, {"reason", r.reason}});
+    root["rejected"].push_back({{"library", r.library},
+                                {"code", aerondt::toString(r.status.code())},
+                                {"reason", r.status.reason()}});
   }
   std::cout << root.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) << "\n";
 }
@@ -135,7 +137,7 @@ void printText(plugin::Host& h, const std::vector<std::string>& search) {
     std::cout << fmt::format("\nREJECTED: {} {}\n", rejected.size(),
                              rejected.size() == 1 ? "library" : "libraries");
     for (const auto& r : rejected) {
-      std::cout << fmt::format("  {}\n      reason: {}\n", r.library, r.reason);
+      std::cout << fmt::format("  {}\n      reason: {}\n", r.library, r.status.reason());
     }
   }
 }

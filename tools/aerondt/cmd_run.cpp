@@ -168,14 +168,14 @@ int runMission(const Options& o) {
   const FlightResult flight = flyMission(m, reg, fopt);
   std::signal(SIGINT, SIG_DFL);
   printer.done();
-  if (!flight.ok) {
-    std::cerr << "aerondt run: " << flight.error << "\n";
+  if (!flight.ok()) {
+    std::cerr << "aerondt run: " << flight.status.reason() << "\n";
     return 1;
   }
   const RunOutcome& outcome = flight.outcome;
 
   const auto metrics = writeMetrics(log_dir);
-  if (!metrics.ok && !o.quiet) std::cerr << "metrics: " << metrics.reason << "\n";
+  if (!metrics.ok() && !o.quiet) std::cerr << "metrics: " << metrics.status.reason() << "\n";
   if (!o.no_plots) plot(log_dir, o.quiet);
 
   int measured = 0, unreachable = 0, failed = 0;
@@ -186,10 +186,11 @@ int runMission(const Options& o) {
   }
   std::cout << fmt::format("{}: {} of {} target(s) measured, {} failed, {} unreachable; {}\n",
                            m.name, measured, outcome.report.rows.size(), failed, unreachable,
-                           outcome.stopped_by_user ? "stopped by the user (resume with --resume " + out + ")"
-                           : outcome.aborted       ? "aborted: " + outcome.reason
-                           : outcome.success       ? "completed"
-                                                   : "completed with failure: " + outcome.reason);
+                           outcome.stopped_by_user
+                               ? "stopped by the user (resume with --resume " + out + ")"
+                           : outcome.aborted ? "aborted: " + outcome.status.reason()
+                           : outcome.ok()    ? "completed"
+                                          : "completed with failure: " + outcome.status.reason());
   std::cout << "report: " << (fs::path(out) / "report.csv").string() << ", "
             << (fs::path(out) / "report.json").string() << "\n";
   if (!report_error.empty()) {

@@ -232,8 +232,9 @@ int runTargets(const TargetsArgs& a) {
     bar.finish();
   }
   source->deactivate();
-  if (!map.ok || !map.map) {
-    std::cerr << "aerondt targets: error: " << map.reason << "\n";
+  if (!map.ok() || !map.map) {
+    std::cerr << "aerondt targets: error: "
+              << (map.ok() ? "the map source returned no map" : map.status.reason()) << "\n";
     return 1;
   }
   const auto t1 = Clock::now();
@@ -245,8 +246,8 @@ int runTargets(const TargetsArgs& a) {
   }
   extractor->deactivate();
   const auto t2 = Clock::now();
-  if (!r.ok) {
-    std::cerr << "aerondt targets: error: " << r.reason << "\n";
+  if (!r.ok()) {
+    std::cerr << "aerondt targets: error: " << r.status.reason() << "\n";
     return 1;
   }
 

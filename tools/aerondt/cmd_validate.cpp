@@ -27,8 +27,8 @@ int validate(const Options& o) {
       std::cerr << f << ": " << r.errorCount() << " error(s)\n";
       if (missing_component) {
         for (const auto& rej : host.loader().rejected())
-          std::cerr << "  note: plugin library " << rej.library << " was rejected: " << rej.reason
-                    << "\n";
+          std::cerr << "  note: plugin library " << rej.library
+                    << " was rejected: " << rej.status.reason() << "\n";
       }
       rc = 1;
       continue;
@@ -37,7 +37,7 @@ int validate(const Options& o) {
       const auto& m = *r.mission;
       int unreachable = 0;
       for (const auto& t : m.targets.listed)
-        unreachable += aerondt::mission::uninspectableReason(m, t) ? 1 : 0;
+        unreachable += aerondt::mission::checkInspectable(m, t).ok() ? 0 : 1;
       std::cout << f << ": OK (mission '" << m.name << "', " << m.targets.listed.size()
                 << " listed target(s)"
                 << (unreachable ? ", " + std::to_string(unreachable) + " not inspectable" : "")

@@ -42,13 +42,13 @@ ThrustCalibration estimateThrustCoefficient(const std::vector<ThrustPair>& pairs
   ThrustCalibration r;
   r.pairs = pairs.size();
   if (pairs.empty()) {
-    r.reason = "no data pairs";
+    r.status = Status::invalidInput("no data pairs");
     return r;
   }
   double num = 0.0, den = 0.0, weight = 0.0;
   for (const ThrustPair& p : pairs) {
     if (!p.weight_n.allFinite() || !p.rotor_term.allFinite()) {
-      r.reason = "non-finite data pair";
+      r.status = Status::invalidInput("non-finite data pair");
       return r;
     }
     num += p.weight_n.dot(p.rotor_term);
@@ -56,12 +56,13 @@ ThrustCalibration estimateThrustCoefficient(const std::vector<ThrustPair>& pairs
     weight += p.weight_n.norm();
   }
   if (!(den > 0.0)) {
-    r.reason = "rotor speeds are all zero";
+    r.status = Status::invalidInput("rotor speeds are all zero");
     return r;
   }
   r.thrust_coefficient = num / den;
   if (!(r.thrust_coefficient > 0.0)) {
-    r.reason = "non-positive thrust coefficient: rotor term opposes the weight";
+    r.status =
+        Status::invalidInput("non-positive thrust coefficient: rotor term opposes the weight");
     return r;
   }
   double ss = 0.0;
@@ -70,7 +71,7 @@ ThrustCalibration estimateThrustCoefficient(const std::vector<ThrustPair>& pairs
   }
   r.residual_rms_n = std::sqrt(ss / static_cast<double>(pairs.size()));
   r.relative_residual = r.residual_rms_n / (weight / static_cast<double>(pairs.size()));
-  r.ok = true;
+  r.status = Status::success();
   return r;
 }
 

@@ -1,5 +1,6 @@
 #include "aerondt/core/params.hpp"
 #include "aerondt/core/param_bindings.hpp"
+#include "aerondt/core/error.hpp"
 
 #include <fmt/format.h>
 
@@ -181,8 +182,9 @@ const T& getAs(const std::map<std::string, ParamValue>& m, const std::string& na
                const char* type) {
   auto it = m.find(name);
   if (it == m.end()) throw std::out_of_range("parameter '" + name + "' is not set");
-  if (const T* v = std::get_if<T>(&it->second)) return *v;
-  throw std::invalid_argument("parameter '" + name + "' is not a " + type);
+  const T* v = std::get_if<T>(&it->second);
+  AERONDT_THROW_UNLESS(v != nullptr, "parameter", name, "is not a", type);
+  return *v;
 }
 }  // namespace
 

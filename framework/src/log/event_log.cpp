@@ -2,6 +2,8 @@
 // last events before a crash are on disk.
 #include "aerondt/log/flight_log.hpp"
 
+#include "aerondt/core/error.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <cerrno>
@@ -48,10 +50,8 @@ void EventLog::writeJson(double t_s, const std::string& kind, const std::string&
   j["message"] = message;
   if (!extra_json_object.empty()) {
     nlohmann::ordered_json extra = nlohmann::ordered_json::parse(extra_json_object, nullptr, false);
-    if (extra.is_discarded() || !extra.is_object()) {
-      throw std::invalid_argument("event log: extra fields are not a JSON object: " +
-                                  extra_json_object);
-    }
+    AERONDT_THROW_UNLESS(!extra.is_discarded() && extra.is_object(),
+                         "event log: extra fields are not a JSON object:", extra_json_object);
     // The standard fields win over extras of the same name.
     for (auto it = extra.begin(); it != extra.end(); ++it) {
       if (!j.contains(it.key())) j[it.key()] = it.value();

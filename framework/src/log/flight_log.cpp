@@ -3,6 +3,8 @@
 // chunks; flush() and the destructor push everything to the OS.
 #include "aerondt/log/flight_log.hpp"
 
+#include "aerondt/core/error.hpp"
+
 #include <fmt/format.h>
 
 #include <cerrno>
@@ -31,10 +33,8 @@ FlightLog::FlightLog(const std::string& path, std::vector<std::string> columns)
     : columns_(std::move(columns)) {
   std::set<std::string> seen{"t_s"};
   for (const auto& c : columns_) {
-    if (c.empty()) throw std::invalid_argument("flight log " + path + ": empty column name");
-    if (!seen.insert(c).second) {
-      throw std::invalid_argument("flight log " + path + ": duplicate column '" + c + "'");
-    }
+    AERONDT_THROW_UNLESS(!c.empty(), "flight log", path, "has an empty column name");
+    AERONDT_THROW_UNLESS(seen.insert(c).second, "flight log", path, "duplicate column", c);
   }
   file_ = std::fopen(path.c_str(), "w");
   if (file_ == nullptr) {
@@ -61,10 +61,8 @@ FlightLog::~FlightLog() {
 }
 
 void FlightLog::row(double t_s, const std::vector<double>& values) {
-  if (values.size() != columns_.size()) {
-    throw std::invalid_argument(fmt::format("flight log row has {} values, expected {} columns",
-                                            values.size(), columns_.size()));
-  }
+  AERONDT_THROW_UNLESS(values.size() == columns_.size(), "flight log row values", values.size(),
+                       "columns", columns_.size());
   // Shortest representation that reads back to the same double.
   auto out = std::back_inserter(buffer_);
   fmt::format_to(out, "{}", t_s);

@@ -15,6 +15,8 @@
 // is unknown.
 #include "aerondt/map/collision_checker.hpp"
 
+#include "aerondt/core/error.hpp"
+
 #include <fcl/fcl.h>
 #include <fcl/geometry/octree/octree.h>
 #include <octomap/OcTree.h>
@@ -435,10 +437,10 @@ double CollisionChecker::Impl::unknownDistance(const Eigen::Vector3d& p, double 
 CollisionChecker::CollisionChecker(std::shared_ptr<const octomap::OcTree> tree,
                                    CollisionOptions options)
     : impl_(std::make_unique<Impl>()) {
-  if (!tree) throw std::invalid_argument("CollisionChecker: null octree");
-  if (!(options.occupancy_threshold > 0.0 && options.occupancy_threshold < 1.0)) {
-    throw std::invalid_argument("CollisionChecker: occupancy_threshold must be in (0, 1)");
-  }
+  AERONDT_THROW_UNLESS(tree != nullptr, "CollisionChecker needs an octree");
+  AERONDT_THROW_UNLESS(options.occupancy_threshold > 0.0 && options.occupancy_threshold < 1.0,
+                       "CollisionChecker occupancy_threshold (must be in (0, 1))",
+                       options.occupancy_threshold);
   impl_->tree = std::move(tree);
   impl_->options = options;
   impl_->fcl_tree = std::make_shared<fcl::OcTree<double>>(impl_->tree);

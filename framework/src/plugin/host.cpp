@@ -21,7 +21,7 @@ AERONDT_PLUGIN_WITH_ABI_(builtin, AERONDT_SDK_VERSION_STRING, "MissionStep",
 namespace aerondt::plugin {
 
 Host::Host(const std::vector<std::string>& dirs) : loader_(registry_) {
-  loader_.loadStatic(aerondt_plugin_descriptor_builtin(), "<builtin>");
+  (void)loader_.loadStatic(aerondt_plugin_descriptor_builtin(), "<builtin>");  // recorded if rejected
   loader_.loadAll(dirs.empty() ? Loader::defaultSearchPath() : dirs);
 }
 

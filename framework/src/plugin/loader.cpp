@@ -97,11 +97,11 @@ void Loader::loadAll(const std::vector<std::string>& dirs) {
     if (!seen_dirs.insert(dir).second) continue;
     std::error_code ec;
     if (fs::is_regular_file(dir, ec)) {  // a library given directly
-      loadLibrary(dir);
+      (void)loadLibrary(dir);               // recorded in rejected_ if it fails
       continue;
     }
     if (!fs::is_directory(dir, ec)) {
-      rejected_.push_back({dir, "plugin directory does not exist"});
+      (void)reject(dir, Status::ioError("plugin directory does not exist"));
       continue;
     }
     std::vector<std::string> files;
@@ -110,28 +110,27 @@ void Loader::loadAll(const std::vector<std::string>& dirs) {
       if (isPluginFileName(name)) files.push_back(it->path().string());
     }
     if (ec) {
-      rejected_.push_back({dir, "cannot list plugin directory: " + ec.message()});
+      (void)reject(dir, Status::ioError("cannot list plugin directory: " + ec.message()));
       continue;
     }
     std::sort(files.begin(), files.end());
-    for (const auto& f : files) loadLibrary(f);
+    for (const auto& f : files) (void)loadLibrary(f);
   }
 }
 
-bool Loader::loadLibrary(const std::string& path_in) {
+Status Loader::reject(std::string library, Status why) {
+  rejected_.push_back({std::move(library), why});
+  return why;
+}
+
+Status Loader::loadLibrary(const std::string& path_in) {
   const std::string path = normalized(path_in);
   for (const auto& p : loaded_) {
-    if (p.library == path) return true;  // same file twice on the path: once is enough
+    if (p.library == path) return {};  // same file twice on the path: once is enough
   }
   std::error_code ec;
-  if (!fs::exists(path, ec)) {
-    rejected_.push_back({path, "file not found"});
-    return false;
-  }
-  if (!fs::is_regular_file(path, ec)) {
-    rejected_.push_back({path, "not a regular file"});
-    return false;
-  }
+  if (!fs::exists(path, ec)) return reject(path, Status::ioError("file not found"));
+  if (!fs::is_regular_file(path, ec)) return reject(path, Status::ioError("not a regular file"));
   dlerror();
   void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (handle == nullptr) {
@@ -146,48 +145,44 @@ bool Loader::loadLibrary(const std::string& path_in) {
           "cannot load library (undefined symbol: built against another aerondt SDK or "
           "missing a library to link?): ";
     }
-    rejected_.push_back({path, why + e});
-    return false;
+    return reject(path, Status::ioError(why + e));
   }
   dlerror();
   void* sym = dlsym(handle, AERONDT_PLUGIN_ENTRY_SYMBOL);
   if (sym == nullptr) {
-    rejected_.push_back({path, fmt::format("not an aerondt plugin: no '{}' symbol (declare it "
-                                           "with AERONDT_PLUGIN and build with "
-                                           "aerondt_add_plugin)",
-                                           AERONDT_PLUGIN_ENTRY_SYMBOL)});
     dlclose(handle);  // none of its code was called
-    return false;
+    return reject(path, Status::invalidInput(fmt::format(
+                            "not an aerondt plugin: no '{}' symbol (declare it with AERONDT_PLUGIN "
+                            "and build with aerondt_add_plugin)",
+                            AERONDT_PLUGIN_ENTRY_SYMBOL)));
   }
   const auto entry = reinterpret_cast<aerondt_plugin_entry_fn>(sym);
   const aerondt_plugin_descriptor* d = nullptr;
   try {
     d = entry();
   } catch (const std::exception& e) {
-    rejected_.push_back({path, std::string("entry point threw: ") + e.what()});
     handles_.push_back(handle);
-    return false;
+    return reject(path, Status::invalidInput(std::string("entry point threw: ") + e.what()));
   } catch (...) {
-    rejected_.push_back({path, "entry point threw a non-standard exception"});
     handles_.push_back(handle);
-    return false;
+    return reject(path, Status::invalidInput("entry point threw a non-standard exception"));
   }
-  const bool ok = accept(d, path, handle);
+  Status ok = accept(d, path, handle);
   // Keep it mapped even when rejected after its code ran (exception objects,
   // static destructors registered with atexit may point into it).
   handles_.push_back(handle);
   return ok;
 }
 
-bool Loader::loadStatic(const aerondt_plugin_descriptor* d, const std::string& origin) {
+Status Loader::loadStatic(const aerondt_plugin_descriptor* d, const std::string& origin) {
   return accept(d, origin, nullptr);
 }
 
-bool Loader::accept(const aerondt_plugin_descriptor* d, const std::string& library,
-                    void* /*handle*/) {
+Status Loader::accept(const aerondt_plugin_descriptor* d, const std::string& library,
+                      void* /*handle*/) {
+  // Every rejection of a library that is there but not a usable plugin.
   const auto reject = [&](std::string why) {
-    rejected_.push_back({library, std::move(why)});
-    return false;
+    return this->reject(library, Status::invalidInput(std::move(why)));
   };
   if (d == nullptr) return reject("entry point returned no descriptor (null)");
   // abi_version is the first field in every ABI version, so it is safe to read
@@ -241,7 +236,7 @@ bool Loader::accept(const aerondt_plugin_descriptor* d, const std::string& libra
     return reject(fmt::format("plugin '{}' failed to register its components: {}", lp.name, error));
   }
   loaded_.push_back(std::move(lp));
-  return true;
+  return {};
 }
 
 }  // namespace aerondt::plugin

@@ -9,6 +9,8 @@
 // counts as an overrun.
 #include "aerondt/runtime/executor.hpp"
 
+#include "aerondt/core/error.hpp"
+
 #include <fmt/format.h>
 
 #include <chrono>
@@ -20,10 +22,7 @@ namespace aerondt {
 
 namespace {
 double checkedBaseRate(double hz) {
-  if (!std::isfinite(hz) || hz <= 0.0) {
-    throw std::invalid_argument(
-        fmt::format("executor base rate must be a positive finite number, got {} Hz", hz));
-  }
+  AERONDT_THROW_UNLESS(std::isfinite(hz) && hz > 0.0, "executor base rate (Hz)", hz);
   return hz;
 }
 }  // namespace
@@ -35,28 +34,22 @@ Executor::Executor(double base_rate_hz, WallClock& clock)
     : base_rate_hz_(checkedBaseRate(base_rate_hz)), wall_(&clock), t0_s_(clock.now_s()) {}
 
 void Executor::add(std::string name, double rate_hz, Task task) {
-  if (!std::isfinite(rate_hz) || rate_hz <= 0.0) {
-    throw std::invalid_argument(fmt::format(
-        "executor module '{}': rate must be a positive finite number, got {} Hz", name, rate_hz));
-  }
-  if (!task) {
-    throw std::invalid_argument(fmt::format("executor module '{}': empty task", name));
-  }
+  AERONDT_THROW_UNLESS(std::isfinite(rate_hz) && rate_hz > 0.0, "executor module", name,
+                       "rate (Hz)", rate_hz);
+  AERONDT_THROW_UNLESS(static_cast<bool>(task), "executor module", name, "has an empty task");
   const double ratio = base_rate_hz_ / rate_hz;
   const double divider = std::round(ratio);
   // Relative tolerance: rates like 1000/3 Hz are not representable exactly,
   // but anything further than 1e-9 from an integer divider is a real mismatch.
-  if (divider < 1.0 || std::abs(ratio - divider) > 1e-9 * ratio) {
-    throw std::invalid_argument(fmt::format(
-        "executor module '{}': rate {} Hz does not divide the base rate {} Hz exactly "
-        "(base/rate = {}); use a rate of base/N, e.g. {} or {} Hz",
-        name, rate_hz, base_rate_hz_, ratio, base_rate_hz_ / std::max(1.0, std::floor(ratio)),
-        base_rate_hz_ / std::max(1.0, std::ceil(ratio))));
-  }
+  AERONDT_THROW_UNLESS(
+      divider >= 1.0 && std::abs(ratio - divider) <= 1e-9 * ratio,
+      fmt::format("executor module '{}': rate {} Hz does not divide the base rate {} Hz exactly "
+                  "(base/rate = {}); use a rate of base/N, e.g. {} or {} Hz",
+                  name, rate_hz, base_rate_hz_, ratio,
+                  base_rate_hz_ / std::max(1.0, std::floor(ratio)),
+                  base_rate_hz_ / std::max(1.0, std::ceil(ratio))));
   for (const auto& m : modules_) {
-    if (m.name == name) {
-      throw std::invalid_argument(fmt::format("executor module '{}' added twice", name));
-    }
+    AERONDT_THROW_UNLESS(m.name != name, "executor module", name, "added twice");
   }
   modules_.push_back({std::move(name), static_cast<std::uint64_t>(divider), std::move(task)});
 }

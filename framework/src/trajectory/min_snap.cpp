@@ -175,10 +175,9 @@ Maxima sampledMaxima(const PiecewisePolynomial& poly, double dt_s) {
   return m;
 }
 
-MinSnapResult fail(std::string reason) {
+MinSnapResult fail(Status why) {
   MinSnapResult r;
-  r.ok = false;
-  r.reason = std::move(reason);
+  r.status = std::move(why);
   return r;
 }
 
@@ -192,16 +191,17 @@ bool finite(const Waypoint& w) {
 MinSnapResult generateMinSnap(const std::vector<Waypoint>& waypoints,
                               const MinSnapOptions& o) {
   try {
-    if (waypoints.size() < 2) return fail("need at least two waypoints");
+    if (waypoints.size() < 2) return fail(Status::invalidInput("need at least two waypoints"));
     if (!(o.max_vel_mps > 0) || !(o.max_acc_mps2 > 0) || !(o.max_yaw_rate_radps > 0) ||
         !(o.sample_dt_s > 0) || !std::isfinite(o.max_vel_mps) || !std::isfinite(o.max_acc_mps2) ||
         !std::isfinite(o.max_yaw_rate_radps) || !std::isfinite(o.sample_dt_s) ||
         o.max_rescale_iterations < 1) {
-      return fail("invalid options: limits and sample period must be positive and finite");
+      return fail(Status::invalidInput(
+          "invalid options: limits and sample period must be positive and finite"));
     }
     for (std::size_t i = 0; i < waypoints.size(); ++i) {
       if (!finite(waypoints[i])) {
-        return fail("waypoint " + std::to_string(i) + " is not finite");
+        return fail(Status::invalidInput("waypoint " + std::to_string(i) + " is not finite"));
       }
     }
 
@@ -228,8 +228,7 @@ MinSnapResult generateMinSnap(const std::vector<Waypoint>& waypoints,
       ReferenceState s;
       s.position = pb.points[0].head<3>();
       s.yaw_rad = std::remainder(pb.points[0](3), 2.0 * M_PI);
-      res.ok = true;
-      res.reason = "all waypoints coincide: hold";
+      res.status = Status::success();  // all waypoints coincide: hold
       res.trajectory.dt_s = o.sample_dt_s;
       res.trajectory.samples.push_back(s);
       return res;
@@ -248,7 +247,7 @@ MinSnapResult generateMinSnap(const std::vector<Waypoint>& waypoints,
                        kMinSegmentS});
       total += T[s];
     }
-    if (total > kMaxDurationS) return fail("trajectory longer than one hour");
+    if (total > kMaxDurationS) return fail(Status::noSolution("trajectory longer than one hour"));
 
     // Verify the maxima and rescale all times uniformly until they hold. For
     // rest-to-rest problems the optimum is covariant with a uniform time scale
@@ -259,7 +258,7 @@ MinSnapResult generateMinSnap(const std::vector<Waypoint>& waypoints,
     Maxima m;
     bool within = false;
     for (int it = 0; it < o.max_rescale_iterations; ++it) {
-      if (!solve(pb, T, poly)) return fail("minimum-snap system is singular");
+      if (!solve(pb, T, poly)) return fail(Status::noSolution("minimum-snap system is singular"));
       m = sampledMaxima(poly, o.sample_dt_s);
       const double ratio = std::max({m.speed / o.max_vel_mps, std::sqrt(m.acc / o.max_acc_mps2),
                                      m.yaw_rate / o.max_yaw_rate_radps});
@@ -267,20 +266,22 @@ MinSnapResult generateMinSnap(const std::vector<Waypoint>& waypoints,
         within = true;
         break;
       }
-      if (!(ratio > 0.0) || !std::isfinite(ratio)) return fail("degenerate trajectory");
+      if (!(ratio > 0.0) || !std::isfinite(ratio))
+        return fail(Status::noSolution("degenerate trajectory"));
       const double scale = ratio * 1.005;
       double new_total = 0.0;
       for (double& t : T) {
         t *= scale;
         new_total += t;
       }
-      if (new_total > kMaxDurationS) return fail("limits need a trajectory longer than one hour");
+      if (new_total > kMaxDurationS)
+        return fail(Status::noSolution("limits need a trajectory longer than one hour"));
       ++res.rescale_iterations;
     }
     if (!within) {
       if (m.speed > o.max_vel_mps || m.acc > o.max_acc_mps2 || m.yaw_rate > o.max_yaw_rate_radps) {
-        return fail("limits not met after " + std::to_string(o.max_rescale_iterations) +
-                    " rescalings");
+        return fail(Status::noSolution("limits not met after " +
+                                       std::to_string(o.max_rescale_iterations) + " rescalings"));
       }
     }
 
@@ -292,11 +293,12 @@ MinSnapResult generateMinSnap(const std::vector<Waypoint>& waypoints,
     const double n_samples = std::ceil(total / o.sample_dt_s - 1e-9);
     const double stretch = n_samples * o.sample_dt_s / total;
     for (double& t : T) t *= stretch;
-    if (!solve(pb, T, poly)) return fail("minimum-snap system is singular");
+    if (!solve(pb, T, poly)) return fail(Status::noSolution("minimum-snap system is singular"));
     m = sampledMaxima(poly, o.sample_dt_s);
     if (m.speed > o.max_vel_mps * 1.0001 || m.acc > o.max_acc_mps2 * 1.0001 ||
         m.yaw_rate > o.max_yaw_rate_radps * 1.0001) {
-      return fail("limits violated after rounding the duration to the sample period");
+      return fail(
+          Status::noSolution("limits violated after rounding the duration to the sample period"));
     }
 
     // Sample at the controller's reference rate.
@@ -315,7 +317,7 @@ MinSnapResult generateMinSnap(const std::vector<Waypoint>& waypoints,
       s.yaw_rad = std::remainder(p(3), 2.0 * M_PI);
       s.yaw_rate_radps = v(3);
     }
-    res.ok = true;
+    res.status = Status::success();
     res.segment_times_s = T;
     res.max_speed_mps = m.speed;
     res.max_acc_mps2 = m.acc;
@@ -323,9 +325,9 @@ MinSnapResult generateMinSnap(const std::vector<Waypoint>& waypoints,
     res.polynomial = std::move(poly);
     return res;
   } catch (const std::exception& e) {
-    return fail(std::string("internal error: ") + e.what());
+    return fail(Status::internal(std::string("internal error: ") + e.what()));
   } catch (...) {
-    return fail("internal error");
+    return fail(Status::internal("internal error"));
   }
 }
 

@@ -51,7 +51,7 @@ double threadCpuS() {
 struct QueryOutcome {
   double cpu_s = 0.0;     ///< thread CPU time (the machine may be shared)
   bool ok = false;
-  PlanStatus status = PlanStatus::NoSolution;
+  StatusCode status = StatusCode::NoSolution;
   double time_s = 0.0;
   double length_m = 0.0;  ///< polyline
   bool unsafe = false;
@@ -137,7 +137,7 @@ void BM_ApproachOurs(benchmark::State& state) {
       QueryOutcome o;
       o.cpu_s = threadCpuS() - c0;
       o.ok = r.ok();
-      o.status = r.status;
+      o.status = r.status.code();
       o.time_s = r.planning_time_s;
       o.length_m = o.ok ? ompl_planner::polylineLength(r.waypoints) : 0.0;
       o.unsafe = o.ok && trajectoryUnsafe(r, *w.truth);
@@ -165,7 +165,7 @@ void BM_ApproachOurs(benchmark::State& state) {
       std::printf("  query %zu: failed (%s) but solvable with 10 s\n", i, toString(o.status));
     } else {
       ++infeasible;
-      std::printf("  query %zu: infeasible: %s: %s\n", i, toString(r.status), r.reason.c_str());
+      std::printf("  query %zu: infeasible: %s\n", i, r.status.toString().c_str());
     }
   }
   const int feasible = solved + feasible_failed;
@@ -201,8 +201,8 @@ std::vector<QueryOutcome> runSearch(const ompl_planner::SearchOptions& so, bool 
     const auto r = ompl_planner::search(*w.truth, q.start.position, q.goal.position, so,
                                         Deadline::in(10.0));
     QueryOutcome o;
-    o.ok = r.status == PlanStatus::Success;
-    o.status = r.status;
+    o.ok = r.status.ok();
+    o.status = r.status.code();
     o.time_s = r.solve_time_s + r.simplify_time_s;
     o.length_m = o.ok ? r.length_m : 0.0;
     if (o.ok && check_raw) {

@@ -119,12 +119,12 @@ BenchMap loadPlantMap(const std::string& source_dir) {
       ps.set("resolution_m", 0.1);
       auto src = host.registry().create<MapSource>("octomap_ingest", ps);
       MapLoadResult r = src->load(path, Deadline::in(300.0), {});
-      if (r.ok && r.map && r.map->octree) {
+      if (r.ok() && r.map && r.map->octree) {
         return {r.map, path + " via octomap_ingest (" + std::to_string(r.map->resolution_m) +
                            " m voxels)"};
       }
       std::fprintf(stderr, "bench: %s: %s; using the procedural plant\n", path.c_str(),
-                   r.reason.c_str());
+                   r.status.toString().c_str());
     } else {
       std::fprintf(stderr,
                    "bench: no octomap_ingest plugin on the search path (set "

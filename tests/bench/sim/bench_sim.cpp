@@ -69,8 +69,7 @@ Simulator* pressedOnDuct(bool ndt) {
   o.start_position = Eigen::Vector3d(2.0 - 0.27 - 0.005, 0, 1.4);
   auto* sim = new Simulator(loadWorld("paper_duct"), o);
   sim->setNdtEnabled(ndt);
-  std::string why;
-  (void)sim->dispenseCouplant(0.2, &why);
+  (void)sim->dispenseCouplant(0.2);
   return sim;
 }
 

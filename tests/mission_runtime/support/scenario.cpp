@@ -61,13 +61,13 @@ Target findTarget(const sim::World& w, const std::string& id) {
 bool ScenarioResult::allSucceeded() const {
   if (steps.empty()) return false;
   for (const auto& s : steps)
-    if (s.result.status != StepStatus::Success) return false;
+    if (s.result.state != StepState::Success) return false;
   return true;
 }
 
 const StepRecord* ScenarioResult::failed() const {
   for (const auto& s : steps)
-    if (s.result.status == StepStatus::Failure) return &s;
+    if (s.result.state == StepState::Failure) return &s;
   return nullptr;
 }
 
@@ -75,7 +75,7 @@ std::string describe(const ScenarioResult& r) {
   std::ostringstream o;
   for (const auto& s : r.steps) {
     o << "  " << s.element << ": "
-      << (s.result.status == StepStatus::Success ? "ok" : "FAILED " + s.result.reason) << " (t "
+      << (s.result.state == StepState::Success ? "ok" : "FAILED " + s.result.status.reason()) << " (t "
       << s.t_end_s << " s)\n";
   }
   const auto& m = r.metrics;
@@ -134,12 +134,12 @@ ScenarioResult runInspection(const ScenarioOptions& opt) {
   mission::VehicleRuntime rt(cfg, std::move(platform), std::move(controller), std::move(ndt),
                              nullptr, nullptr);
   // Ground-truth watcher (evaluation only; returns no breach).
-  rt.addGuard("truth_watch", [&](const MissionContext&) -> std::optional<std::string> {
+  rt.addGuard("truth_watch", [&](const MissionContext&) -> Status {
     if (auto gt = rt.groundTruth()) {
       res.max_truth_force_n = std::max(res.max_truth_force_n, gt->contact_force_world_n.norm());
       res.cage_collision = res.cage_collision || gt->cage_collision;
     }
-    return std::nullopt;
+    return {};
   });
   rt.setCurrentTarget(&res.target);
 
@@ -153,7 +153,7 @@ ScenarioResult runInspection(const ScenarioOptions& opt) {
     auto step = reg.create<MissionStep>(element, p);
     const StepResult r = rt.run(*step, 120.0);
     res.steps.push_back({element, r, rt.now_s()});
-    if (r.status != StepStatus::Success) break;
+    if (r.state != StepState::Success) break;
   }
   rt.idle(1.0);  // a second of hover after the procedure, as the paper's plots end
   res.summary = rt.takeTargetSummary();

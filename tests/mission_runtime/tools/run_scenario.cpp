@@ -53,8 +53,8 @@ int main(int argc, char** argv) {
   const auto r = aerondt::test::runInspection(opt);
   for (const auto& s : r.steps) {
     std::printf("%-15s %s %s (t=%.2f s)\n", s.element.c_str(),
-                s.result.status == aerondt::StepStatus::Success ? "ok" : "FAILED",
-                s.result.reason.c_str(), s.t_end_s);
+                s.result.state == aerondt::StepState::Success ? "ok" : "FAILED",
+                s.result.status.reason().c_str(), s.t_end_s);
   }
   std::printf("%s\ncpu %.3f s, simulated %.1f s, out %s\n",
               aerondt::mission::metricsToJson(r.metrics).c_str(), r.cpu_s, r.sim_s,

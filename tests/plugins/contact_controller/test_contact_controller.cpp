@@ -402,7 +402,7 @@ PushResult pushAgainstWall(InteractionController& c, WallWorld& w, double goal_x
   trajectory::MinSnapOptions o;
   o.max_vel_mps = 0.05;
   const auto traj = trajectory::generateMinSnap(wp, o);
-  EXPECT_TRUE(traj.ok) << traj.reason;
+  EXPECT_TRUE(traj.ok()) << traj.status.reason();
   c.setTrajectory(traj.trajectory, 0.0);
   double sum = 0.0, sum2 = 0.0;
   int n = 0;

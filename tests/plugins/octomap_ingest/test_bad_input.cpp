@@ -27,11 +27,13 @@ MapLoadResult load(const std::string& path, const ParamSet& p = params()) {
   return src.load(path, Deadline::in(60.0), {});
 }
 
-void expectFailure(const MapLoadResult& r, const std::string& path, const std::string& cause) {
-  EXPECT_FALSE(r.ok);
+void expectFailure(const MapLoadResult& r, const std::string& path, const std::string& cause,
+                   StatusCode code = StatusCode::InvalidInput) {
+  EXPECT_FALSE(r.ok());
+  EXPECT_EQ(r.status.code(), code) << r.status;
   EXPECT_EQ(r.map, nullptr);
-  EXPECT_NE(r.reason.find(path), std::string::npos) << r.reason;
-  EXPECT_NE(r.reason.find(cause), std::string::npos) << r.reason;
+  EXPECT_NE(r.status.reason().find(path), std::string::npos) << r.status.reason();
+  EXPECT_NE(r.status.reason().find(cause), std::string::npos) << r.status.reason();
 }
 
 class BadInput : public ::testing::Test {
@@ -41,7 +43,7 @@ class BadInput : public ::testing::Test {
 
 TEST_F(BadInput, MissingFile) {
   const auto f = dir.file("nope.pcd");
-  expectFailure(load(f), f, "does not exist");
+  expectFailure(load(f), f, "does not exist", StatusCode::IoError);
 }
 
 TEST_F(BadInput, WrongExtension) {
@@ -78,7 +80,7 @@ TEST_F(BadInput, LyingIsDenseStillDropsNonFinitePoints) {
     const auto f = dir.file("dense.pcd");
     test::writePcd(f, pts, enc, Eigen::Vector3f::Zero(), /*is_dense=*/true);
     const MapLoadResult r = load(f);
-    ASSERT_TRUE(r.ok) << r.reason;
+    ASSERT_TRUE(r.ok()) << r.status.reason();
     EXPECT_EQ(r.map->cloud.size(), 360u);
     for (const auto& p : r.map->cloud.points) ASSERT_TRUE(p.allFinite());
     bool found = false;
@@ -132,8 +134,8 @@ TEST_F(BadInput, GarbagePly) {
   const auto f = dir.file("garbage.ply");
   test::writeText(f, "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nend_header\n1\n");
   const MapLoadResult r = load(f);
-  EXPECT_FALSE(r.ok);
-  EXPECT_NE(r.reason.find(f), std::string::npos) << r.reason;
+  EXPECT_FALSE(r.ok());
+  EXPECT_NE(r.status.reason().find(f), std::string::npos) << r.status.reason();
 }
 
 TEST_F(BadInput, GarbageOctomap) {
@@ -141,8 +143,8 @@ TEST_F(BadInput, GarbageOctomap) {
     const auto f = dir.file(name);
     test::writeText(f, "# Octomap OcTree binary file\nnonsense\n");
     const MapLoadResult r = load(f);
-    EXPECT_FALSE(r.ok);
-    EXPECT_NE(r.reason.find(f), std::string::npos) << r.reason;
+    EXPECT_FALSE(r.ok());
+    EXPECT_NE(r.status.reason().find(f), std::string::npos) << r.status.reason();
   }
 }
 

@@ -49,7 +49,7 @@ TEST_F(OctomapIngestSource, LoadsAMultiOriginScanIntoAMapWithFreeSpace) {
   std::vector<double> progress;
   const MapLoadResult r = make(p)->load(
       f, Deadline::in(60), [&](double x, const std::string&) { progress.push_back(x); });
-  ASSERT_TRUE(r.ok) << r.reason;
+  ASSERT_TRUE(r.ok()) << r.status.reason();
   ASSERT_NE(r.map, nullptr);
   EXPECT_EQ(r.map->source, f);
   EXPECT_EQ(r.map->cloud.size(), scan.size());
@@ -85,7 +85,7 @@ TEST_F(OctomapIngestSource, LoadsAMultiOriginScanIntoAMapWithFreeSpace) {
   // the written .bt loads back as a map with the same occupied voxels
   ParamSet q;
   const MapLoadResult bt = make(q)->load(dir.file("map.bt"), Deadline::in(60), {});
-  ASSERT_TRUE(bt.ok) << bt.reason;
+  ASSERT_TRUE(bt.ok()) << bt.status.reason();
   ASSERT_NE(bt.map->octree, nullptr);
   EXPECT_TRUE(bt.map->cloud.points.empty());
   EXPECT_DOUBLE_EQ(bt.map->resolution_m, 0.1);
@@ -105,7 +105,7 @@ TEST_F(OctomapIngestSource, VoxelDownsamplingAndOutlierRemovalReduceTheCloud) {
   p.set("outlier_std", 2.0);
   p.set("build_octree", false);
   const MapLoadResult r = make(p)->load(f, Deadline::in(60), {});
-  ASSERT_TRUE(r.ok) << r.reason;
+  ASSERT_TRUE(r.ok()) << r.status.reason();
   const auto s = statsOf(r);
   EXPECT_GT(s.at("merged_voxel"), 0.0);
   EXPECT_GE(s.at("dropped_outlier"), 1.0);
@@ -129,7 +129,7 @@ TEST_F(OctomapIngestSource, CropBoxKeepsOnlyPointsInside) {
   p.set("crop_max", Eigen::Vector3d(3, 3, 3));
   p.set("build_octree", false);
   const MapLoadResult r = make(p)->load(f, Deadline::in(60), {});
-  ASSERT_TRUE(r.ok) << r.reason;
+  ASSERT_TRUE(r.ok()) << r.status.reason();
   for (const auto& q : r.map->cloud.points) EXPECT_GE(q.z(), -0.999f);
   EXPECT_EQ(statsOf(r).at("dropped_crop"), double(below));
 }
@@ -143,7 +143,7 @@ TEST_F(OctomapIngestSource, StockInsertionModeGivesTheSameMap) {
   const auto fast = make(p)->load(f, Deadline::in(60), {});
   p.set("insertion", std::string("stock"));
   const auto stock = make(p)->load(f, Deadline::in(60), {});
-  ASSERT_TRUE(fast.ok && stock.ok) << fast.reason << stock.reason;
+  ASSERT_TRUE(fast.ok() && stock.ok()) << fast.status.reason() << stock.status.reason();
   EXPECT_EQ(statsOf(fast).at("occupied_voxels"), statsOf(stock).at("occupied_voxels"));
   EXPECT_EQ(statsOf(fast).at("free_voxels"), statsOf(stock).at("free_voxels"));
 }
@@ -152,8 +152,8 @@ TEST_F(OctomapIngestSource, ExpiredDeadlineIsAResult) {
   const auto f = dir.file("c.pcd");
   test::writePcd(f, test::smallRoomPoints(3000, 8), PcdEncoding::Binary);
   const MapLoadResult r = make({})->load(f, Deadline::in(-1), {});
-  EXPECT_FALSE(r.ok);
-  EXPECT_NE(r.reason.find("deadline"), std::string::npos) << r.reason;
+  EXPECT_FALSE(r.ok());
+  EXPECT_NE(r.status.reason().find("deadline"), std::string::npos) << r.status.reason();
 }
 
 TEST_F(OctomapIngestSource, LoadsTheRealRoomScan) {
@@ -162,7 +162,7 @@ TEST_F(OctomapIngestSource, LoadsTheRealRoomScan) {
   ParamSet p;
   p.set("resolution_m", 0.2);  // coarse: keeps the test fast
   const MapLoadResult r = make(p)->load(path, Deadline::in(60), {});
-  ASSERT_TRUE(r.ok) << r.reason;
+  ASSERT_TRUE(r.ok()) << r.status.reason();
   EXPECT_GT(r.map->cloud.size(), 100000u);
   EXPECT_GT(statsOf(r).at("free_voxels"), statsOf(r).at("occupied_voxels"));
 }
@@ -181,11 +181,11 @@ TEST_F(OctomapIngestSource, TheRegionGrowingCloudIsInMillimetres) {
   ParamSet p;
   p.set("resolution_m", 0.1);
   const MapLoadResult as_m = make(p)->load(path, Deadline::in(60), {});
-  EXPECT_FALSE(as_m.ok);
-  EXPECT_NE(as_m.reason.find("millimetres"), std::string::npos) << as_m.reason;
+  EXPECT_FALSE(as_m.ok());
+  EXPECT_NE(as_m.status.reason().find("millimetres"), std::string::npos) << as_m.status.reason();
   p.set("scale", 0.001);
   const MapLoadResult as_mm = make(p)->load(path, Deadline::in(60), {});
-  ASSERT_TRUE(as_mm.ok) << as_mm.reason;
+  ASSERT_TRUE(as_mm.ok()) << as_mm.status.reason();
   EXPECT_LT(as_mm.map->bounds.sizes().maxCoeff(), 30.0);
   EXPECT_GT(statsOf(as_mm).at("occupied_voxels"), 1000.0);
 }

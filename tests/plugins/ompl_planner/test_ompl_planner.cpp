@@ -72,8 +72,8 @@ TEST(OmplPlanner, MazePathGoesAroundWithClearance) {
   ASSERT_FALSE(truth.capsuleFree(start.position, goal.position, 0.35));  // straight line blocked
 
   const PlanResult r = planner->plan(start, goal, Deadline::in(5.0));
-  ASSERT_TRUE(r.ok()) << toString(r.status) << ": " << r.reason;
-  EXPECT_TRUE(r.reason.empty());
+  ASSERT_TRUE(r.ok()) << r.status;
+  EXPECT_TRUE(r.note.empty()) << r.note;
   // Path: every waypoint and segment at cage + clearance margin (0.35 m).
   ASSERT_GE(r.waypoints.size(), 3u);
   EXPECT_TRUE(r.waypoints.front().isApprox(start.position));
@@ -108,8 +108,8 @@ TEST(OmplPlanner, DoesNotFlyThroughUnobservedGap) {
     auto planner = makePlanner();
     planner->setMap(worldOf(tree));
     const PlanResult r = planner->plan(start, goal, Deadline::in(5.0));
-    EXPECT_EQ(r.status, PlanStatus::NoSolution) << r.reason;
-    EXPECT_NE(r.reason.find("unreachable"), std::string::npos) << r.reason;
+    EXPECT_EQ(r.status.code(), StatusCode::NoSolution) << r.status;
+    EXPECT_NE(r.status.reason().find("unreachable"), std::string::npos) << r.status;
   }
   {
     // Without the components short-cut the search itself must fail.
@@ -117,15 +117,15 @@ TEST(OmplPlanner, DoesNotFlyThroughUnobservedGap) {
     planner->setMap(worldOf(tree));
     const PlanResult r = planner->plan(start, goal, Deadline::in(5.0));
     EXPECT_FALSE(r.ok());
-    EXPECT_TRUE(r.status == PlanStatus::Timeout || r.status == PlanStatus::NoSolution)
-        << toString(r.status) << ": " << r.reason;
+    EXPECT_TRUE(r.status.code() == StatusCode::Timeout || r.status.code() == StatusCode::NoSolution)
+        << r.status;
   }
   {
     // Configured to trust unknown space, it flies through the gap.
     auto planner = makePlanner({{"unknown_is_occupied", "false"}});
     planner->setMap(worldOf(tree));
     const PlanResult r = planner->plan(start, goal, Deadline::in(5.0));
-    ASSERT_TRUE(r.ok()) << r.reason;
+    ASSERT_TRUE(r.ok()) << r.status;
     CollisionOptions lax;
     lax.unknown_is_occupied = false;
     expectTrajectoryClear(r, CollisionChecker(tree, lax), 0.30);
@@ -139,7 +139,7 @@ TEST(OmplPlanner, TakesTheObservedDetourInsteadOfTheGap) {
   const Pose start = Pose::fromYaw(Eigen::Vector3d(1.5, 2.0, 1.2), 0.0);
   const Pose goal = Pose::fromYaw(Eigen::Vector3d(4.5, 2.0, 1.2), 0.0);
   const PlanResult r = planner->plan(start, goal, Deadline::in(5.0));
-  ASSERT_TRUE(r.ok()) << r.reason;
+  ASSERT_TRUE(r.ok()) << r.status;
   expectTrajectoryClear(r, CollisionChecker(tree), 0.30);
   for (const auto& s : r.trajectory.samples) {
     if (std::abs(s.position.x() - 3.0) < 0.15) {
@@ -163,27 +163,30 @@ TEST(OmplPlanner, FailureStatuses) {
       });
   auto planner = makePlanner();
   const Pose start = Pose::fromYaw(Eigen::Vector3d(1.0, 1.0, 1.2), 0.0);
-  EXPECT_EQ(planner->plan(start, start, Deadline::in(1.0)).status, PlanStatus::NoMap);
+  EXPECT_EQ(planner->plan(start, start, Deadline::in(1.0)).status.code(),
+            StatusCode::Unavailable);  // no map yet
   planner->setMap(worldOf(tree));
 
-  auto expectStatus = [&](const Eigen::Vector3d& s, const Eigen::Vector3d& g, PlanStatus want,
+  auto expectStatus = [&](const Eigen::Vector3d& s, const Eigen::Vector3d& g, StatusCode want,
                           const char* word, Deadline d = Deadline::in(2.0)) {
     const PlanResult r = planner->plan(Pose::fromYaw(s, 0), Pose::fromYaw(g, 0), d);
-    EXPECT_EQ(r.status, want) << toString(r.status) << ": " << r.reason;
-    EXPECT_NE(r.reason.find(word), std::string::npos) << r.reason;
+    EXPECT_EQ(r.status.code(), want) << r.status;
+    EXPECT_NE(r.status.reason().find(word), std::string::npos) << r.status;
     EXPECT_TRUE(r.trajectory.empty());
   };
   const Eigen::Vector3d free_goal(2.0, 3.4, 1.2);
-  expectStatus({3.0, 1.0, 1.2}, free_goal, PlanStatus::InvalidStart, "no straight move");  // in the wall
-  expectStatus({1.0, 1.0, 0.2}, free_goal, PlanStatus::InvalidStart, "collision");   // 0.1 m off the floor
-  expectStatus(start.position, {3.0, 2.0, 1.2}, PlanStatus::InvalidGoal, "collision");
-  expectStatus(start.position, {8.0, 2.0, 1.2}, PlanStatus::GoalOutsideMap, "outside");
-  expectStatus(start.position, {4.8, 2.5, 1.2}, PlanStatus::NoSolution, "unreachable");
+  expectStatus({3.0, 1.0, 1.2}, free_goal, StatusCode::InvalidStart,
+               "no straight move");  // in the wall
+  expectStatus({1.0, 1.0, 0.2}, free_goal, StatusCode::InvalidStart,
+               "collision");  // 0.1 m off the floor
+  expectStatus(start.position, {3.0, 2.0, 1.2}, StatusCode::InvalidGoal, "collision");
+  expectStatus(start.position, {8.0, 2.0, 1.2}, StatusCode::InvalidGoal, "outside the map");
+  expectStatus(start.position, {4.8, 2.5, 1.2}, StatusCode::NoSolution, "unreachable");
   // A deadline that has already passed leaves no time to search.
-  expectStatus(start.position, {3.4, 3.4, 1.2}, PlanStatus::Timeout, "within", Deadline::in(0.0));
+  expectStatus(start.position, {3.4, 3.4, 1.2}, StatusCode::Timeout, "within", Deadline::in(0.0));
   const double nan = std::nan("");
-  expectStatus({nan, 1, 1}, free_goal, PlanStatus::InvalidStart, "finite");
-  expectStatus(start.position, {1, nan, 1}, PlanStatus::InvalidGoal, "finite");
+  expectStatus({nan, 1, 1}, free_goal, StatusCode::InvalidStart, "finite");
+  expectStatus(start.position, {1, nan, 1}, StatusCode::InvalidGoal, "finite");
 }
 
 TEST(OmplPlanner, EscapesAStartInsideTheMargin) {
@@ -197,8 +200,8 @@ TEST(OmplPlanner, EscapesAStartInsideTheMargin) {
   planner->setMap(worldOf(tree));
   const Eigen::Vector3d start(2.7, 1.0, 1.2), goal(2.0, 3.4, 1.2);
   const PlanResult r = planner->plan(Pose::fromYaw(start, 0), Pose::fromYaw(goal, 0), Deadline::in(2.0));
-  ASSERT_TRUE(r.ok()) << r.reason;
-  EXPECT_NE(r.reason.find("escaped"), std::string::npos) << r.reason;
+  ASSERT_TRUE(r.ok()) << r.status;
+  EXPECT_NE(r.note.find("escaped"), std::string::npos) << r.note;
   ASSERT_GE(r.waypoints.size(), 3u);
   EXPECT_EQ(r.waypoints.front(), start);
   const double c0 = truth.clearance(start, 1.0);
@@ -238,7 +241,7 @@ TEST(OmplPlanner, OptimizingPlannersSolveTheMaze) {
     planner->setMap(worldOf(tree));
     const PlanResult r = planner->plan(Pose::fromYaw({1.0, 1.0, 1.2}, 0),
                                        Pose::fromYaw({5.5, 3.0, 1.2}, 0), Deadline::in(5.0));
-    ASSERT_TRUE(r.ok()) << name << ": " << r.reason;
+    ASSERT_TRUE(r.ok()) << name << ": " << r.status;
     expectTrajectoryClear(r, truth, 0.30);
   }
 }
@@ -246,8 +249,8 @@ TEST(OmplPlanner, OptimizingPlannersSolveTheMaze) {
 TEST(OmplPlanner, SharedLibraryLoadsAndDeclaresItsParameters) {
   plugin::Registry reg;
   plugin::Loader loader(reg);
-  ASSERT_TRUE(loader.loadLibrary(AERONDT_OMPL_PLANNER_MODULE))
-      << (loader.rejected().empty() ? "" : loader.rejected().front().reason);
+  const Status loaded = loader.loadLibrary(AERONDT_OMPL_PLANNER_MODULE);
+  ASSERT_TRUE(loaded.ok()) << loaded;
   const plugin::ComponentInfo* info = reg.find<ApproachPlanner>("ompl");
   ASSERT_NE(info, nullptr);
   const auto has = [&](const std::string& name) {

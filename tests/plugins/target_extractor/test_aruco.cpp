@@ -116,7 +116,7 @@ TEST_F(ArucoTest, MarkersBecomeTargetsOnTheWall) {
                lookAt({-0.7, 1.3, 1.5}, {-1.0, 2.5, 1.3})},
               markers, 0.15);
   const ExtractionResult r = run();
-  ASSERT_TRUE(r.ok) << r.reason;
+  ASSERT_TRUE(r.ok()) << r.status.reason();
   ASSERT_EQ(r.targets.size(), 2u);
   for (const Target& t : r.targets) {
     const Marker& m = t.id == "M3" ? markers[0] : markers[1];
@@ -138,7 +138,7 @@ TEST_F(ArucoTest, WrongMarkerLengthIsFlaggedBySnapDistance) {
   const std::vector<Marker> markers = {{3, {3.0, 0.5, 1.6}, {0, -1, 0}, {0, 0, 1}}};
   writeImages({lookAt({1.8, 0.2, 1.4}, {3.0, 0.5, 1.6})}, markers, 0.15);
   const ExtractionResult r = run("0.30");
-  ASSERT_TRUE(r.ok) << r.reason;
+  ASSERT_TRUE(r.ok()) << r.status.reason();
   ASSERT_EQ(r.targets.size() + r.rejected.size(), 1u);
   if (!r.targets.empty()) {
     ASSERT_EQ(r.targets[0].metadata.count("flags"), 1u);
@@ -151,13 +151,13 @@ TEST_F(ArucoTest, WrongMarkerLengthIsFlaggedBySnapDistance) {
 TEST_F(ArucoTest, BadCamerasFileIsAReason) {
   std::ofstream(dir_ / "cameras.json") << "[{\"image\": \"a.png\", \"fx\": 600}]";
   const ExtractionResult r = run();
-  EXPECT_FALSE(r.ok);
-  EXPECT_NE(r.reason.find("cameras.json"), std::string::npos) << r.reason;
-  EXPECT_NE(r.reason.find("fy"), std::string::npos) << r.reason;
+  EXPECT_FALSE(r.ok());
+  EXPECT_NE(r.status.reason().find("cameras.json"), std::string::npos) << r.status.reason();
+  EXPECT_NE(r.status.reason().find("fy"), std::string::npos) << r.status.reason();
   fs::remove(dir_ / "cameras.json");
   const ExtractionResult r2 = run();
-  EXPECT_FALSE(r2.ok);
-  EXPECT_NE(r2.reason.find("cameras.json"), std::string::npos) << r2.reason;
+  EXPECT_FALSE(r2.ok());
+  EXPECT_NE(r2.status.reason().find("cameras.json"), std::string::npos) << r2.status.reason();
 }
 
 }  // namespace

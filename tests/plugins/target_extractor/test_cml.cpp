@@ -50,7 +50,7 @@ const char* kCsv =
 
 TEST(CmlSnapping, SnapsFlagsAndRejects) {
   const ExtractionResult r = runCml(writeFile("a.csv", kCsv));
-  ASSERT_TRUE(r.ok) << r.reason;
+  ASSERT_TRUE(r.ok()) << r.status.reason();
   const Scene scene = defaultScene();
 
   const Target* w1 = find(r, "W1");
@@ -88,7 +88,7 @@ TEST(CmlSnapping, SnapsFlagsAndRejects) {
 
   // reject_flagged turns flags into rejections with the first flag as reason.
   const ExtractionResult strict = runCml(writeFile("a.csv", kCsv), true);
-  ASSERT_TRUE(strict.ok);
+  ASSERT_TRUE(strict.ok());
   EXPECT_NE(find(strict, "W1"), nullptr);
   EXPECT_EQ(find(strict, "W2"), nullptr);
   EXPECT_EQ(strict.rejected_by_reason.count("snap_too_far"), 1u);

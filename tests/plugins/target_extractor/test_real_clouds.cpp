@@ -69,7 +69,7 @@ TEST(RealClouds, RoomScan1WallTargets) {
   std::cout << "room_scan1: " << r.targets.size() << " targets;";
   for (const auto& [k, n] : r.rejected_by_reason) std::cout << " " << k << "=" << n;
   std::cout << "\n";
-  ASSERT_TRUE(r.ok) << r.reason;
+  ASSERT_TRUE(r.ok()) << r.status.reason();
   EXPECT_GE(r.targets.size(), 10u);
   expectOnScanFacingOrigin(*l, r);
   // Consistent normals: targets on the same fitted wall share its normal.
@@ -102,7 +102,7 @@ TEST(RealClouds, RegionGrowingTutorialRuns) {
   std::cout << "region_growing_tutorial: " << r.targets.size() << " targets;";
   for (const auto& [k, n] : r.rejected_by_reason) std::cout << " " << k << "=" << n;
   std::cout << "\n";
-  ASSERT_TRUE(r.ok) << r.reason;
+  ASSERT_TRUE(r.ok()) << r.status.reason();
   EXPECT_FALSE(r.rejected.empty());
   expectOnScanFacingOrigin(*l, r);
 }

@@ -179,7 +179,7 @@ void runWorld(const std::string& name, int rays, std::size_t max_poses, std::siz
   const ExtractionResult r =
       makeExtractor({{"spacing_m", "0.5"}, {"cml_csv", csv}})->extract(*map, Deadline::in(120), {});
   std::filesystem::remove(csv);
-  ASSERT_TRUE(r.ok) << r.reason;
+  ASSERT_TRUE(r.ok()) << r.status.reason();
   std::cout << name << ": " << map->cloud.size() << " points, " << r.targets.size() << " targets;";
   for (const auto& [k, n] : r.rejected_by_reason) std::cout << " " << k << "=" << n;
   std::cout << "\n";

@@ -53,7 +53,7 @@ ExtractionResult* SurfaceTargetsTest::result_ = nullptr;
 // extraction once per process; ctest starts one process per test).
 TEST_F(SurfaceTargetsTest, TargetsOnTrueSurfacesWithFreeStandoffAndSpacing) {
   const ExtractionResult& r = *result_;
-  ASSERT_TRUE(r.ok) << r.reason;
+  ASSERT_TRUE(r.ok()) << r.status.reason();
   ASSERT_GE(r.targets.size(), 40u);  // ~70 m2 of reachable wall at 0.4 m spacing
   int on_pipes = 0;
   for (const Target& t : r.targets) {
@@ -131,8 +131,8 @@ TEST_F(SurfaceTargetsTest, CountModeSpreadsExactlyN) {
   params["collision_backend"] = "octree";
   auto e = makeExtractor(params);
   const ExtractionResult r = e->extract(*map_, Deadline::never(), {});
-  ASSERT_TRUE(r.ok) << r.reason;
-  ASSERT_EQ(r.targets.size(), 12u) << r.reason;
+  ASSERT_TRUE(r.ok()) << r.status.reason();
+  ASSERT_EQ(r.targets.size(), 12u) << r.note;
   double min_d = 1e9;
   for (std::size_t i = 0; i < r.targets.size(); ++i) {
     EXPECT_LT(scene_->distance(r.targets[i].position), 0.01);
@@ -148,8 +148,9 @@ TEST_F(SurfaceTargetsTest, CountModeSpreadsExactlyN) {
 TEST_F(SurfaceTargetsTest, DeadlineAndProgress) {
   auto e = makeExtractor(kParams);
   const ExtractionResult late = e->extract(*map_, Deadline::in(0.0), {});
-  EXPECT_FALSE(late.ok);
-  EXPECT_NE(late.reason.find("deadline"), std::string::npos) << late.reason;
+  EXPECT_FALSE(late.ok());
+  EXPECT_EQ(late.status.code(), StatusCode::Timeout);
+  EXPECT_NE(late.status.reason().find("deadline"), std::string::npos) << late.status.reason();
 
   // Progress is monotone in [0, 1] and ends at 1; a cloud-only map (no
   // OctoMap) uses the cloud backend.
@@ -163,7 +164,7 @@ TEST_F(SurfaceTargetsTest, DeadlineAndProgress) {
         EXPECT_FALSE(phase.empty());
         fractions.push_back(f);
       });
-  ASSERT_TRUE(r.ok) << r.reason;
+  ASSERT_TRUE(r.ok()) << r.status.reason();
   EXPECT_EQ(r.targets.size(), 5u);
   ASSERT_FALSE(fractions.empty());
   for (std::size_t i = 1; i < fractions.size(); ++i) EXPECT_GE(fractions[i], fractions[i - 1]);
@@ -174,20 +175,21 @@ TEST(SurfaceTargetsBadInput, EmptyAndNanCloudsAreReasonsNotCrashes) {
   auto e = makeExtractor({});
   WorldMap empty;
   const ExtractionResult r0 = e->extract(empty, Deadline::never(), {});
-  EXPECT_FALSE(r0.ok);
-  EXPECT_NE(r0.reason.find("too few"), std::string::npos) << r0.reason;
+  EXPECT_FALSE(r0.ok());
+  EXPECT_NE(r0.status.reason().find("too few"), std::string::npos) << r0.status.reason();
   WorldMap nan;
   nan.cloud.points.assign(1000, Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()));
   const ExtractionResult r1 = e->extract(nan, Deadline::never(), {});
-  EXPECT_FALSE(r1.ok);
+  EXPECT_FALSE(r1.ok());
   // Requesting the FCL backend for a map without an OctoMap is a reason too.
   Scene s = defaultScene();
   auto m = scan(s, {{0, 0, 1.5}}, 3000, 0.0, 0.0, 1);
   const ExtractionResult r2 = makeExtractor({{"collision_backend", "fcl"}, {"sample_voxel_m", "0.05"},
                                              {"normal_radius_m", "0.2"}})
                                   ->extract(*m, Deadline::never(), {});
-  EXPECT_FALSE(r2.ok);
-  EXPECT_NE(r2.reason.find("OctoMap"), std::string::npos) << r2.reason;
+  EXPECT_FALSE(r2.ok());
+  EXPECT_EQ(r2.status.code(), StatusCode::InvalidInput);
+  EXPECT_NE(r2.status.reason().find("OctoMap"), std::string::npos) << r2.status.reason();
 }
 
 TEST(SurfaceTargetsParams, InconsistentParamsThrowAtConstruction) {

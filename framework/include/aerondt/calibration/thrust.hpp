@@ -5,6 +5,8 @@
 // Used by `aerondt calibrate-thrust` on hover logs with added masses.
 #pragma once
 
+#include "aerondt/core/status.hpp"
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -29,8 +31,9 @@ struct ThrustPair {
 };
 
 struct ThrustCalibration {
-  bool ok = false;
-  std::string reason;
+  /// InvalidInput for too few, non-finite or degenerate pairs.
+  Status status = Status::internal("not calibrated");
+  [[nodiscard]] bool ok() const { return status.ok(); }
   double thrust_coefficient = 0.0;  ///< c_f, N/(rad/s)^2
   double residual_rms_n = 0.0;      ///< rms of |m g e3 - c_f b| over the pairs
   double relative_residual = 0.0;   ///< residual_rms_n / mean weight

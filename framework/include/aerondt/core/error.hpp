@@ -1,5 +1,7 @@
 // Errors: configuration errors at load time are exceptions naming the file,
-// line, element and value; run-time outcomes are values (status + reason).
+// line, element and value (ConfigError); broken preconditions throw through
+// AERONDT_THROW_UNLESS; run-time outcomes are values (Status / Result<T> in
+// core/status.hpp).
 #pragma once
 
 #include <sstream>
@@ -39,14 +41,19 @@ void appendValues(std::ostringstream& s, const T& v, const R&... rest) {
 
 }  // namespace aerondt
 
-/// Precondition that prints the offending values (after Drake's DRAKE_THROW_UNLESS).
+/// The one precondition check of the SDK (after Drake's DRAKE_THROW_UNLESS):
+/// an argument check at an API boundary, a programming error when it fails.
+/// Throws std::invalid_argument "precondition failed: <cond> at <file>:<line>;"
+/// followed by the given values, space separated, e.g.
+///   AERONDT_THROW_UNLESS(rate_hz > 0, "module", name, "rate_hz", rate_hz);
+/// Not for bad input files (ConfigError) nor run-time outcomes (Status).
 #define AERONDT_THROW_UNLESS(cond, ...)                                         \
   do {                                                                          \
     if (!(cond)) {                                                              \
       std::ostringstream aerondt_msg_;                                          \
       aerondt_msg_ << "precondition failed: " #cond " at " << __FILE__ << ':'   \
                    << __LINE__ << ';';                                          \
-      ::aerondt::detail::appendValues(aerondt_msg_, __VA_ARGS__);               \
+      ::aerondt::detail::appendValues(aerondt_msg_ __VA_OPT__(, ) __VA_ARGS__); \
       throw std::invalid_argument(aerondt_msg_.str());                          \
     }                                                                           \
   } while (false)

@@ -1,8 +1,9 @@
 // ApproachPlanner: start, goal pose, map -> collision-free path and smooth
-// trajectory, or a status with a reason. An approximate solution is a failure.
+// trajectory, or a Status with a reason. An approximate solution is a failure.
 #pragma once
 
 #include "aerondt/core/deadline.hpp"
+#include "aerondt/core/status.hpp"
 #include "aerondt/core/types.hpp"
 #include "aerondt/interfaces/component.hpp"
 #include "aerondt/map/world_map.hpp"
@@ -14,25 +15,24 @@
 
 namespace aerondt {
 
-enum class PlanStatus {
-  Success,
-  InvalidStart,    ///< start in collision / too close
-  InvalidGoal,     ///< goal in collision / too close
-  GoalOutsideMap,  ///< goal outside the map bounds
-  Timeout,         ///< no exact solution before the deadline
-  NoSolution,      ///< planner gave up / approximate only
-  NoMap,
-};
-[[nodiscard]] const char* toString(PlanStatus s);
-
+/// Outcome of ApproachPlanner::plan. `status` codes, after OMPL's PlannerStatus:
+///   ok            exact solution, trajectory checked
+///   InvalidStart  start in collision / too close / outside the map / not finite
+///   InvalidGoal   goal in collision / too close / outside the map / not finite
+///   Timeout       no exact solution before the deadline
+///   NoSolution    the planner gave up, or found only an approximate solution
+///   Unavailable   no map (with an octree) was set
+/// An approximate solution is a failure (NoSolution), never ok.
 struct PlanResult {
-  PlanStatus status = PlanStatus::NoSolution;
-  std::string reason;
+  Status status = Status::noSolution("not planned");
+  /// When ok: what the planner did beyond the plain plan (e.g. escaped a start
+  /// in collision first); may be empty.
+  std::string note;
   std::vector<Eigen::Vector3d> waypoints;  ///< simplified, re-checked path
   SampledTrajectory trajectory;            ///< smooth, checked at sample resolution
   double length_m = 0.0;
   double planning_time_s = 0.0;
-  [[nodiscard]] bool ok() const { return status == PlanStatus::Success; }
+  [[nodiscard]] bool ok() const { return status.ok(); }
 };
 
 class ApproachPlanner : public Component {

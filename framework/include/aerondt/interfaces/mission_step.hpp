@@ -6,6 +6,7 @@
 #pragma once
 
 #include "aerondt/core/params.hpp"
+#include "aerondt/core/status.hpp"
 #include "aerondt/core/types.hpp"
 
 #include <map>
@@ -21,14 +22,29 @@ class ApproachPlanner;
 struct WorldMap;
 struct NdtMeasurement;
 
-enum class StepStatus { Running, Success, Failure };
+/// A behaviour-tree tick state: a step is still running, or has finished one
+/// way or the other. Kept beside the Status because "not finished yet" is no
+/// outcome.
+enum class StepState { Running, Success, Failure };
 
 struct StepResult {
-  StepStatus status = StepStatus::Running;
-  std::string reason;  ///< required on Failure
+  StepState state = StepState::Running;
+  /// Ok unless state is Failure; then the code and the reason. A step's own
+  /// failure is Aborted (or any code the step chooses), its reason starting
+  /// with the step's failure code ("no_contact: ...", see
+  /// mission/builtin_steps.hpp); the runtime adds Timeout (timeout_s),
+  /// Cancelled (stop), Internal (the step threw) and the code of a breached guard.
+  Status status;
+
   static StepResult running() { return {}; }
-  static StepResult success() { return {StepStatus::Success, {}}; }
-  static StepResult failure(std::string why) { return {StepStatus::Failure, std::move(why)}; }
+  static StepResult success() { return {StepState::Success, {}}; }
+  /// `why` must not be ok (an ok one becomes Internal: a failure needs a reason).
+  static StepResult failure(Status why) {
+    if (why.ok()) why = Status::internal("step failed without a reason");
+    return {StepState::Failure, std::move(why)};
+  }
+  /// A step's own failure (code Aborted), e.g. failure("no_contact: ...").
+  static StepResult failure(std::string why) { return failure(Status::aborted(std::move(why))); }
 };
 
 /// What a step may use. Implemented by the host's mission runtime.

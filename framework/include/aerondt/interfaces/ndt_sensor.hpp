@@ -9,6 +9,9 @@
 
 namespace aerondt {
 
+/// A measurement and its quality. `valid` / `good_and_stable` describe the
+/// reading (data, like `quality`), not the call: process() always succeeds,
+/// and a reading without a thickness is a normal sample, so they are no Status.
 struct NdtMeasurement {
   double t_s = 0.0;
   bool valid = false;            ///< this reading produced a thickness

@@ -4,6 +4,7 @@
 // to tell.
 #pragma once
 
+#include "aerondt/core/status.hpp"
 #include "aerondt/core/types.hpp"
 #include "aerondt/interfaces/component.hpp"
 
@@ -32,8 +33,9 @@ class Platform : public Component {
   [[nodiscard]] virtual const Telemetry& telemetry() const = 0;
   /// New setpoint; takes effect subject to the vehicle's own latency.
   virtual void command(const Setpoint& sp) = 0;
-  /// Payload: dispense couplant. Returns false with reason if not available.
-  virtual bool dispenseCouplant(double volume_ml, std::string* reason) = 0;
+  /// Payload: dispense couplant. InvalidInput for a volume that is not
+  /// positive and finite, Unavailable when the payload has none (left).
+  virtual Status dispenseCouplant(double volume_ml) = 0;
   /// Newest raw NDT reading since the last call, if any. May allocate.
   [[nodiscard]] virtual std::optional<RawNdtReading> takeNdtReading() = 0;
   /// Simulators only: truth for evaluation. Never passed to controllers.

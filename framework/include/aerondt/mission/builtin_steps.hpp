@@ -5,7 +5,7 @@
 // the paper), has its own timeout and a defined failure reason, and a failed
 // contact step always backs the vehicle off to the standoff before it reports.
 //
-// Failure reasons (StepResult::reason starts with one of these codes):
+// Failure reasons (StepResult::status.reason() starts with one of these codes):
 //   no_target, planner_failed, trajectory_failed, approach_timeout,
 //   no_contact, force_limit, contact_lost, unstable_measurement, no_ndt_sensor,
 //   couplant_failed, stuck, timeout, home_timeout, land_timeout.

@@ -10,6 +10,7 @@
 #pragma once
 
 #include "aerondt/core/deadline.hpp"
+#include "aerondt/core/status.hpp"
 #include "aerondt/mission/mission.hpp"
 #include "aerondt/mission/runner.hpp"
 #include "aerondt/plugin/registry.hpp"
@@ -38,15 +39,20 @@ struct FlightOptions {
 };
 
 struct FlightResult {
-  bool ok = false;         ///< the flight took place (outcome is valid)
-  std::string error;       ///< why it could not start (component, map, extractor)
+  /// Ok: the flight took place (`outcome` is valid; it says how it went).
+  /// Else why it could not start, naming the component, map or extractor:
+  /// the map's or extractor's own code, InvalidInput for a component that
+  /// could not be created, Internal for anything else that threw while
+  /// setting up (activation, logs) or a factory that returned nothing.
+  Status status = Status::internal("not flown");
   bool simulated = false;
   std::vector<Target> targets;
   RunOutcome outcome;
+  [[nodiscard]] bool ok() const { return status.ok(); }
 };
 
 /// Never throws for run-time problems; component factories' exceptions are
-/// caught and returned as `error`.
+/// caught and returned as `status`.
 [[nodiscard]] FlightResult flyMission(const Mission& mission, const plugin::Registry& registry,
                                       const FlightOptions& options);
 

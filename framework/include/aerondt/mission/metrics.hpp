@@ -5,8 +5,10 @@
 // re-convergence) per target and overall, written as metrics.json.
 //
 //   auto m = aerondt::mission::writeMetrics(out_dir);   // after the run
-//   if (!m.ok) std::cerr << m.reason;
+//   if (!m.ok()) std::cerr << m.status.toString();
 #pragma once
+
+#include "aerondt/core/status.hpp"
 
 #include <Eigen/Core>
 
@@ -44,8 +46,10 @@ struct TargetMetrics {
 };
 
 struct ExperimentMetrics {
-  bool ok = false;
-  std::string reason;                   ///< why the metrics could not be computed
+  /// Why the metrics could not be computed: IoError (a file is missing or
+  /// unreadable), InvalidInput (a missing column, bad rows).
+  Status status = Status::internal("not computed");
+  [[nodiscard]] bool ok() const { return status.ok(); }
   Eigen::Vector3d rmse_m = Eigen::Vector3d::Zero();  ///< p_r - p over states 2..6
   double procedure_duration_s = 0.0;
   // Overall figures: the single target's, or means over measured targets.
@@ -67,7 +71,7 @@ struct ExperimentMetrics {
 [[nodiscard]] ExperimentMetrics computeMetrics(const std::string& out_dir,
                                                const MetricsOptions& options = {});
 [[nodiscard]] std::string metricsToJson(const ExperimentMetrics& m);
-/// computeMetrics + out_dir/metrics.json. Never throws; see ok/reason.
+/// computeMetrics + out_dir/metrics.json. Never throws; see status.
 ExperimentMetrics writeMetrics(const std::string& out_dir, const MetricsOptions& options = {});
 
 }  // namespace aerondt::mission

@@ -9,6 +9,7 @@
 //   if (r.ok()) run(*r.mission);
 #pragma once
 
+#include "aerondt/core/status.hpp"
 #include "aerondt/mission/mission.hpp"
 #include "aerondt/plugin/registry.hpp"
 
@@ -51,9 +52,9 @@ struct MissionLoadResult {
                                              const plugin::Registry& registry,
                                              const LoadOptions& options = {});
 
-/// Why a target cannot be inspected (outside the geofence, normal beyond the
-/// probe's reach), or nullopt if it can.
-[[nodiscard]] std::optional<std::string> uninspectableReason(const Mission& m, const Target& t);
+/// Ok if the target can be inspected, else InvalidGoal with why not (outside
+/// the geofence, normal beyond the probe's reach).
+[[nodiscard]] Status checkInspectable(const Mission& m, const Target& t);
 /// Warnings for every listed target that cannot be inspected.
 [[nodiscard]] std::vector<Diagnostic> checkTargets(const Mission& m);
 

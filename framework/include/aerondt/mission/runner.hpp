@@ -5,6 +5,7 @@
 // the report over after every target; skips targets already measured (resume).
 #pragma once
 
+#include "aerondt/core/status.hpp"
 #include "aerondt/mission/mission.hpp"
 #include "aerondt/mission/report.hpp"
 #include "aerondt/mission/step_runtime.hpp"
@@ -35,11 +36,14 @@ struct RunOptions {
 
 struct RunOutcome {
   bool completed = false;        ///< the tree ran to its end
-  bool success = false;          ///< ...and its root succeeded
   bool stopped_by_user = false;
   bool aborted = false;          ///< on_failure=abort or a return-home guard
-  std::string reason;
+  /// Ok when the root succeeded; else Cancelled (stopped by the user),
+  /// Timeout (a <Timeout> expired) or Aborted (a step or guard), with the
+  /// reason naming the element.
+  Status status = Status::internal("not run");
   SurveyReport report;
+  [[nodiscard]] bool ok() const { return status.ok(); }
 };
 
 class MissionRunner {

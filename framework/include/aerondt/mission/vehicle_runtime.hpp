@@ -10,6 +10,7 @@
 //   -> controller.computeSetpoint + platform.command (200 Hz) -> flight log row
 #pragma once
 
+#include "aerondt/core/status.hpp"
 #include "aerondt/core/types.hpp"
 #include "aerondt/interfaces/approach_planner.hpp"
 #include "aerondt/interfaces/interaction_controller.hpp"
@@ -58,8 +59,10 @@ enum class InspectionState : int {
 /// Maps a step name sent as event("state", name) to its number; Idle if unknown.
 [[nodiscard]] InspectionState inspectionStateFromName(const std::string& name);
 
-/// A guard returns a reason when breached (geofence, clearance, force, budget).
-using Guard = std::function<std::optional<std::string>(const MissionContext&)>;
+/// A guard returns ok while it holds, and a non-ok Status (usually Aborted,
+/// Timeout for a time budget) with the reason when breached (geofence,
+/// clearance, force, budget).
+using Guard = std::function<Status(const MissionContext&)>;
 
 class VehicleRuntime : public MissionContext {
  public:
@@ -77,7 +80,9 @@ class VehicleRuntime : public MissionContext {
   VehicleRuntime& operator=(const VehicleRuntime&) = delete;
 
   /// Runs `step` until it succeeds, fails, times out (timeout_s) or a guard
-  /// or `stop` fires; on timeout/guard/stop the step is halted.
+  /// or `stop` fires; on timeout/guard/stop the step is halted. The failure's
+  /// status: the step's own, Timeout, the guard's, Cancelled (stop) or
+  /// Internal (the step threw).
   StepResult run(MissionStep& step, double timeout_s, const std::function<bool()>& stop = {});
   /// Lets time pass holding the current reference (hover).
   void idle(double duration_s);

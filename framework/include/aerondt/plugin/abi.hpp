@@ -17,8 +17,10 @@ namespace aerondt::plugin {
 class Registry;
 }
 
-/// Bump on any change to the descriptor, the Registry or an interface's vtable.
-#define AERONDT_PLUGIN_ABI_VERSION 3u
+/// Bump on any change to the descriptor, the Registry or an interface's vtable
+/// (or a type an interface passes). 4: outcomes are aerondt::Status / Result<T>
+/// (core/status.hpp) in every interface.
+#define AERONDT_PLUGIN_ABI_VERSION 4u
 #define AERONDT_PLUGIN_ENTRY_SYMBOL "aerondt_plugin_entry"
 
 extern "C" {

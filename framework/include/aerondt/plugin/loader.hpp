@@ -4,6 +4,7 @@
 // and loading goes on with the next one.
 #pragma once
 
+#include "aerondt/core/status.hpp"
 #include "aerondt/plugin/abi.hpp"
 #include "aerondt/plugin/registry.hpp"
 
@@ -23,7 +24,10 @@ struct LoadedPlugin {
 
 struct RejectedLibrary {
   std::string library;
-  std::string reason;
+  /// Why: IoError (missing file or dependency, unreadable directory),
+  /// InvalidInput (not a plugin, ABI / layout / SDK mismatch, duplicate name,
+  /// its register function threw).
+  Status status;
 };
 
 class Loader {
@@ -39,16 +43,17 @@ class Loader {
   [[nodiscard]] static std::vector<std::string> defaultSearchPath();
   /// Loads every `libaerondt_plugin_*.so` in the directories.
   void loadAll(const std::vector<std::string>& dirs);
-  /// Loads one library. Returns false (and records why) on any failure.
-  bool loadLibrary(const std::string& path);
+  /// Loads one library. Not ok (and recorded in rejected()) on any failure.
+  Status loadLibrary(const std::string& path);
   /// Registers a statically linked plugin (tests, embedded hosts).
-  bool loadStatic(const aerondt_plugin_descriptor* d, const std::string& origin = "<static>");
+  Status loadStatic(const aerondt_plugin_descriptor* d, const std::string& origin = "<static>");
 
   [[nodiscard]] const std::vector<LoadedPlugin>& loaded() const { return loaded_; }
   [[nodiscard]] const std::vector<RejectedLibrary>& rejected() const { return rejected_; }
 
  private:
-  bool accept(const aerondt_plugin_descriptor* d, const std::string& library, void* handle);
+  Status accept(const aerondt_plugin_descriptor* d, const std::string& library, void* handle);
+  Status reject(std::string library, Status why);
   Registry& registry_;
   std::vector<LoadedPlugin> loaded_;
   std::vector<RejectedLibrary> rejected_;

@@ -6,6 +6,7 @@
 // rescaled until the limits hold. Sampled at 50 Hz for the controller.
 #pragma once
 
+#include "aerondt/core/status.hpp"
 #include "aerondt/trajectory/reference.hpp"
 
 #include <Eigen/Core>
@@ -47,8 +48,10 @@ struct PiecewisePolynomial {
 };
 
 struct MinSnapResult {
-  bool ok = false;
-  std::string reason;
+  /// InvalidInput for bad waypoints or limits, NoSolution when no time
+  /// allocation meets the limits.
+  Status status = Status::internal("not generated");
+  [[nodiscard]] bool ok() const { return status.ok(); }
   SampledTrajectory trajectory;
   std::vector<double> segment_times_s;
   double max_speed_mps = 0.0;   ///< sampled maximum

@@ -42,8 +42,12 @@ FlightResult flyMission(const Mission& m, const plugin::Registry& reg, const Fli
       say("loading map " + m.map->file);
       auto r = source->load(m.map->file, Deadline::in(600.0), o.setup_progress);
       source->deactivate();
-      if (!r.ok || !r.map) {
-        res.error = where(*m.map) + " failed: " + r.reason;
+      if (!r.ok()) {
+        res.status = Status(r.status.code(), where(*m.map) + " failed: " + r.status.reason());
+        return res;
+      }
+      if (!r.map) {
+        res.status = Status::internal(where(*m.map) + " failed: the map source returned no map");
         return res;
       }
       map = r.map;
@@ -56,8 +60,8 @@ FlightResult flyMission(const Mission& m, const plugin::Registry& reg, const Fli
       ex->activate(cctx);
       auto r = ex->extract(*map, Deadline::in(600.0), o.setup_progress);
       ex->deactivate();
-      if (!r.ok) {
-        res.error = where(ed) + " failed: " + r.reason;
+      if (!r.ok()) {
+        res.status = Status(r.status.code(), where(ed) + " failed: " + r.status.reason());
         return res;
       }
       std::set<std::string> ids;
@@ -72,8 +76,8 @@ FlightResult flyMission(const Mission& m, const plugin::Registry& reg, const Fli
     }
     for (const auto& t : o.extra_targets) res.targets.push_back(t);
     for (const auto& t : res.targets) {
-      if (auto why = uninspectableReason(m, t))
-        say(fmt::format("warning: target '{}' cannot be inspected: {}", t.id, *why));
+      if (const Status why = checkInspectable(m, t); !why.ok())
+        say(fmt::format("warning: target '{}' cannot be inspected: {}", t.id, why.reason()));
     }
 
     RuntimeConfig cfg;
@@ -97,7 +101,7 @@ FlightResult flyMission(const Mission& m, const plugin::Registry& reg, const Fli
     }
     current = nullptr;
     if (!platform || !controller) {
-      res.error = "a component factory returned nothing";
+      res.status = Status::internal("a component factory returned nothing");
       return res;
     }
     VehicleRuntime runtime(cfg, std::move(platform), std::move(controller), std::move(ndt),
@@ -115,9 +119,12 @@ FlightResult flyMission(const Mission& m, const plugin::Registry& reg, const Fli
     MissionRunner runner(m, reg, adapter, res.targets, ropt);
     res.outcome = runner.run();
     runtime.flushLogs();
-    res.ok = true;
+    res.status = Status::success();
   } catch (const std::exception& e) {
-    res.error = (current != nullptr ? where(*current) + ": " : std::string()) + e.what();
+    // A component that could not be made from its declaration, or anything
+    // else that threw while setting up (activation, logs).
+    res.status = current != nullptr ? Status::invalidInput(where(*current) + ": " + e.what())
+                                    : Status::internal(e.what());
   }
   return res;
 }

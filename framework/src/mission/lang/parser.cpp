@@ -854,32 +854,35 @@ MissionLoadResult loadMission(const std::string& path, const plugin::Registry& r
   return parseMission(buf.str(), path, registry, options);
 }
 
-std::optional<std::string> uninspectableReason(const Mission& m, const Target& t) {
+Status checkInspectable(const Mission& m, const Target& t) {
   for (const auto& g : m.guards) {
     if (g.type != GuardDecl::Type::Geofence) continue;
     if ((t.position.array() < g.min.array()).any() || (t.position.array() > g.max.array()).any()) {
-      return fmt::format("outside the geofence [{:.2f} {:.2f} {:.2f}]..[{:.2f} {:.2f} {:.2f}]",
-                         g.min.x(), g.min.y(), g.min.z(), g.max.x(), g.max.y(), g.max.z());
+      return Status::invalidGoal(
+          fmt::format("outside the geofence [{:.2f} {:.2f} {:.2f}]..[{:.2f} {:.2f} {:.2f}]",
+                      g.min.x(), g.min.y(), g.min.z(), g.max.x(), g.max.y(), g.max.z()));
     }
   }
   const double elevation_deg =
       std::asin(std::min(1.0, std::abs(t.normal.normalized().z()))) * 180.0 / M_PI;
   if (elevation_deg > m.targets.max_inclination_deg + 1e-9) {
-    return fmt::format("normal inclination {:.1f} deg is beyond the probe's reach "
-                       "(max_inclination_deg = {:g})",
-                       elevation_deg, m.targets.max_inclination_deg);
+    return Status::invalidGoal(
+        fmt::format("normal inclination {:.1f} deg is beyond the probe's "
+                    "reach (max_inclination_deg = {:g})",
+                    elevation_deg, m.targets.max_inclination_deg));
   }
-  return std::nullopt;
+  return {};
 }
 
 std::vector<Diagnostic> checkTargets(const Mission& m) {
   std::vector<Diagnostic> out;
   for (std::size_t i = 0; i < m.targets.listed.size(); ++i) {
     const Target& t = m.targets.listed[i];
-    if (auto why = uninspectableReason(m, t)) {
+    if (const Status why = checkInspectable(m, t); !why.ok()) {
       const SourceLoc loc = i < m.targets.listed_locs.size() ? m.targets.listed_locs[i] : SourceLoc{};
-      out.push_back(makeDiag(Diagnostic::Severity::Warning, loc,
-                             fmt::format("target '{}' cannot be inspected: {}", t.id, *why)));
+      out.push_back(
+          makeDiag(Diagnostic::Severity::Warning, loc,
+                   fmt::format("target '{}' cannot be inspected: {}", t.id, why.reason())));
     }
   }
   return out;

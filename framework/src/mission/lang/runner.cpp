@@ -25,9 +25,11 @@ struct NodeResult {
   std::string reason;
   std::string failed_step;  ///< element of the step that failed, "" if none
   bool guard = false;       ///< ended by a guard breach
+  StatusCode code = StatusCode::Ok;  ///< why it failed (RunOutcome::status)
   static NodeResult success() { return {}; }
-  static NodeResult failure(std::string why, std::string step = {}) {
-    return {false, std::move(why), std::move(step), false};
+  static NodeResult failure(std::string why, std::string step = {},
+                            StatusCode code = StatusCode::Aborted) {
+    return {false, std::move(why), std::move(step), false, code};
   }
 };
 
@@ -51,7 +53,7 @@ struct GuardState {
 bool isUnreachableFailure(const NodeResult& r) {
   if (r.guard) return false;
   if (r.failed_step == "Approach") return true;
-  for (const char* w : {"unreachable", "no path", "NoSolution", "InvalidGoal", "GoalOutsideMap"})
+  for (const char* w : {"unreachable", "no path", "no_solution", "invalid_goal"})
     if (r.reason.find(w) != std::string::npos) return true;
   return false;
 }
@@ -107,24 +109,25 @@ struct MissionRunner::Impl {
     for (const auto& g : m.guards) {
       std::shared_ptr<GuardState> st = gs;
       const GuardDecl decl = g;
-      auto record = [st, decl](std::string why) -> std::optional<std::string> {
+      // The first breach of a step is the one reported (and acted upon).
+      auto record = [st, decl](std::string why, StatusCode code = StatusCode::Aborted) {
         if (!st->breach) {
           st->breach = fmt::format("guard <{}>: {}", decl.element, why);
           st->action = decl.action;
         }
-        return st->breach;
+        return Status(code, *st->breach);
       };
       Guard fn;
       switch (g.type) {
         case GuardDecl::Type::Geofence:
-          fn = [st, decl, record](const MissionContext& c) -> std::optional<std::string> {
-            if (!st->enabled) return std::nullopt;
+          fn = [st, decl, record](const MissionContext& c) -> Status {
+            if (!st->enabled) return {};
             const Eigen::Vector3d p = c.telemetry().pose.position;
             if ((p.array() < decl.min.array()).any() || (p.array() > decl.max.array()).any()) {
               return record(fmt::format("vehicle at ({:.2f} {:.2f} {:.2f}) left the geofence",
                                         p.x(), p.y(), p.z()));
             }
-            return std::nullopt;
+            return {};
           };
           break;
         case GuardDecl::Type::MinClearance:
@@ -135,13 +138,13 @@ struct MissionRunner::Impl {
             std::uint64_t seq = 0;
             double m = 0.0;
           };
-          fn = [st, decl, record, ctx, floor = std::make_shared<Floor>()](
-                   const MissionContext& c) -> std::optional<std::string> {
-            if (!st->enabled) return std::nullopt;
+          fn = [st, decl, record, ctx,
+                floor = std::make_shared<Floor>()](const MissionContext& c) -> Status {
+            if (!st->enabled) return {};
             for (const auto& s : decl.exempt_steps)
-              if (s == st->step) return std::nullopt;
+              if (s == st->step) return {};
             ApproachPlanner* planner = ctx->planner();
-            if (planner == nullptr) return std::nullopt;
+            if (planner == nullptr) return {};
             const double d = planner->clearance(c.telemetry().pose.position, 2.0 * decl.value + 0.1);
             if (floor->seq != st->step_seq) {
               floor->seq = st->step_seq;
@@ -157,40 +160,41 @@ struct MissionRunner::Impl {
               return record(fmt::format("clearance {:.2f} m is below {:.2f} m during <{}>", d,
                                         decl.value, st->step));
             }
-            return std::nullopt;
+            return {};
           };
           break;
         case GuardDecl::Type::MaxForce:
-          fn = [st, decl, record, ctx](const MissionContext&) -> std::optional<std::string> {
-            if (!st->enabled) return std::nullopt;
+          fn = [st, decl, record, ctx](const MissionContext&) -> Status {
+            if (!st->enabled) return {};
             const double f = ctx->controller().state().force_estimate_world.norm();
             if (f > decl.value) {
               return record(fmt::format("contact force {:.2f} N exceeds {:.2f} N during <{}>", f,
                                         decl.value, st->step));
             }
-            return std::nullopt;
+            return {};
           };
           break;
         case GuardDecl::Type::Battery:
-          fn = [st, decl, record](const MissionContext& c) -> std::optional<std::string> {
-            if (!st->enabled) return std::nullopt;
+          fn = [st, decl, record](const MissionContext& c) -> Status {
+            if (!st->enabled) return {};
             const double b = c.telemetry().battery_fraction;
             if (b < decl.value) {
               return record(fmt::format("battery {:.0f}% is below {:.0f}%", 100 * b,
                                         100 * decl.value));
             }
-            return std::nullopt;
+            return {};
           };
           break;
         case GuardDecl::Type::TimeBudget:
-          fn = [st, decl, record](const MissionContext& c) -> std::optional<std::string> {
-            if (!st->enabled) return std::nullopt;
+          fn = [st, decl, record](const MissionContext& c) -> Status {
+            if (!st->enabled) return {};
             const double t = c.now_s() - st->mission_start_s;
             if (t > decl.value) {
-              return record(fmt::format("mission time {:.1f} s exceeds the budget of {:.1f} s",
-                                        t, decl.value));
+              return record(fmt::format("mission time {:.1f} s exceeds the budget of {:.1f} s", t,
+                                        decl.value),
+                            StatusCode::Timeout);
             }
-            return std::nullopt;
+            return {};
           };
           break;
       }
@@ -200,7 +204,7 @@ struct MissionRunner::Impl {
 
   // ---------- nodes
   NodeResult exec(const Node& n, const ExecCtx& c) {
-    if (stop) return NodeResult::failure("stopped by the user");
+    if (stop) return NodeResult::failure("stopped by the user", {}, StatusCode::Cancelled);
     if (abort) return NodeResult::failure(abort_reason);
     switch (n.type) {
       case Node::Type::Sequence: return execSequence(n, c);
@@ -277,9 +281,9 @@ struct MissionRunner::Impl {
     if (std::isfinite(c.deadline_s)) {
       const double remaining = c.deadline_s - now();
       if (remaining <= 0.0) {
-        return NodeResult::failure(
-            fmt::format("<Timeout seconds=\"{:g}\"> expired before <{}>", c.deadline_limit_s, n.element),
-            n.element);
+        return NodeResult::failure(fmt::format("<Timeout seconds=\"{:g}\"> expired before <{}>",
+                                               c.deadline_limit_s, n.element),
+                                   n.element, StatusCode::Timeout);
       }
       if (remaining < timeout_s) {
         timeout_s = remaining;
@@ -293,8 +297,9 @@ struct MissionRunner::Impl {
     emitProgress();
     const StepResult r = rt.run(*step, timeout_s, [this] { return pollStop(); });
     gs->step.clear();
-    if (r.status == StepStatus::Success) return NodeResult::success();
+    if (r.state == StepState::Success) return NodeResult::success();
     std::string reason;
+    StatusCode code = r.status.ok() ? StatusCode::Aborted : r.status.code();
     if (gs->breach) {
       reason = *gs->breach;
       rt.context().event("guard", reason);
@@ -306,13 +311,16 @@ struct MissionRunner::Impl {
       }
     } else if (stop) {
       reason = fmt::format("stopped by the user during <{}>", n.element);
+      code = StatusCode::Cancelled;
     } else if (clipped && now() >= c.deadline_s - 1e-6) {
       reason = fmt::format("<Timeout seconds=\"{:g}\"> expired during <{}>", c.deadline_limit_s,
                            n.element);
+      code = StatusCode::Timeout;
     } else {
-      reason = fmt::format("<{}>: {}", n.element, r.reason.empty() ? "failed" : r.reason);
+      const std::string& why = r.status.reason();
+      reason = fmt::format("<{}>: {}", n.element, why.empty() ? "failed" : why);
     }
-    NodeResult out = NodeResult::failure(reason, n.element);
+    NodeResult out = NodeResult::failure(reason, n.element, code);
     out.guard = gs->breach.has_value();
     return out;
   }
@@ -349,9 +357,9 @@ struct MissionRunner::Impl {
       progress.target_index = ++k;
       progress.target_id = t.id;
       ReportRow w = rowFor(t);
-      if (auto why = uninspectableReason(m, t)) {
+      if (const Status why = checkInspectable(m, t); !why.ok()) {
         w.status = TargetStatus::Unreachable;
-        w.reason = *why;
+        w.reason = why.reason();
         finishRow(std::move(w));
         continue;
       }
@@ -403,7 +411,7 @@ struct MissionRunner::Impl {
     }
     progress.target_index = 0;
     progress.target_id.clear();
-    if (stop) return NodeResult::failure("stopped by the user");
+    if (stop) return NodeResult::failure("stopped by the user", {}, StatusCode::Cancelled);
     if (abort) return NodeResult::failure(abort_reason);
     foreach_complete = true;
     return NodeResult::success();
@@ -453,8 +461,9 @@ struct MissionRunner::Impl {
         emitProgress();
         return false;
       });
-      if (r.status != StepStatus::Success) {
-        rt.context().event("warning", fmt::format("<{}> after abort failed: {}", name, r.reason));
+      if (r.state != StepState::Success) {
+        rt.context().event("warning",
+                           fmt::format("<{}> after abort failed: {}", name, r.status.reason()));
       }
     } catch (const std::exception& ex) {
       rt.context().event("warning", fmt::format("<{}> after abort: {}", name, ex.what()));
@@ -469,8 +478,12 @@ struct MissionRunner::Impl {
     out.stopped_by_user = stop;
     out.aborted = abort;
     out.completed = !stop && !abort;
-    out.success = r.ok;
-    out.reason = r.reason;
+    if (!r.ok) {
+      const StatusCode code = stop ? StatusCode::Cancelled : r.code;
+      out.status = Status(code == StatusCode::Ok ? StatusCode::Aborted : code, r.reason);
+    } else {
+      out.status = Status::success();
+    }
     if (stop) {
       rt.safeStop();
       rt.idle(m.stop_hover_s);

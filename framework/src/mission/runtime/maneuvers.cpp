@@ -24,8 +24,8 @@ std::optional<std::string> fly(MissionContext& ctx, std::vector<trajectory::Wayp
   opt.max_vel_mps = limits.max_vel_mps;
   opt.max_acc_mps2 = limits.max_acc_mps2;
   const trajectory::MinSnapResult r = trajectory::generateMinSnap(wps, opt);
-  if (!r.ok || r.trajectory.empty()) {
-    return "trajectory_failed: " + (r.reason.empty() ? std::string("empty trajectory") : r.reason);
+  if (!r.ok() || r.trajectory.empty()) {
+    return "trajectory_failed: " + (r.ok() ? std::string("empty trajectory") : r.status.reason());
   }
   ctx.controller().setTrajectory(r.trajectory, ctx.now_s());
   return std::nullopt;
@@ -181,7 +181,7 @@ std::optional<std::string> flyDetach(MissionContext& ctx, const Target& t,
   opt.max_acc_mps2 = limits.max_acc_mps2;
   opt.max_yaw_rate_radps = shape.max_yaw_rate_radps;
   const trajectory::MinSnapResult r = trajectory::generateMinSnap(wps, opt);
-  if (!r.ok || r.trajectory.empty()) return "trajectory_failed: " + r.reason;
+  if (!r.ok() || r.trajectory.empty()) return "trajectory_failed: " + r.status.reason();
   ctx.controller().setTrajectory(r.trajectory, ctx.now_s());
   return std::nullopt;
 }

@@ -99,13 +99,13 @@ ExperimentMetrics computeMetrics(const std::string& dir, const MetricsOptions& o
   ExperimentMetrics m;
   const detail::CsvTable fl = detail::readCsv(dir + "/flight.csv");
   if (!fl.ok) {
-    m.reason = fl.reason;
+    m.status = Status::ioError(fl.reason);
     return m;
   }
   for (const char* c : {"t_s", "state", "target_index", "px", "pr_x", "fx", "f_normal", "tip_x",
                         "ndt_good_stable"}) {
     if (!fl.has(c)) {
-      m.reason = dir + "/flight.csv: missing column " + c;
+      m.status = Status::invalidInput(dir + "/flight.csv: missing column " + c);
       return m;
     }
   }
@@ -269,7 +269,7 @@ ExperimentMetrics computeMetrics(const std::string& dir, const MetricsOptions& o
       break;
     }
   }
-  m.ok = true;
+  m.status = Status::success();
   return m;
 }
 
@@ -278,8 +278,8 @@ std::string metricsToJson(const ExperimentMetrics& m) {
   auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
   auto v3 = [&](const Eigen::Vector3d& v) { return json::array({num(v.x()), num(v.y()), num(v.z())}); };
   json j;
-  j["ok"] = m.ok;
-  if (!m.reason.empty()) j["reason"] = m.reason;
+  j["ok"] = m.ok();
+  if (!m.status.ok()) j["reason"] = m.status.reason();
   j["rmse_m"] = v3(m.rmse_m);
   j["procedure_duration_s"] = num(m.procedure_duration_s);
   j["contact_yz_error_m"] = num(m.contact_yz_error_m);
@@ -327,14 +327,12 @@ ExperimentMetrics writeMetrics(const std::string& out_dir, const MetricsOptions&
     m = computeMetrics(out_dir, options);
     std::ofstream f(out_dir + "/metrics.json");
     if (!f) {
-      m.ok = false;
-      m.reason = "cannot write " + out_dir + "/metrics.json";
+      m.status = Status::ioError("cannot write " + out_dir + "/metrics.json");
       return m;
     }
     f << metricsToJson(m) << '\n';
   } catch (const std::exception& e) {
-    m.ok = false;
-    m.reason = std::string("metrics: ") + e.what();
+    m.status = Status::internal(std::string("metrics: ") + e.what());
   }
   return m;
 }

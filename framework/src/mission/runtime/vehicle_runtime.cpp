@@ -217,11 +217,11 @@ void VehicleRuntime::stepTick() {
     I.stats.sample(I.state == InspectionState::Measure, f.dot(I.target->normal.normalized()),
                    f.norm(), detail::tangentError(*I.target, tip), gt ? &*gt : nullptr);
   }
-  if (!I.active || I.result.status != StepStatus::Running) return;
+  if (!I.active || I.result.state != StepState::Running) return;
   try {
     I.result = I.active->tick(*this);
   } catch (const std::exception& e) {
-    I.result = StepResult::failure(std::string("exception: ") + e.what());
+    I.result = StepResult::failure(Status::internal(std::string("exception: ") + e.what()));
     I.halt_needed = true;
   }
   // NDT readings the step published this tick count for the report row.
@@ -230,16 +230,16 @@ void VehicleRuntime::stepTick() {
     I.ndt_seq_seen = seq;
     if (I.state == InspectionState::Measure) I.stats.ndtReading(flagOf(I.blackboard, bb::kNdtGoodStable));
   }
-  if (I.result.status != StepStatus::Running) return;
+  if (I.result.state != StepState::Running) return;
   for (const auto& [name, guard] : I.guards) {
-    std::optional<std::string> why;
+    Status why;
     try {
       why = guard(*this);
     } catch (const std::exception& e) {
-      why = std::string("guard threw: ") + e.what();
+      why = Status::internal(std::string("guard threw: ") + e.what());
     }
-    if (why) {
-      I.result = StepResult::failure("guard " + name + ": " + *why);
+    if (!why.ok()) {
+      I.result = StepResult::failure(Status(why.code(), "guard " + name + ": " + why.reason()));
       I.halt_needed = true;
       break;
     }
@@ -276,18 +276,20 @@ StepResult VehicleRuntime::run(MissionStep& step, double timeout_s,
   try {
     step.start(*this);
   } catch (const std::exception& e) {
-    I.result = StepResult::failure(std::string("exception in start: ") + e.what());
+    I.result =
+        StepResult::failure(Status::internal(std::string("exception in start: ") + e.what()));
   }
   const std::string name = I.state_name;
   const double t_end = timeout_s > 0.0 ? t_start + timeout_s : std::numeric_limits<double>::infinity();
-  while (I.result.status == StepStatus::Running) {
+  while (I.result.state == StepState::Running) {
     if (stop && stop()) {
-      I.result = StepResult::failure("stopped");
+      I.result = StepResult::failure(Status::cancelled("stopped"));
       I.halt_needed = true;
       break;
     }
     if (I.now() >= t_end) {
-      I.result = StepResult::failure("timeout: " + name + " exceeded " + std::to_string(timeout_s) + " s");
+      I.result = StepResult::failure(
+          Status::timeout("timeout: " + name + " exceeded " + std::to_string(timeout_s) + " s"));
       I.halt_needed = true;
       break;
     }
@@ -302,13 +304,18 @@ StepResult VehicleRuntime::run(MissionStep& step, double timeout_s,
     while (I.now() - t0 < kFlyOut_s && !detail::arrived(*this, 0.1, 0.25)) I.exec->step();
     detail::holdHere(*this);
   }
-  nlohmann::json extra{{"status", out.status == StepStatus::Success ? "success" : "failure"},
+  const bool succeeded = out.state == StepState::Success;
+  const std::string& reason = out.status.reason();
+  nlohmann::json extra{{"status", succeeded ? "success" : "failure"},
                        {"step", name},
                        {"duration_s", I.now() - t_start}};
-  if (!out.reason.empty()) extra["reason"] = out.reason;
+  if (!out.status.ok()) extra["code"] = toString(out.status.code());
+  if (!reason.empty()) extra["reason"] = reason;
   if (I.events) {
-    I.events->writeJson(I.now(), "step", name + (out.status == StepStatus::Success ? " succeeded" : " failed: " + out.reason), extra.dump());
-    if (out.status == StepStatus::Failure) I.events->writeJson(I.now(), "failure", out.reason, extra.dump());
+    I.events->writeJson(I.now(), "step", name + (succeeded ? " succeeded" : " failed: " + reason),
+                        extra.dump());
+    if (out.state == StepState::Failure)
+      I.events->writeJson(I.now(), "failure", reason, extra.dump());
   }
   I.state = InspectionState::Idle;
   I.state_name = "Idle";

@@ -29,9 +29,7 @@ class SimPlatform final : public Platform {
   void update(double t_s) override { sim_.advanceTo(t_s); }
   [[nodiscard]] const Telemetry& telemetry() const override { return sim_.telemetry(); }
   void command(const Setpoint& sp) override { sim_.command(sp); }
-  bool dispenseCouplant(double volume_ml, std::string* reason) override {
-    return sim_.dispenseCouplant(volume_ml, reason);
-  }
+  Status dispenseCouplant(double volume_ml) override { return sim_.dispenseCouplant(volume_ml); }
   [[nodiscard]] std::optional<RawNdtReading> takeNdtReading() override {
     return sim_.takeNdtReading();
   }

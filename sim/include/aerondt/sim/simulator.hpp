@@ -48,7 +48,7 @@ class Simulator {
   [[nodiscard]] const Telemetry& telemetry() const { return telemetry_; }
   [[nodiscard]] GroundTruth groundTruth() const;
   [[nodiscard]] VehicleInfo info() const;
-  bool dispenseCouplant(double volume_ml, std::string* reason);
+  Status dispenseCouplant(double volume_ml);
   /// Newest A-scan since the last call.
   [[nodiscard]] std::optional<RawNdtReading> takeNdtReading();
 

@@ -10,6 +10,7 @@
 // (gaussian in the misalignment beyond the probe's self-aligning range).
 #pragma once
 
+#include "aerondt/core/status.hpp"
 #include "aerondt/sim/vehicle_params.hpp"
 
 #include <random>
@@ -27,8 +28,9 @@ struct CouplingInputs {
 class Couplant {
  public:
   explicit Couplant(const VehicleParams& p);
-  /// Dispenses from the reservoir; false with reason if not possible.
-  bool dispense(double volume_ml, std::string* reason);
+  /// Dispenses from the reservoir (what is left of it, if less): InvalidInput
+  /// for a volume outside (0, 5] ml, Unavailable once the reservoir is empty.
+  Status dispense(double volume_ml);
   /// Film evolution over dt: squeezed out above the push threshold, slow
   /// loss, most of it left behind when the probe lifts off.
   void update(double dt, const CouplingInputs& in);

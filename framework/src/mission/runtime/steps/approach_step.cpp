@@ -34,13 +34,13 @@ class Approach final : public StepBase {
       const PlanResult r = planner->plan(ctx.telemetry().pose, goal_,
                                          Deadline::in(params().real("planning_time_s")));
       if (!r.ok()) {
-        return std::string("planner_failed: ") + toString(r.status) +
-               (r.reason.empty() ? "" : " (" + r.reason + ")");
+        return std::string("planner_failed: ") + toString(r.status.code()) +
+               (r.status.reason().empty() ? "" : " (" + r.status.reason() + ")");
       }
       if (!r.trajectory.empty()) {
         ctx.controller().setTrajectory(r.trajectory, ctx.now_s());
         ctx.event("plan", "planned approach, " + std::to_string(r.length_m) + " m" +
-                              (r.reason.empty() ? "" : " (" + r.reason + ")"));
+                              (r.note.empty() ? "" : " (" + r.note + ")"));
         return std::nullopt;
       }
       if (r.waypoints.size() >= 2) {  // path without timing: time it here
@@ -52,7 +52,7 @@ class Approach final : public StepBase {
         opt.max_vel_mps = lim.max_vel_mps;
         opt.max_acc_mps2 = lim.max_acc_mps2;
         const auto ms = trajectory::generateMinSnap(wps, opt);
-        if (!ms.ok) return "trajectory_failed: " + ms.reason;
+        if (!ms.ok()) return "trajectory_failed: " + ms.status.reason();
         ctx.controller().setTrajectory(ms.trajectory, ctx.now_s());
         return std::nullopt;
       }

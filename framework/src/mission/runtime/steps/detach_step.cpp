@@ -133,7 +133,7 @@ class Detach final : public StepBase {
     opt.max_acc_mps2 = std::max(0.25, params().real("recover_acc_mps2"));
     opt.max_yaw_rate_radps = deg2rad(params().real("yaw_rate_dps"));
     const trajectory::MinSnapResult r = trajectory::generateMinSnap({a, b}, opt);
-    if (r.ok && !r.trajectory.empty()) {
+    if (r.ok() && !r.trajectory.empty()) {
       // The probe is free: no contact to be compliant with. Without this the
       // observer's transient after the throw (a few N while the vehicle
       // tilts hard) would keep moving p_r. The controller hands the offset
@@ -143,7 +143,7 @@ class Detach final : public StepBase {
       ctx.controller().setTrajectory(r.trajectory, ctx.now_s());
       return std::nullopt;
     }
-    ctx.event("warning", "Detach: re-planning from the actual state failed (" + r.reason +
+    ctx.event("warning", "Detach: re-planning from the actual state failed (" + r.status.reason() +
                              "), returning from the nominal");
     return flyTo(ctx, goal.position, goal.yaw_rad(), MoveLimits{});
   }

@@ -53,11 +53,10 @@ class Measure final : public StepBase {
     readings_ = 0;
     const double ml = params().real("couplant_ml");
     if (ml > 0.0) {
-      std::string why;
-      if (ctx.platform().dispenseCouplant(ml, &why)) {
+      if (const Status s = ctx.platform().dispenseCouplant(ml); s.ok()) {
         ctx.event("couplant", "dispensed " + std::to_string(ml) + " ml");
       } else {
-        ctx.event("warning", "couplant_failed: " + why);
+        ctx.event("warning", "couplant_failed: " + s.toString());
       }
     }
     return std::nullopt;

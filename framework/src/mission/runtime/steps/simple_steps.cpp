@@ -54,8 +54,8 @@ class ReturnHome final : public StepBase {
         ctx.controller().setTrajectory(r.trajectory, ctx.now_s());
         return std::nullopt;
       }
-      ctx.event("warning", std::string("ReturnHome: planner ") + toString(r.status) +
-                               ", flying straight");
+      ctx.event("warning",
+                std::string("ReturnHome: planner ") + r.status.toString() + ", flying straight");
     }
     return flyTo(ctx, home_, home_yaw_, lim);
   }
