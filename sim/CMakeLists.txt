@@ -22,7 +22,7 @@ target_compile_definitions(aerondt_sim PRIVATE
   AERONDT_SIM_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/aerondt")
 aerondt_warnings(aerondt_sim)
 
-install(TARGETS aerondt_sim LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS aerondt_sim EXPORT aerondtTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/aerondt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY worlds/ DESTINATION ${CMAKE_INSTALL_DATADIR}/aerondt/worlds)
 install(DIRECTORY vehicles/ DESTINATION ${CMAKE_INSTALL_DATADIR}/aerondt/vehicles)

@@ -11,6 +11,9 @@ if(TARGET aerondt::sim)
 endif()
 aerondt_warnings(aerondt)
 install(TARGETS aerondt RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The plot script an installed `aerondt run` calls (share/aerondt, found
+# relative to the executable; see findPlotScript in aerondt/cmd_run.cpp).
+install(FILES plot_experiment.py DESTINATION ${CMAKE_INSTALL_DATADIR}/aerondt)
 
 # The robustness campaign (`aerondt campaign`, tools/aerondt/campaign/): a
 # static library, so that tests/campaign links the same code.

@@ -5,4 +5,6 @@ aerondt_add_plugin(contact_controller ENTRY plugin.cpp
           contact_controller.cpp pivot_compensation.cpp
           gain_schedule.cpp inner_loop_id.cpp)
 # Tests reach the module classes directly.
-target_include_directories(aerondt_contact_controller_static PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+if(TARGET aerondt_contact_controller_static)
+  target_include_directories(aerondt_contact_controller_static PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+endif()

@@ -6,7 +6,8 @@
 // spacing enters.
 //
 // Steps: noise sigma = lower quartile of 64-sample block RMS; envelope =
-// moving RMS over one period of the centre frequency; echo candidates = local
+// quadrature demodulation at the centre frequency, averaged over one carrier
+// period (one smooth hump per echo whatever its phase); echo candidates = local
 // envelope maxima whose peak |x| exceeds echo_snr_min * sigma, after
 // gate_start (excitation ring-down); train = the equally spaced sequence with
 // the most consecutive members (spacing within the thickness range); a

@@ -54,7 +54,7 @@ TEST_F(HostWithFixtures, LoadsTheGoodPluginsInFileOrder) {
   EXPECT_EQ(good->sdk_version, AERONDT_SDK_VERSION_STRING);
   EXPECT_EQ(good->kinds, "NdtSensor");
   EXPECT_EQ(good->library, lib("a_good"));
-  EXPECT_EQ(loader.rejected().size(), 6u);
+  EXPECT_EQ(loader.rejected().size(), 7u);
 }
 
 TEST_F(HostWithFixtures, GoodPluginComponentsWorkDespiteTheRejections) {
@@ -88,6 +88,24 @@ TEST_F(HostWithFixtures, WrongAbiNamesBothVersions) {
   EXPECT_CONTAINS(r->status.reason(), "ABI version mismatch");
   EXPECT_CONTAINS(r->status.reason(), "ABI 99");
   EXPECT_CONTAINS(r->status.reason(), "ABI " + std::to_string(AERONDT_PLUGIN_ABI_VERSION));
+}
+
+TEST_F(HostWithFixtures, OtherSdkMajorVersionIsRejectedNamingBothVersions) {
+  const RejectedLibrary* r = rejection(loader, "h_bad_sdk");
+  ASSERT_NE(r, nullptr);
+  EXPECT_CONTAINS(r->status.reason(), "SDK version mismatch");
+  EXPECT_CONTAINS(r->status.reason(), "SDK 99.0.0");
+  EXPECT_CONTAINS(r->status.reason(), std::string("SDK ") + AERONDT_SDK_VERSION_STRING);
+  EXPECT_EQ(loadedPlugin(loader, "fixture_bad_sdk"), nullptr);
+}
+
+TEST(SdkVersion, SameMajorAndBelowOneSameMinor) {
+  EXPECT_TRUE(sdkCompatible("1.2.0", "1.5.3"));
+  EXPECT_TRUE(sdkCompatible("0.1.0", "0.1.7"));
+  EXPECT_FALSE(sdkCompatible("0.1.0", "0.2.0"));
+  EXPECT_FALSE(sdkCompatible("2.0.0", "1.9.0"));
+  EXPECT_FALSE(sdkCompatible("", "1.0.0"));
+  EXPECT_FALSE(sdkCompatible("one.two", "1.0.0"));
 }
 
 TEST_F(HostWithFixtures, MissingEntrySymbolIsNotAPlugin) {

@@ -2,6 +2,7 @@
 // malformed XML, unknown elements/attributes, out-of-range values, missing
 // plugins, includes escaping the folder and deeply nested input.
 #include "aerondt/map/targets_file.hpp"
+#include "aerondt/mission/builtin_steps.hpp"
 #include "aerondt/mission/language.hpp"
 #include "aerondt/mission/parser.hpp"
 #include "fakes.hpp"
@@ -391,6 +392,38 @@ TEST_F(ParserTest, EveryElementRejectsUnknownAttributes) {
     const auto g = parse(good, dir + "/m.xml");
     EXPECT_TRUE(g.ok()) << good << "\n" << all(g);
   }
+}
+
+
+TEST(CheckVehicle, DetachTwistBeyondTheGeometryIsAWarningNamingTheReachableMaximum) {
+  // The real Detach step (its declared defaults matter), fakes for the rest:
+  // parsing never creates them.
+  plugin::Registry reg;
+  registerBuiltinSteps(reg);
+  reg.add<Platform>("fake_platform", "", {}, [](const ParamSet&) { return std::unique_ptr<Platform>(); });
+  reg.add<InteractionController>("fake_controller", "", {}, [](const ParamSet&) {
+    return std::unique_ptr<InteractionController>();
+  });
+  const std::string xml = std::string(kHeader) + R"(
+  <Targets><Target id="A" position="1 0 1" normal="-1 0 0"/></Targets>
+  <Procedure name="p"><Detach yaw_deg="60"/></Procedure>
+  <ForEachTarget><Call procedure="p"/><Detach yaw_deg="-20"/></ForEachTarget>
+</Mission>
+)";
+  const auto r = parseMission(xml, "missions/t.xml", reg);
+  ASSERT_TRUE(r.ok());
+  VehicleInfo v;
+  v.probe_tip_body = Eigen::Vector3d(0.27, 0, 0);
+  v.cage_radius_m = 0.20;
+  const auto d = checkVehicle(*r.mission, reg, v);
+  // acos((0.20 + 0.03) / 0.27) = 31.6 deg: the 60 deg one is capped, the 20 deg one is not.
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].severity, Diagnostic::Severity::Warning);
+  EXPECT_NE(d[0].text().find("flies 31.6 deg"), std::string::npos) << d[0].text();
+  EXPECT_NE(d[0].text().find("t.xml:"), std::string::npos) << d[0].text();
+  // A longer probe reaches the full 60 deg: acos(0.23 / 0.5) = 62.6 deg.
+  v.probe_tip_body = Eigen::Vector3d(0.5, 0, 0);
+  EXPECT_TRUE(checkVehicle(*r.mission, reg, v).empty());
 }
 
 }  // namespace

@@ -80,6 +80,13 @@ void expectMetTargets(const Flight& run) {
   ASSERT_TRUE(std::isfinite(m.detach_reconverge_s)) << "no magnet release seen in truth.csv";
   EXPECT_LE(m.detach_reconverge_s, 1.0);
   EXPECT_FALSE(hasEvent(r, "no magnetic hold")) << "the duct is steel: the hood held";
+  // The 60 deg asked for is capped by the geometry: the cage (0.20 m + 0.03 m
+  // clearance) on a tip 0.27 m out allows acos(0.23 / 0.27) = 31.6 deg; the
+  // hood pries off after ~10-20 deg and the return is re-planned at the
+  // release, so what metrics.json records as flown lies between (2026-12-17:
+  // 12.7-19.3 deg on seeds 1-3; a little overshoot of the yaw loop allowed).
+  EXPECT_GT(m.detach_twist_deg, 5.0);
+  EXPECT_LT(m.detach_twist_deg, 31.6 + 3.0);
   // The runtime's own summary agrees with the file-based metrics (the
   // summary samples at 50 Hz, the file at 200 Hz: a few 0.01 N apart).
   EXPECT_TRUE(r.summary.measured);

@@ -1,5 +1,6 @@
 // `aerondt validate mission.xml...`: checks missions against the loaded
 // plugins' declarations before flight; every error names file and line.
+#include "aerondt/interfaces/platform.hpp"
 #include "aerondt/mission/parser.hpp"
 #include "cli_common.hpp"
 #include "subcommand.hpp"
@@ -32,6 +33,24 @@ int validate(const Options& o) {
       }
       rc = 1;
       continue;
+    }
+    // What the mission asks of its vehicle: create the Platform (no flight)
+    // and check against its geometry.
+    const auto& mission = *r.mission;
+    if (mission.platform) {
+      try {
+        auto platform = host.registry().create<aerondt::Platform>(mission.platform->component,
+                                                                  mission.platform->params);
+        for (const auto& d : aerondt::mission::checkVehicle(mission, host.registry(),
+                                                            platform->info()))
+          std::cerr << d.text() << "\n";
+      } catch (const std::exception& e) {
+        std::cerr << mission.platform->loc.file << ":" << mission.platform->loc.line
+                  << ": <Platform component=\"" << mission.platform->component
+                  << "\"> cannot be created: " << e.what() << "\n";
+        rc = 1;
+        continue;
+      }
     }
     if (!o.quiet) {
       const auto& m = *r.mission;

@@ -17,7 +17,10 @@
 #include <cstring>
 #include <exception>
 #include <filesystem>
+#include <optional>
 #include <set>
+#include <sstream>
+#include <utility>
 #include <system_error>
 
 namespace fs = std::filesystem;
@@ -52,6 +55,23 @@ std::string dlError() {
 }
 
 }  // namespace
+
+std::optional<std::pair<int, int>> parseSdkVersion(const std::string& v) {
+  int major = 0, minor = 0;
+  char dot = 0;
+  std::istringstream in(v);
+  if (!(in >> major >> dot >> minor) || dot != '.' || major < 0 || minor < 0) return std::nullopt;
+  return std::make_pair(major, minor);
+}
+
+bool sdkCompatible(const std::string& plugin_sdk, const std::string& host_sdk) {
+  const auto p = parseSdkVersion(plugin_sdk);
+  const auto h = parseSdkVersion(host_sdk);
+  if (!p || !h) return false;
+  if (p->first != h->first) return false;
+  // Semantic versioning: before 1.0 every minor release may break the SDK.
+  return h->first != 0 || p->second == h->second;
+}
 
 Loader::Loader(Registry& registry) : registry_(registry) {}
 
@@ -202,6 +222,14 @@ Status Loader::accept(const aerondt_plugin_descriptor* d, const std::string& lib
                     alignof(aerondt_plugin_descriptor)));
   }
   if (d->name == nullptr || d->name[0] == '\0') return reject("descriptor has no plugin name");
+  const std::string sdk = d->sdk_version != nullptr ? d->sdk_version : "";
+  if (!sdkCompatible(sdk, AERONDT_SDK_VERSION_STRING)) {
+    return reject(fmt::format(
+        "plugin '{}': SDK version mismatch: built against aerondt SDK {}, this host is SDK {} "
+        "(the major version, and below 1.0 the minor version, must match; rebuild the plugin "
+        "against this SDK)",
+        d->name, sdk.empty() ? "<none>" : sdk, AERONDT_SDK_VERSION_STRING));
+  }
   if (d->register_components == nullptr) {
     return reject(fmt::format("plugin '{}': descriptor has no register function", d->name));
   }

@@ -8,7 +8,5 @@ endif()
 add_executable(bench_map bench_map.cpp)
 target_include_directories(bench_map PRIVATE
   ${CMAKE_SOURCE_DIR}/plugins/octomap_ingest ${CMAKE_SOURCE_DIR}/tests/plugins/octomap_ingest)
-target_link_libraries(bench_map PRIVATE aerondt_octomap_ingest_static benchmark::benchmark)
-target_compile_definitions(bench_map PRIVATE
-  AERONDT_REAL_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data/real")
+target_link_libraries(bench_map PRIVATE aerondt_octomap_ingest_static benchmark::benchmark aerondt_test_support)
 aerondt_warnings(bench_map)

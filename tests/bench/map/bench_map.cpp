@@ -12,6 +12,8 @@
 #include "map_compare.hpp"
 #include "synthetic_scan.hpp"
 
+#include "real_data.hpp"
+
 #include <benchmark/benchmark.h>
 #include <octomap/OcTree.h>
 
@@ -37,7 +39,7 @@ const PointCloud* dataset(const std::string& name) {
   if (it != cache.end()) return it->second.get();
   std::unique_ptr<PointCloud> c;
   if (name == "room") {
-    const std::string path = std::string(AERONDT_REAL_DATA_DIR) + "/room_scan1.pcd";
+    const std::string path = aerondt::test::realDataPath("room_scan1.pcd");
     if (std::filesystem::exists(path)) {
       auto r = oi::readCloud(path, Eigen::Vector3f::Zero(), oi::OriginMode::Auto);
       if (r.ok) {

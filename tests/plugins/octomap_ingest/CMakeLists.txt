@@ -10,8 +10,6 @@ add_executable(test_octomap_ingest
   fixtures.cpp)
 target_include_directories(test_octomap_ingest PRIVATE
   ${CMAKE_SOURCE_DIR}/plugins/octomap_ingest ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(test_octomap_ingest PRIVATE aerondt_octomap_ingest_static GTest::gtest_main)
-target_compile_definitions(test_octomap_ingest PRIVATE
-  AERONDT_REAL_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data/real")
+target_link_libraries(test_octomap_ingest PRIVATE aerondt_octomap_ingest_static GTest::gtest_main aerondt_test_support)
 aerondt_warnings(test_octomap_ingest)
 gtest_discover_tests(test_octomap_ingest DISCOVERY_TIMEOUT 120 PROPERTIES LABELS perception)

@@ -4,6 +4,8 @@
 #include "fixtures.hpp"
 #include "synthetic_scan.hpp"
 
+#include "real_data.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -99,8 +101,8 @@ TEST(CloudIo, ReadsAsciiAndBinaryPly) {
 
 TEST(CloudIo, ReadsTheRealClouds) {
   for (const char* name : {"room_scan1.pcd", "region_growing_tutorial.pcd"}) {
-    const std::string path = std::string(AERONDT_REAL_DATA_DIR) + "/" + name;
-    if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not present";
+    const std::string path = aerondt::test::realDataPath(name);
+    AERONDT_NEED_REAL_DATA(path);
     const CloudReadResult r = readCloud(path, Eigen::Vector3f::Zero(), OriginMode::Auto);
     ASSERT_TRUE(r.ok) << r.reason;
     EXPECT_GT(r.points_in, 100000u) << name;  // README: 112,586 and 108,104 points

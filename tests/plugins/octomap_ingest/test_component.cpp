@@ -6,6 +6,8 @@
 #include "fixtures.hpp"
 #include "synthetic_scan.hpp"
 
+#include "real_data.hpp"
+
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
@@ -157,8 +159,8 @@ TEST_F(OctomapIngestSource, ExpiredDeadlineIsAResult) {
 }
 
 TEST_F(OctomapIngestSource, LoadsTheRealRoomScan) {
-  const std::string path = std::string(AERONDT_REAL_DATA_DIR) + "/room_scan1.pcd";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not present";
+  const std::string path = aerondt::test::realDataPath("room_scan1.pcd");
+  AERONDT_NEED_REAL_DATA(path);
   ParamSet p;
   p.set("resolution_m", 0.2);  // coarse: keeps the test fast
   const MapLoadResult r = make(p)->load(path, Deadline::in(60), {});
@@ -176,8 +178,8 @@ namespace {
 TEST_F(OctomapIngestSource, TheRegionGrowingCloudIsInMillimetres) {
   // PCL's region_growing_tutorial.pcd holds a ~5 m scene in mm, ~15 m from
   // its viewpoint: in metres it is outside any octree, and the error says so
-  const std::string path = std::string(AERONDT_REAL_DATA_DIR) + "/region_growing_tutorial.pcd";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not present";
+  const std::string path = aerondt::test::realDataPath("region_growing_tutorial.pcd");
+  AERONDT_NEED_REAL_DATA(path);
   ParamSet p;
   p.set("resolution_m", 0.1);
   const MapLoadResult as_m = make(p)->load(path, Deadline::in(60), {});

@@ -7,6 +7,8 @@
 #include "map_compare.hpp"
 #include "synthetic_scan.hpp"
 
+#include "real_data.hpp"
+
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
@@ -128,8 +130,8 @@ TEST(FastInsertion, ThreadCountDoesNotChangeTheMap) {
 }
 
 TEST(FastInsertion, RealRoomScanSubsampleMatchesStock) {
-  const std::string path = std::string(AERONDT_REAL_DATA_DIR) + "/room_scan1.pcd";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not present";
+  const std::string path = aerondt::test::realDataPath("room_scan1.pcd");
+  AERONDT_NEED_REAL_DATA(path);
   CloudReadResult r = readCloud(path, Eigen::Vector3f::Zero(), OriginMode::Auto);
   ASSERT_TRUE(r.ok) << r.reason;
   PointCloud sub;

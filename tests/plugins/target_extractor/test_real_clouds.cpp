@@ -4,6 +4,8 @@
 #include "extractor_fixture.hpp"
 #include "synthetic_scene.hpp"
 
+#include "real_data.hpp"
+
 #include <gtest/gtest.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/kdtree/kdtree_flann.h>
@@ -23,7 +25,7 @@ struct Loaded {
 /// Loads a PCD with its VIEWPOINT as sensor origin; OctoMap at 0.1 m.
 /// `scale` converts the file's units to metres.
 std::optional<Loaded> load(const std::string& name, float scale = 1.0f) {
-  const std::string path = std::string(AERONDT_REAL_DATA_DIR) + "/" + name;
+  const std::string path = realDataPath(name);
   if (!std::filesystem::exists(path)) return std::nullopt;
   Loaded l;
   if (pcl::io::loadPCDFile(path, *l.raw) != 0) return std::nullopt;
@@ -63,8 +65,9 @@ void expectOnScanFacingOrigin(const Loaded& l, const ExtractionResult& r) {
 }
 
 TEST(RealClouds, RoomScan1WallTargets) {
+  AERONDT_NEED_REAL_DATA(realDataPath("room_scan1.pcd"));
   const auto l = load("room_scan1.pcd");
-  if (!l) GTEST_SKIP() << "room_scan1.pcd not available";
+  ASSERT_TRUE(l) << "room_scan1.pcd cannot be read";
   const ExtractionResult r = makeExtractor(kRealParams)->extract(*l->map, Deadline::in(60), {});
   std::cout << "room_scan1: " << r.targets.size() << " targets;";
   for (const auto& [k, n] : r.rejected_by_reason) std::cout << " " << k << "=" << n;
@@ -92,8 +95,9 @@ TEST(RealClouds, RoomScan1WallTargets) {
 TEST(RealClouds, RegionGrowingTutorialRuns) {
   // Its coordinates are millimetres (extent 5.2 x 7.6 x 1.9 thousand units,
   // 12.8-14.7 thousand from the viewpoint): scaled to metres.
+  AERONDT_NEED_REAL_DATA(realDataPath("region_growing_tutorial.pcd"));
   const auto l = load("region_growing_tutorial.pcd", 0.001f);
-  if (!l) GTEST_SKIP() << "region_growing_tutorial.pcd not available";
+  ASSERT_TRUE(l) << "region_growing_tutorial.pcd cannot be read";
   auto params = kRealParams;
   params["sample_voxel_m"] = "0.02";
   params["normal_radius_m"] = "0.06";

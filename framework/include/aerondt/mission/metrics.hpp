@@ -41,6 +41,7 @@ struct TargetMetrics {
   double thickness_mm = 0.0;
   double thickness_truth_mm = 0.0;
   double detach_reconverge_s = 0.0;     ///< magnet release (truth) -> |p_r - p| < threshold
+  double detach_twist_deg = 0.0;        ///< largest |yaw - yaw at Detach start| flown in Detach (odometry)
   double max_force_n = 0.0;             ///< max |f_est| while this target was active
   double max_force_truth_n = 0.0;
 };
@@ -62,6 +63,7 @@ struct ExperimentMetrics {
   double thickness_mm = 0.0;
   double thickness_truth_mm = 0.0;
   double detach_reconverge_s = 0.0;
+  double detach_twist_deg = 0.0;        ///< the twist actually flown (NaN: no Detach)
   double max_force_n = 0.0;
   double max_force_truth_n = 0.0;
   std::string outcome;                  ///< "success" or the first failure code

@@ -9,6 +9,7 @@
 //   if (r.ok()) run(*r.mission);
 #pragma once
 
+#include "aerondt/core/types.hpp"
 #include "aerondt/core/status.hpp"
 #include "aerondt/mission/mission.hpp"
 #include "aerondt/plugin/registry.hpp"
@@ -57,5 +58,13 @@ struct MissionLoadResult {
 [[nodiscard]] Status checkInspectable(const Mission& m, const Target& t);
 /// Warnings for every listed target that cannot be inspected.
 [[nodiscard]] std::vector<Diagnostic> checkTargets(const Mission& m);
+
+/// Warnings for what the mission asks of the vehicle that flies it beyond
+/// that vehicle's geometry (a <Detach> twist larger than the cage lets the
+/// body swing about the probe tip; the warning names the reachable maximum,
+/// which is what is flown). `aerondt validate` and every flight run it.
+[[nodiscard]] std::vector<Diagnostic> checkVehicle(const Mission& m,
+                                                   const plugin::Registry& registry,
+                                                   const VehicleInfo& vehicle);
 
 }  // namespace aerondt::mission

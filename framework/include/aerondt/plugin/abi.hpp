@@ -1,10 +1,11 @@
 // Plugin ABI. A plugin library exports exactly one C entry point,
 // `aerondt_plugin_entry`, emitted by AERONDT_PLUGIN(...). The host reads the
 // descriptor it returns and checks the ABI version, the descriptor's size and
-// alignment, and the SDK version before calling anything else in it.
+// alignment, and the SDK version (same major; below 1.0 same minor; see
+// plugin::sdkCompatible in loader.hpp) before calling anything else in it.
 //
 //   static void registerAll(aerondt::plugin::Registry& r) { r.add<Platform>(...); }
-//   AERONDT_PLUGIN(my_vehicle, "1.2.0", registerAll)
+//   AERONDT_PLUGIN(my_vehicle, "1.2.0", "Platform", registerAll)
 //
 // The same source linked statically (no AERONDT_PLUGIN_SHARED) emits only
 // `aerondt_plugin_descriptor_<ident>()`, so tests can register it directly.

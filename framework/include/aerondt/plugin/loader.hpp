@@ -30,6 +30,12 @@ struct RejectedLibrary {
   Status status;
 };
 
+/// True when a plugin built against SDK `plugin_sdk` ("MAJOR.MINOR[.PATCH]")
+/// may be loaded by a host of SDK `host_sdk`: the same major version and,
+/// below 1.0 (where every minor release may break the SDK), the same minor.
+/// A missing or malformed version is incompatible.
+[[nodiscard]] bool sdkCompatible(const std::string& plugin_sdk, const std::string& host_sdk);
+
 class Loader {
  public:
   explicit Loader(Registry& registry);

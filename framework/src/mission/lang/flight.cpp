@@ -87,8 +87,8 @@ FlightResult flyMission(const Mission& m, const plugin::Registry& reg, const Fli
     current = &*m.platform;
     auto platform = reg.create<Platform>(m.platform->component, m.platform->params);
     current = &*m.controller;
-    auto controller = reg.create<InteractionController>(m.controller->component,
-                                                        m.controller->params);
+    auto controller =
+        reg.create<InteractionController>(m.controller->component, m.controller->params);
     std::unique_ptr<NdtSensor> ndt;
     std::unique_ptr<ApproachPlanner> planner;
     if (m.ndt_sensor) {
@@ -104,6 +104,7 @@ FlightResult flyMission(const Mission& m, const plugin::Registry& reg, const Fli
       res.status = Status::internal("a component factory returned nothing");
       return res;
     }
+    for (const auto& d : checkVehicle(m, reg, platform->info())) say(d.text());
     VehicleRuntime runtime(cfg, std::move(platform), std::move(controller), std::move(ndt),
                            std::move(planner), map);
     VehicleRuntimeAdapter adapter(runtime);

@@ -1,7 +1,11 @@
 // Geometry and trajectories shared by the inspection steps and the runtime's
 // safe stop: where the vehicle must be to face a target at a standoff, the
 // straight minimum-snap moves between poses, the detach twist and the back-off
-// to the standoff. Everything is a pure function of its inputs.
+// to the standoff. Two kinds of function live here: the geometry helpers
+// (facingYaw ... sideDirection) are pure functions of their arguments; the
+// functions taking a MissionContext (forceAlongNormal, flyTo, flyVia,
+// holdHere, flyDetach, flyBackoff, arrived, the force trim) read its telemetry
+// and command its controller, so they act on the vehicle.
 #pragma once
 
 #include "aerondt/core/types.hpp"

@@ -203,6 +203,18 @@ ExperimentMetrics computeMetrics(const std::string& dir, const MetricsOptions& o
         }
       }
     }
+    // The twist actually flown: the largest odometry yaw change from the
+    // first Detach row (the step may fly less than it was asked, see
+    // checkVehicle).
+    t.detach_twist_deg = kNaN;
+    if (!detach_rows.empty() && fl.has("yaw")) {
+      const auto& yaw = fl.col("yaw");
+      const double yaw0 = yaw[detach_rows.front()];
+      double most = 0.0;
+      for (const std::size_t i : detach_rows)
+        most = std::max(most, std::abs(std::remainder(yaw[i] - yaw0, 2.0 * M_PI)));
+      t.detach_twist_deg = most * 180.0 / M_PI;
+    }
     const double dt = n > 1 ? ((*c.t)[n - 1] - (*c.t)[0]) / static_cast<double>(n - 1) : 0.0;
     t.measure_duration_s = static_cast<double>(fn.size()) * dt;
     t.measure_force_mean_n = meanOf(fn);
@@ -255,6 +267,7 @@ ExperimentMetrics computeMetrics(const std::string& dir, const MetricsOptions& o
   m.thickness_mm = overMeasured(ts, [](const TargetMetrics& t) { return t.thickness_mm; });
   m.thickness_truth_mm = overMeasured(ts, [](const TargetMetrics& t) { return t.thickness_truth_mm; });
   m.detach_reconverge_s = overMeasured(ts, [](const TargetMetrics& t) { return t.detach_reconverge_s; });
+  m.detach_twist_deg = overMeasured(ts, [](const TargetMetrics& t) { return t.detach_twist_deg; });
   m.max_force_n = 0.0;
   m.max_force_truth_n = 0.0;
   for (const auto& t : ts) {
@@ -291,6 +304,7 @@ std::string metricsToJson(const ExperimentMetrics& m) {
   j["thickness_mm"] = num(m.thickness_mm);
   j["thickness_truth_mm"] = num(m.thickness_truth_mm);
   j["detach_reconverge_s"] = num(m.detach_reconverge_s);
+  j["detach_twist_deg"] = num(m.detach_twist_deg);
   j["max_force_n"] = num(m.max_force_n);
   j["max_force_truth_n"] = num(m.max_force_truth_n);
   j["outcome"] = m.outcome;
@@ -314,6 +328,7 @@ std::string metricsToJson(const ExperimentMetrics& m) {
                   {"thickness_mm", num(t.thickness_mm)},
                   {"thickness_truth_mm", num(t.thickness_truth_mm)},
                   {"detach_reconverge_s", num(t.detach_reconverge_s)},
+                  {"detach_twist_deg", num(t.detach_twist_deg)},
                   {"max_force_n", num(t.max_force_n)},
                   {"max_force_truth_n", num(t.max_force_truth_n)}});
   }
