@@ -1,101 +1,13 @@
 #include "contact_controller.hpp"
 
-#include "aerondt/log/flight_log.hpp"
-
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 namespace aerondt::contact_controller {
 
 ContactController::ContactController(const ControllerParams& params) : params_(params) {
   admittance_.configure(params_.admittance);
-  identifier_.configure(params_.identify);
-  // Thrust scale: starts at 1 (the inner loop's model), 5 % sigma; walks slowly.
-  thrust_scale_.configure(1.0, 0.05 * 0.05, 1e-5, 0.3 * 0.3, 0.6, 1.6);
   setVehicle(VehicleInfo{});
-}
-
-void ContactController::applySchedule(const InnerLoopModel& m, const char* source) {
-  pd_.kp = params_.pd.kp;
-  pd_.kv = params_.pd.kv;
-  pd_.ki = params_.pd.ki;
-  const bool integral = params_.free_flight_integral && !params_.pd.ki.any();
-  InnerLoopModel loop = m;
-  loop.delay_s += 0.5 / params_.rates.control_hz;  // the PD's own hold
-  if (params_.gain_schedule) {
-    gains_ = scheduleGains(params_.schedule, loop, integral);
-    pd_.kp = gains_.kp;
-    pd_.kv = gains_.kv;
-    if (integral) pd_.ki = gains_.ki;
-  } else {
-    gains_ = ScheduledGains{pd_.kp, pd_.kv, pd_.ki, {}, {}, 1.0, 1.0};
-    if (integral) {
-      // Unscheduled gains keep a small integral (the schedule's rule at Table I).
-      const LoopMargins xy = loopMargins(pd_.kp.x(), pd_.kv.x(), 0.0, loop, true);
-      const LoopMargins z = loopMargins(pd_.kp.z(), pd_.kv.z(), 0.0, loop, false);
-      pd_.ki = params_.schedule.integral_fraction *
-               Eigen::Vector3d(pd_.kp.x() * xy.crossover_radps, pd_.kp.y() * xy.crossover_radps,
-                               pd_.kp.z() * z.crossover_radps);
-      gains_.ki = pd_.ki;
-    }
-    gains_.xy = loopMargins(pd_.kp.x(), pd_.kv.x(), pd_.ki.x(), loop, true);
-    gains_.z = loopMargins(pd_.kp.z(), pd_.kv.z(), pd_.ki.z(), loop, false);
-  }
-  if (events_) {
-    char buf[512];
-    std::snprintf(buf, sizeof buf,
-                  "{\"source\":\"%s\",\"bandwidth_radps\":%.3f,\"damping\":%.3f,\"delay_s\":%.4f,"
-                  "\"kp\":[%.3f,%.3f,%.3f],\"kv\":[%.3f,%.3f,%.3f],\"ki\":[%.3f,%.3f,%.3f],"
-                  "\"phase_margin_xy_deg\":%.2f,\"gain_margin_xy_db\":%.2f,\"crossover_xy_radps\":%.3f,"
-                  "\"phase_margin_z_deg\":%.2f,\"gain_margin_z_db\":%.2f}",
-                  source, m.bandwidth_radps, m.damping, m.delay_s, pd_.kp.x(), pd_.kp.y(),
-                  pd_.kp.z(), pd_.kv.x(), pd_.kv.y(), pd_.kv.z(), pd_.ki.x(), pd_.ki.y(),
-                  pd_.ki.z(), gains_.xy.phase_margin_deg, gains_.xy.gain_margin_db,
-                  gains_.xy.crossover_radps, gains_.z.phase_margin_deg, gains_.z.gain_margin_db);
-    events_->writeJson(t_ref_s_, "gain_schedule",
-                       std::string("position gains for the inner loop (") + source + ")", buf);
-  }
-}
-
-void ContactController::finishIdentification(double t_s) {
-  const IdentifyResult& r = identifier_.result();
-  char buf[384];
-  if (r.valid) {
-    const InnerLoopModel& m = r.model;
-    if (m.bandwidth_radps < params_.min_bandwidth_radps) {
-      std::snprintf(buf, sizeof buf,
-                    "inner loop identified at %.1f rad/s, below the %.1f rad/s the contact "
-                    "controller is designed for",
-                    m.bandwidth_radps, params_.min_bandwidth_radps);
-      refusal_ = buf;
-    } else if (m.delay_s > params_.max_delay_s) {
-      std::snprintf(buf, sizeof buf,
-                    "inner loop delay identified at %.0f ms, above the %.0f ms the contact "
-                    "controller is designed for",
-                    1e3 * m.delay_s, 1e3 * params_.max_delay_s);
-      refusal_ = buf;
-    }
-    // Measured beats believed: the pivot compensation gets the identified response.
-    PivotConfig pc = pivot_.config();
-    pc.bandwidth_radps = m.bandwidth_radps;
-    pc.damping = m.damping;
-    pivot_.configure(pc);
-  }
-  if (events_) {
-    std::snprintf(buf, sizeof buf,
-                  "{\"valid\":%s,\"bandwidth_radps\":%.3f,\"damping\":%.3f,\"delay_s\":%.4f,"
-                  "\"fit_r2\":%.4f,\"samples\":%d,\"contact_allowed\":%s}",
-                  r.valid ? "true" : "false", r.model.bandwidth_radps, r.model.damping,
-                  r.model.delay_s, r.fit_r2, r.samples, refusal_.empty() ? "true" : "false");
-    events_->writeJson(t_s, "identify",
-                       r.valid ? (refusal_.empty() ? std::string("inner loop identified")
-                                                   : "inner loop identified: " + refusal_)
-                               : std::string("inner loop identification failed (poor fit): "
-                                             "keeping the envelope's worst-corner gains"),
-                       buf);
-  }
-  if (r.valid) applySchedule(r.model, "identified");
 }
 
 void ContactController::setVehicle(const VehicleInfo& info) {
@@ -118,25 +30,10 @@ void ContactController::setVehicle(const VehicleInfo& info) {
   if (!(pc.bandwidth_radps > 0.0)) pc.bandwidth_radps = info.attitude_bandwidth_radps;
   if (!(pc.damping > 0.0)) pc.damping = info.attitude_damping;
   pivot_.configure(pc);
-  if (!(observer_mass_.updates() > 0)) {
-    // Observer mass: 3 % sigma around the nominal, 0.7-1.4 x.
-    observer_mass_.configure(mass_kg_, std::pow(0.03 * mass_kg_, 2), 1e-4 * mass_kg_ * mass_kg_,
-                             std::pow(0.3 * mass_kg_, 2), 0.7 * mass_kg_, 1.4 * mass_kg_);
-  }
-  if (identifier_.active()) {
-    // Until the identification ends: the gains for the envelope's worst corner.
-    applySchedule(InnerLoopModel{9.0, 1.0, 0.11}, "envelope worst corner, before identification");
-  } else if (identifier_.done() && identifier_.result().valid) {
-    applySchedule(identifier_.result().model, "identified");
-  } else {
-    applySchedule(InnerLoopModel{pc.bandwidth_radps, pc.damping, params_.inner_loop_delay_s},
-                  "believed");
-  }
 }
 
 void ContactController::setTrajectory(const SampledTrajectory& traj, double t0_s) {
   if (traj.empty() || !(traj.dt_s > 0.0) || !std::isfinite(t0_s)) return;
-  if (refuse_hold_) return;  // contact refused: stay where the press would start
   traj_ = traj;  // the only allocation: a command, not a loop
   t0_s_ = t0_s;
   has_traj_ = true;
@@ -157,14 +54,6 @@ void ContactController::hold(const ReferenceState& s) {
 }
 
 void ContactController::enableAdmittance(bool on) {
-  if (on && !refusal_.empty()) {
-    if (!refuse_hold_ && events_) {
-      events_->write(t_ref_s_, "contact_refused", refusal_);
-    }
-    refuse_hold_ = true;
-    return;
-  }
-  if (!on) refuse_hold_ = false;
   const bool allowed = on && params_.mode == Mode::Admittance;
   if (allowed == state_.admittance_enabled) return;
   if (!allowed) {
@@ -207,38 +96,11 @@ void ContactController::initFromTelemetry(const Telemetry& tel) {
 void ContactController::updateEstimator(const Telemetry& tel) {
   initFromTelemetry(tel);
   observer_.update(tel);
-  updateThrustModel(tel);
   if (tel.pose.orientation.coeffs().allFinite() && tel.pose.orientation.norm() > 0.5) {
     attitude_ = tel.pose.orientation.normalized().toRotationMatrix();
   }
   state_.force_estimate_world = observer_.estimate();
   state_.force_bias_world = observer_.bias();
-}
-
-void ContactController::updateThrustModel(const Telemetry& tel) {
-  if (!params_.hover_thrust_estimation) return;
-  const double dt = thrust_t_s_ >= 0.0 ? tel.t_s - thrust_t_s_ : 0.0;
-  thrust_t_s_ = tel.t_s;
-  if (!(dt > 0.0) || dt > 0.2 || !tel.pose.orientation.coeffs().allFinite()) return;
-  const Eigen::Matrix3d R = tel.pose.orientation.normalized().toRotationMatrix();
-  const double acc_z = (R * tel.imu_specific_force_body).z();  // (a + g e3).z
-  const double cmd_z = last_thrust_cmd_.z();
-  const double rot_z = observer_.thrustWorld().z();
-  if (!std::isfinite(acc_z) || !(cmd_z > 0.0)) return;
-  const double fa = lp_acc_z_.step(acc_z, dt, 1.0);
-  const double fc = lp_cmd_z_.step(cmd_z, dt, 1.0);
-  const double fr = lp_rot_z_.step(rot_z, dt, 1.0);
-  // Free flight only: a pressed or held probe is an external force, not a model error.
-  if (state_.admittance_enabled || observer_.estimate().norm() > 3.0) return;
-  thrust_scale_.update(fc, fa, dt);
-  if (observer_.config().thrust_coefficient > 0.0 && fr > 0.0) {
-    observer_mass_.update(fa, fr, dt);
-    ObserverConfig oc = observer_.config();
-    if (std::abs(oc.mass_kg - observer_mass_.value()) > 1e-4) {
-      oc.mass_kg = observer_mass_.value();
-      observer_.setMass(oc.mass_kg);
-    }
-  }
 }
 
 void ContactController::updateReference(double t_s) {
@@ -310,12 +172,9 @@ Setpoint ContactController::computeSetpoint(const Telemetry& tel) {
   const Eigen::Vector3d ff =
       params_.force_feedback ? observer_.estimate() : Eigen::Vector3d::Zero();
   Eigen::Vector3d i_acc = Eigen::Vector3d::Zero();
-  // The free-flight integral (scheduled ki) freezes while the admittance is on:
-  // in contact p_r - p is the press, not a model error.
-  const bool freeze = params_.free_flight_integral && !params_.pd.ki.any() && state_.admittance_enabled;
   if (pd_.ki.any()) {
     const Eigen::Vector3d e = ref.position - tel.pose.position;
-    if (e.allFinite() && !freeze) integral_ += e / params_.rates.control_hz;
+    if (e.allFinite()) integral_ += e / params_.rates.control_hz;
     // Anti-windup: clamp the state so Ki * integral stays within the limit.
     for (int i = 0; i < 3; ++i) {
       if (pd_.ki(i) > 0.0) {
@@ -336,26 +195,8 @@ Setpoint ContactController::computeSetpoint(const Telemetry& tel) {
   } else {
     pivot_.reset();
   }
-  if (identifier_.active() && !state_.admittance_enabled) {
-    const auto exc = identifier_.excitation(tel.t_s);
-    i_acc.x() += exc[0];
-    i_acc.y() += exc[1];
-  }
   Setpoint sp = pdSetpoint(pd_, ref, tel, ff, mass_kg_, i_acc);
-  if (params_.hover_thrust_estimation) {
-    const double s = thrust_scale_.value();
-    if (s > 0.0) sp.thrust_acceleration_world /= s;
-  }
   last_thrust_cmd_ = sp.thrust_acceleration_world;
-  if (identifier_.active()) {
-    const Eigen::Vector3d& c = sp.thrust_acceleration_world;
-    const Eigen::Matrix3d R = tel.pose.orientation.normalized().toRotationMatrix();
-    if (c.z() > 0.0 && R(2, 2) > 0.1) {
-      identifier_.record(tel.t_s, c.x() / c.z(), c.y() / c.z(), R(0, 2) / R(2, 2),
-                         R(1, 2) / R(2, 2));
-    }
-    if (identifier_.step()) finishIdentification(tel.t_s);
-  }
   limitYawLead(tel, sp);
   return sp;
 }

@@ -26,11 +26,8 @@
 #pragma once
 
 #include "controller_params.hpp"
-#include "hover_thrust.hpp"
 
 #include "aerondt/interfaces/interaction_controller.hpp"
-
-#include <string>
 
 namespace aerondt::contact_controller {
 
@@ -39,7 +36,6 @@ class ContactController final : public InteractionController {
   explicit ContactController(const ControllerParams& params);
 
   [[nodiscard]] ControllerRates rates() const override { return params_.rates; }
-  void activate(const ComponentContext& ctx) override { events_ = ctx.events; }
   void setVehicle(const VehicleInfo& info) override;
 
   void setTrajectory(const SampledTrajectory& traj, double t0_s) override;
@@ -61,21 +57,11 @@ class ContactController final : public InteractionController {
   [[nodiscard]] const ControllerParams& params() const { return params_; }
   [[nodiscard]] const ForceObserver& observer() const { return observer_; }
   [[nodiscard]] double mass_kg() const { return mass_kg_; }
-  [[nodiscard]] const PdConfig& pd() const { return pd_; }
-  [[nodiscard]] const InnerLoopIdentifier& identifier() const { return identifier_; }
-  [[nodiscard]] const ScheduledGains& gains() const { return gains_; }
-  [[nodiscard]] double thrustScale() const { return thrust_scale_.value(); }
-  [[nodiscard]] double observerMass() const { return observer_mass_.value(); }
-  [[nodiscard]] bool contactRefused() const { return !refusal_.empty(); }
 
  private:
   void initFromTelemetry(const Telemetry& tel);
   /// Nominal at t, then p_r = p_d + admittance offset (no filter step).
   void compose(double t_s);
-  /// Gains for `m` (gain_schedule), logged as a "gain_schedule" event.
-  void applySchedule(const InnerLoopModel& m, const char* source);
-  void finishIdentification(double t_s);
-  void updateThrustModel(const Telemetry& tel);
 
   ControllerParams params_;
   ForceObserver observer_;
@@ -101,17 +87,6 @@ class ContactController final : public InteractionController {
   double yaw_cmd_t_s_ = 0.0;
   bool yaw_cmd_init_ = false;
   ControllerState state_;
-
-  EventLog* events_ = nullptr;
-  InnerLoopIdentifier identifier_;
-  ScheduledGains gains_;
-  ScalarKalman thrust_scale_;   // achieved / commanded vertical thrust acceleration
-  ScalarKalman observer_mass_;  // f_rot.z (nominal c_f) / (R a_imu).z, kg
-  LowPass lp_cmd_z_, lp_acc_z_, lp_rot_z_;
-  double thrust_t_s_ = -1.0;
-  bool integral_frozen_ = false;
-  bool refuse_hold_ = false;    // admittance asked for and refused: trajectories held
-  std::string refusal_;         // why contact is refused ("" = allowed)
 };
 
 }  // namespace aerondt::contact_controller

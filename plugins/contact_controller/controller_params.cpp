@@ -110,30 +110,6 @@ ParamBindings<C> bindings(Mode mode) {
             "reference by what the actual tilt moves the probe tip, so the "
             "tip and not the body centre meets the target (pressing pitches "
             "the vehicle and lowers the tip); false: Eq. (5) on the body")
-      .real("identify", [](C& c) -> auto& { return c.identify.duration_s; }, 4.0, "s",
-            "identify the inner loop's attitude response (bandwidth, damping, delay) from a "
-            "small multisine on the acceleration command during the first seconds of flight; "
-            "0 = no identification (the vehicle's or inner_loop_* values are believed)",
-            0.0, 10.0)
-      .real("identify_amplitude", [](C& c) -> auto& { return c.identify.amplitude_mps2; }, 0.5,
-            "m/s^2", "sum of the excitation tones' amplitudes per horizontal axis", 0.0, 3.0)
-      .flag("gain_schedule", &C::gain_schedule, true,
-            "scale kp, kv (their maxima) down until the position loop's phase margin against "
-            "the identified inner loop is met (Table I kept while its own margin is >= 5 deg, "
-            "else 15 deg, 25 deg vertically); before the identification ends the gains are "
-            "those for the envelope's worst corner (9 rad/s, damping 1, +60 ms); false: kp, kv "
-            "as given (Eq. 5)")
-      .real("inner_loop_delay", &C::inner_loop_delay_s, 0.05, "s",
-            "setpoint-to-measured-attitude delay assumed without identification", 0.0, 0.5)
-      .flag("free_flight_integral", &C::free_flight_integral, false,
-            "integral on p - p_r in free flight with the scheduled gain (anti-windup: "
-            "integral_limit), frozen while the admittance is on; ignored when ki is set. Off "
-            "by default: over the nominal campaign the frozen integral cost force std "
-            "(0.16 -> 0.18 N) and re-convergence after the release (0 -> 1.2 s)")
-      .flag("hover_thrust_estimation", &C::hover_thrust_estimation, true,
-            "identify in free flight (one-state Kalman filters, after PX4's hover thrust "
-            "estimator) the thrust scale the inner loop achieves and the observer's mass, so a "
-            "payload or a c_f error is neither a tracking offset nor a phantom force")
       .flag("extrapolate_reference", &C::extrapolate_reference, true,
             "PD extrapolates the 50 Hz reference to the 200 Hz tick")
       .real("control_hz", [](C& c) -> auto& { return c.rates.control_hz; }, 200.0, "Hz",
@@ -155,9 +131,6 @@ ControllerParams fromParamSet(const ParamSet& p, Mode mode) {
   // Module periods from the rates; the baseline has no force feedback.
   c.observer.dt_s = 1.0 / c.rates.estimator_hz;
   c.admittance.dt_s = 1.0 / c.rates.reference_hz;
-  c.identify.rate_hz = c.rates.control_hz;
-  c.schedule.kp_max = c.pd.kp;
-  c.schedule.kv_max = c.pd.kv;
   if (mode == Mode::Admittance) {
     c.pivot.dt_s = 1.0 / c.rates.control_hz;
   } else {

@@ -5,8 +5,6 @@
 
 #include "admittance_filter.hpp"
 #include "force_observer.hpp"
-#include "gain_schedule.hpp"
-#include "inner_loop_id.hpp"
 #include "pd_controller.hpp"
 #include "pivot_compensation.hpp"
 
@@ -38,15 +36,6 @@ struct ControllerParams {
   /// Admittance mode only (gain 0 in the baseline). bandwidth/damping 0:
   /// VehicleInfo::attitude_bandwidth_radps / attitude_damping.
   PivotConfig pivot{0.0, 0.0, 0.0};
-  /// Identification and robustness (issue 17; all off = the paper's law).
-  IdentifyConfig identify;                 ///< duration 0: no excitation
-  bool gain_schedule = true;               ///< kp, kv scaled to the inner loop's margin
-  ScheduleConfig schedule;                 ///< kp_max, kv_max from kp, kv
-  double inner_loop_delay_s = 0.05;        ///< assumed until (or without) identification
-  bool free_flight_integral = false;       ///< scheduled Ki, frozen while the admittance is on
-  bool hover_thrust_estimation = true;     ///< thrust scale and observer mass in free flight
-  double min_bandwidth_radps = 8.0;        ///< identified below: contact refused
-  double max_delay_s = 0.14;               ///< identified above: contact refused
 };
 
 [[nodiscard]] std::vector<ParamDecl> declarations(Mode mode);

@@ -50,10 +50,6 @@ class ForceObserver {
   /// Stores the average as the bias; no-op if nothing was averaged.
   void endBias();
   void setBias(const Eigen::Vector3d& b) { bias_ = b; }
-  /// The mass in m a_imu (identified in free flight); the filters keep their state.
-  void setMass(double mass_kg) {
-    if (mass_kg > 0.0) cfg_.mass_kg = mass_kg;
-  }
 
   /// Low-passed estimate with the bias removed and saturated, world frame, N.
   [[nodiscard]] const Eigen::Vector3d& estimate() const { return estimate_; }

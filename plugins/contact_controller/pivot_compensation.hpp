@@ -73,7 +73,6 @@ class PivotCompensator {
                                                    const Eigen::Vector3d& thrust_cmd_world,
                                                    const Eigen::Vector3d& tip_body) const;
   [[nodiscard]] double engagement() const { return engagement_; }
-  [[nodiscard]] const PivotConfig& config() const { return cfg_; }
 
  private:
   PivotConfig cfg_;

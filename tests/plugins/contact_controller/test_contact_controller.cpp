@@ -33,13 +33,6 @@ std::unique_ptr<InteractionController> make(const std::string& name, ParamSet p 
     aerondt_plugin_descriptor_contact_controller()->register_components(&r);
     return r;
   }();
-  // These tests check the paper's law (Eq. 2-6) and its documented additions:
-  // the issue-17 identification, schedule, free-flight integral and thrust
-  // estimators are off unless a test asks for them (test_identification.cpp).
-  if (!p.has("identify")) p.set("identify", 0.0);
-  if (!p.has("gain_schedule")) p.set("gain_schedule", false);
-  if (!p.has("free_flight_integral")) p.set("free_flight_integral", false);
-  if (!p.has("hover_thrust_estimation")) p.set("hover_thrust_estimation", false);
   auto c = reg.create<InteractionController>(name, p);
   c->setVehicle(vehicle());
   return c;

@@ -9,7 +9,6 @@
 #include "aerondt/interfaces/approach_planner.hpp"
 #include "aerondt/trajectory/min_snap.hpp"
 
-#include <algorithm>
 #include <cmath>
 
 namespace aerondt::mission::detail {
@@ -25,7 +24,6 @@ class Approach final : public StepBase {
     const Target* t = target();
     if (!t) return "no_target: Approach needs a current target";
     settled_since_.reset();
-    v_lp_.reset();
     // Free flight: the compliant reference is only wanted near the surface.
     ctx.controller().enableAdmittance(false);
     const double yaw0 = ctx.controller().state().nominal.yaw_rad;
@@ -66,22 +64,10 @@ class Approach final : public StepBase {
     const Telemetry& tel = ctx.telemetry();
     const double pos_err = (tel.pose.position - goal_.position).norm();
     const double yaw_err = std::abs(std::remainder(tel.pose.yaw_rad() - goal_.yaw_rad(), 2 * M_PI));
-    // Settled is judged on the odometry velocity low-passed over 0.2 s: its
-    // noise alone (0.01 m/s per axis, x3 on some airframes) keeps the raw norm
-    // above speed_tol_mps often enough that 0.5 s in a row never happened and
-    // the approach timed out with the vehicle at rest.
-    const double t = ctx.now_s();
-    if (!v_lp_ || !tel.twist.linear_world.allFinite()) {
-      v_lp_ = tel.twist.linear_world.allFinite() ? tel.twist.linear_world : Eigen::Vector3d::Zero();
-    } else {
-      const double a = std::exp(-std::clamp(t - v_lp_t_s_, 0.0, 0.1) / 0.2);
-      *v_lp_ = a * *v_lp_ + (1.0 - a) * tel.twist.linear_world;
-    }
-    v_lp_t_s_ = t;
     const bool ok = ctx.controller().state().trajectory_finished &&
                     pos_err < params().real("position_tol_m") &&
                     yaw_err < deg2rad(params().real("yaw_tol_deg")) &&
-                    v_lp_->norm() < params().real("speed_tol_mps");
+                    tel.twist.linear_world.norm() < params().real("speed_tol_mps");
     if (!ok) {
       settled_since_.reset();
       return StepResult::running();
@@ -95,8 +81,6 @@ class Approach final : public StepBase {
 
   Pose goal_;
   std::optional<double> settled_since_;
-  std::optional<Eigen::Vector3d> v_lp_;  // low-passed odometry velocity
-  double v_lp_t_s_ = 0.0;
 };
 
 }  // namespace

@@ -15,8 +15,6 @@
 #include "step_base.hpp"
 #include "steps.hpp"
 
-#include <cmath>
-
 #include "aerondt/mission/builtin_steps.hpp"
 
 namespace aerondt::mission::detail {
@@ -35,7 +33,6 @@ class MoveForward final : public StepBase {
     finished_since_.reset();
     low_since_.reset();
     contact_ = false;
-    extended_ = false;
     const Eigen::Vector3d n = t->normal.normalized();
     const double k = ctx.controller().stiffnessAlong(n);
     const double force = params().real("force_n");
@@ -48,7 +45,6 @@ class MoveForward final : public StepBase {
     const double depth = k > 1e-6 ? force * (1.0 / k + (km > 0.0 ? 1.0 / km : 0.0))
                                   : params().real("rigid_depth_m");
     trim_ = ForceTrim{};
-    depth_ = depth;
     yaw_ = ctx.controller().state().nominal.yaw_rad;
     goal_ = bodyForTip(t->position - depth * n, yaw_, ctx.vehicle());
     start_tip_dist_ = tipDistance(*t, tipFromPose(ctx.telemetry().pose, ctx.vehicle()));
@@ -119,21 +115,6 @@ class MoveForward final : public StepBase {
           slip_.start(tip, t.normal, ctx.now_s());
           ctx.event("contact", "contact at " + std::to_string(f) + " N, tip " +
                                    std::to_string(tipDistance(t, tip)) + " m from the target plane");
-          // The surface is where the probe touched, not where the map put it
-          // (issue 17: a target 0.15 m off along its normal either ended in
-          // no_contact or drove the cage into the wall): the goal depth is
-          // taken from the touch point, flown at contact speed.
-          if (std::abs(contact_dist_) > params().real("regoal_tolerance_m")) {
-            goal_ = bodyForTip(tip - depth_ * t.normal.normalized(), yaw_, ctx.vehicle());
-            phase_ = Phase::Slow;
-            finished_since_.reset();
-            ctx.event("contact_goal", "surface " + std::to_string(contact_dist_) +
-                                          " m from the target plane: goal depth from the touch point");
-            if (auto err = flyTo(ctx, goal_, yaw_,
-                                 {params().real("speed_mps"), params().real("max_acc_mps2")})) {
-              return fail(ctx, *err, false);
-            }
-          }
         }
       } else {
         above_since_.reset();
@@ -159,21 +140,6 @@ class MoveForward final : public StepBase {
         ctx.blackboard()[kBbContactForce] = params().real("force_n");
         return StepResult::success();
       }
-      if (!contact_ && !extended_ && waited > params().real("no_contact_wait_s") &&
-          params().real("search_depth_m") > 0.0) {
-        // No contact at the expected depth: the surface may be farther than
-        // mapped. Search on along the normal at contact speed (max_travel_m
-        // still bounds the whole move).
-        extended_ = true;
-        finished_since_.reset();
-        goal_ -= params().real("search_depth_m") * t.normal.normalized();
-        ctx.event("contact_search", "no contact at the expected depth: searching " +
-                                        std::to_string(params().real("search_depth_m")) + " m further");
-        if (auto err = flyTo(ctx, goal_, yaw_, {params().real("speed_mps"), params().real("max_acc_mps2")})) {
-          return fail(ctx, *err, false);
-        }
-        return StepResult::running();
-      }
       if (!contact_ && waited > params().real("no_contact_wait_s")) {
         return fail(ctx, "no_contact: reached the goal depth without contact", false);
       }
@@ -192,8 +158,6 @@ class MoveForward final : public StepBase {
   double start_tip_dist_ = 0.0;
   SlipWatch slip_;
   double contact_dist_ = 0.0;
-  double depth_ = 0.0;     // goal depth beyond the surface
-  bool extended_ = false;  // the search beyond the expected depth was flown
   std::optional<double> above_since_;
   std::optional<double> finished_since_;
   std::optional<double> low_since_;
@@ -217,8 +181,6 @@ std::vector<ParamDecl> moveForwardParams() {
       ParamDecl::real("max_slip_m", 0.04, "m", "after contact: slipped when the probe tip (odometry, 0.5 s low-pass) has slid this far along the surface from where it touched", 0.005, 1.0),
       ParamDecl::real("max_force_n", 8.0, "N", "force_limit above this force along the normal", 0.5, 50.0),
       ParamDecl::real("settle_s", 1.0, "s", "in contact: force settling time after the move ended", 0.0, 10.0),
-      ParamDecl::real("search_depth_m", 0.2, "m", "no contact at the expected depth: search this much further along the normal at contact speed before no_contact (0: off)", 0.0, 1.0),
-      ParamDecl::real("regoal_tolerance_m", 0.01, "m", "contact this far off the target plane: the goal depth is taken from the touch point", 0.0, 0.5),
       ParamDecl::real("no_contact_wait_s", 1.5, "s", "no_contact this long after the move ended", 0.0, 10.0),
       ParamDecl::real("mount_stiffness_npm", 250.0, "N/m", "probe mount spring in series with the admittance (Elios-3 UT payload: ~250 N/m); 0: rigid", 0.0, 1e6),
       ParamDecl::real("force_trim_mpns", 0.03, "m/(N s)", "outer force loop: nominal depth trim rate per N of force error once in contact at the goal (0: off)", 0.0, 1.0),
