@@ -195,7 +195,10 @@ int runCampaign(const Options& o) {
     s.seed = seed;
     s.drawn = d.values;
     s.max_force_n = max_force_n;
-    s.argv = {exe, "run", files.mission, "--out", files.dir, "--seed", std::to_string(seed), "--quiet", "--no-plots"};
+    // --force: the run's folder already holds its mission and spec (aerondt
+    // run refuses a non-empty --out otherwise).
+    s.argv = {exe,    "run",     files.mission, "--out", files.dir, "--seed", std::to_string(seed),
+              "--quiet", "--no-plots", "--force"};
     for (const auto& p : aerondt::cli::pluginPaths()) {
       s.argv.push_back("--plugin-path");
       s.argv.push_back(fs::absolute(p).string());

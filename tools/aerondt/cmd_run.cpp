@@ -1,12 +1,14 @@
 // `aerondt run mission.xml --out DIR`: validates the mission, creates its
 // components from the plugins, loads the map and the targets, and flies the
 // tree on a VehicleRuntime (simulated by default). Progress on the terminal;
-// Ctrl-C stops safely (back off, hover, write everything); the report is
-// rewritten after every target; `--resume DIR` skips targets already measured.
+// Ctrl-C, SIGTERM and SIGHUP stop safely (back off, hover, write everything);
+// the report is rewritten after every target; `--resume DIR` skips targets
+// already measured. Exit codes: ExitCode below (README, "Safety").
 #include "aerondt/core/error.hpp"
 #include "aerondt/mission/metrics.hpp"
 #include "aerondt/mission/parser.hpp"
 #include "aerondt/mission/flight.hpp"
+#include "campaign/spawn.hpp"
 #include "cli_common.hpp"
 #include "subcommand.hpp"
 
@@ -35,12 +37,23 @@ struct Options {
   bool realtime = false;
   bool quiet = false;
   bool no_plots = false;
+  bool force = false;
+};
+
+/// Exit codes of `aerondt run` (README, "The command line"; --help).
+enum ExitCode : int {
+  kAllMeasured = 0,     ///< every target measured
+  kSomeNotMeasured = 1, ///< the mission finished, some target not measured
+  kInvalidInput = 2,    ///< the mission, an option, --out or --resume is wrong; nothing flown
+  kStoppedSafe = 3,     ///< stopped by a guard; the vehicle is safe
+  kInternal = 4,        ///< internal error (after a safe stop): a software fault, the report not written
+  kUserStop = 130,      ///< stopped by the user (SIGINT, SIGTERM, SIGHUP): safe stop first
 };
 
 std::atomic<int> g_interrupts{0};
-extern "C" void onSigint(int) {
+extern "C" void onSigint(int sig) {
   g_interrupts.fetch_add(1);
-  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C kills the process
+  std::signal(sig, SIG_DFL);  // a second one kills the process
 }
 
 std::string nextResumeDir(const std::string& out) {
@@ -103,9 +116,10 @@ void plot(const std::string& dir, bool quiet) {
   if (!fs::exists("/usr/bin/python3")) return;
   const auto script = findPlotScript();
   if (!script) return;
-  const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}' > '{}/plot.log' 2>&1", *script,
-                                      dir, dir);
-  const int rc = std::system(cmd.c_str());
+  // An argv, no shell: the folder's name is never read as shell syntax.
+  std::string error;
+  const int rc = aerondt::campaign::runProcess(
+      {{"/usr/bin/python3", *script, dir}, (fs::path(dir) / "plot.log").string(), {}, false}, error);
   if (rc != 0 && !quiet) {
     std::cerr << "aerondt run: plotting failed (see " << dir << "/plot.log); the run's files are complete\n";
   }
@@ -119,23 +133,54 @@ int runMission(const Options& o) {
   for (const auto& d : loaded.diagnostics) std::cerr << d.text() << "\n";
   if (!loaded.ok()) {
     std::cerr << o.mission << ": " << loaded.errorCount() << " error(s); not flying\n";
-    return 2;
+    return kInvalidInput;
   }
   const Mission& m = *loaded.mission;
   const std::string out = o.out.empty() ? o.resume : o.out;
   if (out.empty()) {
     std::cerr << "aerondt run: --out DIR is required\n";
-    return 2;
+    return kInvalidInput;
+  }
+  std::error_code ec;
+  if (fs::exists(out, ec) && !fs::is_directory(out, ec)) {
+    std::cerr << "aerondt run: --out " << out << " exists and is not a folder\n";
+    return kInvalidInput;
+  }
+  if (o.resume.empty() && !o.force && fs::is_directory(out, ec) && !fs::is_empty(out, ec)) {
+    std::cerr << "aerondt run: --out " << out << " is not empty; use --resume " << out
+              << " to continue its survey or --force to overwrite it\n";
+    return kInvalidInput;
   }
   fs::create_directories(out);
 
   std::vector<ReportRow> previous;
   if (!o.resume.empty()) {
     try {
-      previous = readReport(o.resume).rows;
+      const SurveyReport prev = readReport(o.resume);
+      // The same mission, and each target it measured where it was.
+      if (prev.mission != m.name) {
+        std::cerr << "aerondt run: --resume " << o.resume << ": its report is of mission '"
+                  << prev.mission << "', not '" << m.name << "'; refusing to mix them\n";
+        return kInvalidInput;
+      }
+      for (const auto& row : prev.rows) {
+        for (const auto& t : m.targets.listed) {
+          if (t.id != row.target_id) continue;
+          const double dp = (t.position - row.position).norm();
+          const double dn = (t.normal.normalized() - row.normal.normalized()).norm();
+          if (dp > 1e-3 || dn > 1e-3) {
+            std::cerr << fmt::format(
+                "aerondt run: --resume {}: target '{}' has moved since (position {:.3f} m, "
+                "normal {:.3f} off the report's); refusing to resume a different survey\n",
+                o.resume, t.id, dp, dn);
+            return kInvalidInput;
+          }
+        }
+      }
+      previous = prev.rows;
     } catch (const ConfigError& e) {
       std::cerr << "aerondt run: --resume: " << e.what() << "\n";
-      return 2;
+      return kInvalidInput;
     }
   }
   // A resumed run's logs go next to the first run's instead of replacing them.
@@ -164,13 +209,15 @@ int runMission(const Options& o) {
     }
   };
   g_interrupts = 0;
-  std::signal(SIGINT, onSigint);
+  // SIGTERM and SIGHUP (a closed terminal, a service stop) get the same
+  // safe stop as Ctrl-C: back off, hover, then the record completed.
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, onSigint);
   const FlightResult flight = flyMission(m, reg, fopt);
-  std::signal(SIGINT, SIG_DFL);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, SIG_DFL);
   printer.done();
   if (!flight.ok()) {
     std::cerr << "aerondt run: " << flight.status.reason() << "\n";
-    return 1;
+    return flight.status.code() == StatusCode::InvalidInput ? kInvalidInput : kInternal;
   }
   const RunOutcome& outcome = flight.outcome;
 
@@ -193,12 +240,15 @@ int runMission(const Options& o) {
                                           : "completed with failure: " + outcome.status.reason());
   std::cout << "report: " << (fs::path(out) / "report.csv").string() << ", "
             << (fs::path(out) / "report.json").string() << "\n";
+  if (outcome.stopped_by_user) return kUserStop;
   if (!report_error.empty()) {
     std::cerr << "aerondt run: the report could not be written: " << report_error << "\n";
-    return 1;
+    return kInternal;
   }
-  if (outcome.stopped_by_user) return 130;
-  return outcome.aborted ? 3 : 0;
+  if (outcome.aborted) {
+    return outcome.status.code() == StatusCode::Internal ? kInternal : kStoppedSafe;
+  }
+  return measured == static_cast<int>(outcome.report.rows.size()) ? kAllMeasured : kSomeNotMeasured;
 }
 
 const aerondt::cli::RegisterSubcommand reg("run", [](CLI::App& app, int& rc) {
@@ -216,13 +266,19 @@ const aerondt::cli::RegisterSubcommand reg("run", [](CLI::App& app, int& rc) {
   sub->add_flag("--realtime", opt->realtime, "pace with the wall clock");
   sub->add_flag("-q,--quiet", opt->quiet, "no progress output");
   sub->add_flag("--no-plots", opt->no_plots, "do not draw the PNG plots");
+  sub->add_flag("--force", opt->force, "write into a non-empty --out (its old files are replaced)");
+  sub->footer(
+      "Exit codes: 0 every target measured; 1 finished, some target not measured; 2 invalid\n"
+      "input, nothing flown (a non-empty --out without --resume or --force included); 3 stopped\n"
+      "by a guard, vehicle safe; 4 internal error (after a safe stop), or the report not\n"
+      "written; 130 stopped by the user (SIGINT, SIGTERM, SIGHUP), after a safe stop.");
   aerondt::cli::addPluginPathOption(*sub);
   sub->callback([opt, &rc] {
     try {
       rc = runMission(*opt);
     } catch (const std::exception& e) {
       std::cerr << "aerondt run: error: " << e.what() << "\n";
-      rc = 1;
+      rc = kInternal;
     }
   });
 });

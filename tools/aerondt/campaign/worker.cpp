@@ -45,17 +45,22 @@ int flyInProcess(const plugin::Registry& registry, const std::string& mission_pa
     }
   };
   const mission::FlightResult f = mission::flyMission(*loaded.mission, registry, o);
+  // The exit codes of `aerondt run` (cmd_run.cpp, ExitCode), so that both
+  // routes of a campaign record the same.
   if (!detail::flown(f)) {
     std::cerr << "aerondt run: " << detail::notFlownReason(f) << "\n";
-    return 1;
+    return f.status.code() == StatusCode::InvalidInput ? 2 : 4;
   }
   (void)mission::writeMetrics(out);
+  if (f.outcome.stopped_by_user) return 130;
   if (!report_error.empty()) {
     std::cerr << "aerondt run: the report could not be written: " << report_error << "\n";
-    return 1;
+    return 4;
   }
-  if (f.outcome.stopped_by_user) return 130;
-  return f.outcome.aborted ? 3 : 0;
+  if (f.outcome.aborted) return f.outcome.status.code() == StatusCode::Internal ? 4 : 3;
+  int measured = 0;
+  for (const auto& r : f.outcome.report.rows) measured += r.status == mission::TargetStatus::Measured ? 1 : 0;
+  return measured == static_cast<int>(f.outcome.report.rows.size()) ? 0 : 1;
 }
 
 int runWorker(const plugin::Registry& registry, const std::vector<std::string>& run_dirs, double timeout_s) {
