@@ -8,6 +8,7 @@
 #include "aerondt/mission/metrics.hpp"
 #include "aerondt/mission/parser.hpp"
 #include "aerondt/mission/flight.hpp"
+#include "campaign/plot.hpp"
 #include "campaign/spawn.hpp"
 #include "cli_common.hpp"
 #include "subcommand.hpp"
@@ -97,24 +98,10 @@ class ProgressPrinter {
   std::string last_key_;
 };
 
-std::optional<std::string> findPlotScript() {
-  std::vector<fs::path> candidates;
-  if (const char* env = std::getenv("AERONDT_PLOT_SCRIPT")) candidates.emplace_back(env);
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    candidates.push_back(exe.parent_path() / "../../tools/plot_experiment.py");  // build tree
-    candidates.push_back(exe.parent_path() / "../share/aerondt/plot_experiment.py");
-  }
-  candidates.emplace_back("tools/plot_experiment.py");
-  for (const auto& c : candidates)
-    if (fs::is_regular_file(c, ec)) return fs::weakly_canonical(c, ec).string();
-  return std::nullopt;
-}
-
 void plot(const std::string& dir, bool quiet) {
   if (!fs::exists("/usr/bin/python3")) return;
-  const auto script = findPlotScript();
+  const auto script =
+      aerondt::campaign::findToolScript("plot_experiment.py", "AERONDT_PLOT_SCRIPT");
   if (!script) return;
   // An argv, no shell: the folder's name is never read as shell syntax.
   std::string error;
