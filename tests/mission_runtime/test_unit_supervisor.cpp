@@ -77,6 +77,24 @@ TEST(SupervisorOscillation, SteadyOscillationBelowTheLimitIsQuiet) {
             -1);
 }
 
+TEST(SupervisorOscillation, RingDownAfterAReleaseIsQuiet) {
+  // The magnet letting go: a 1.5 rad/s kick ringing down at 3 Hz.
+  OscillationDetector d(0.6);
+  Hover h(vehicle());
+  EXPECT_EQ(ticksUntilTrip(d, h, 1000, [](Hover& x) {
+              const double t = x.k * kDt;
+              x.tel.twist.angular_body.y() = 1.5 * std::exp(-2.0 * t) * std::sin(2 * M_PI * 3.0 * t);
+            }),
+            -1);
+}
+
+TEST(SupervisorOscillation, SlowRampIsNoOscillation) {
+  // A rate rising steadily over 2 s (a manoeuvre) never closes a half-cycle.
+  OscillationDetector d(0.6);
+  Hover h(vehicle());
+  EXPECT_EQ(ticksUntilTrip(d, h, 400, [](Hover& x) { x.tel.twist.angular_body.x() = 0.5 * x.k * kDt; }), -1);
+}
+
 TEST(SupervisorOscillation, RateBeyondUnstableTripsAtOnce) {
   OscillationDetector d(0.6);
   Hover h(vehicle());
@@ -147,14 +165,26 @@ TEST(SupervisorTelemetry, StaleAndFrozenTrip) {
     Hover h(vehicle());
     EXPECT_EQ(ticksUntilTrip(d, h, 400, [](Hover&) {}), -1);  // live: noisy pose
     Telemetry frozen = h.tel;
-    // The stamp advances, the pose repeats.
+    // The stamp advances, the pose repeats: holding still (a kinematic
+    // vehicle at rest) is not frozen...
+    EXPECT_EQ(ticksUntilTrip(d, h, 200, [&](Hover& x) {
+                const double t = x.tel.t_s;
+                x.tel = frozen;
+                x.tel.t_s = t + kDt;
+              }),
+              -1);
+    // ...while the reference moves away (0.5 m/s) it is: the trip comes
+    // once the reference has left by kFrozenMoveM.
+    const Eigen::Vector3d ref0 = h.s.p_reference;
+    int k = 0;
     const int n = ticksUntilTrip(d, h, 200, [&](Hover& x) {
       const double t = x.tel.t_s;
       x.tel = frozen;
       x.tel.t_s = t + kDt;
+      x.s.p_reference = ref0 + Eigen::Vector3d(0.5 * kDt * ++k, 0, 0);
     });
     ASSERT_GT(n, 0);
-    EXPECT_NEAR(n * kDt, TelemetryWatchdog::kFrozenS, 3 * kDt);
+    EXPECT_NEAR(n * kDt, TelemetryWatchdog::kFrozenMoveM / 0.5, 2 * kDt);
   }
   {
     TelemetryWatchdog d;

@@ -48,6 +48,9 @@ struct FlightResult {
   bool simulated = false;
   std::vector<Target> targets;
   RunOutcome outcome;
+  /// Not ok if a log could not be written during the flight (full disk): the
+  /// flight went on, the record is incomplete.
+  Status record = Status::success();
   [[nodiscard]] bool ok() const { return status.ok(); }
 };
 

@@ -28,6 +28,12 @@ class StepRuntime {
   virtual void flushLogs() = 0;
   /// Simulator ground truth available (report's thickness_truth_mm).
   [[nodiscard]] virtual bool simulated() const = 0;
+  /// Not ok once the safety supervisor ended the mission (VehicleRuntime::missionStop).
+  [[nodiscard]] virtual Status missionStop() const { return {}; }
+  /// Not ok once a log could not be written.
+  [[nodiscard]] virtual Status recordError() const { return {}; }
+  /// The mission's MaxForce, for the supervisor.
+  virtual void setForceLimit(double /*force_n*/) {}
 };
 
 /// StepRuntime over a VehicleRuntime (which it does not own). Header-only, so
@@ -47,6 +53,9 @@ class VehicleRuntimeAdapter final : public StepRuntime {
   void safeStop() override { rt_.safeStop(); }
   void flushLogs() override { rt_.flushLogs(); }
   [[nodiscard]] bool simulated() const override { return rt_.vehicle().simulated; }
+  [[nodiscard]] Status missionStop() const override { return rt_.missionStop(); }
+  [[nodiscard]] Status recordError() const override { return rt_.recordError(); }
+  void setForceLimit(double force_n) override { rt_.setForceLimit(force_n); }
 
  private:
   VehicleRuntime& rt_;

@@ -27,6 +27,10 @@
 
 namespace aerondt::mission {
 
+namespace supervisor {
+struct Fault;
+}
+
 struct RuntimeConfig {
   std::string out_dir;        ///< logs go here; empty = no files
   bool realtime = false;      ///< pace with the wall clock (hardware)
@@ -93,7 +97,19 @@ class VehicleRuntime : public MissionContext {
 
   /// Back off from any contact and hover: used on abort and Ctrl-C.
   void safeStop();
+  /// Never throws: a log that cannot be written sets recordError().
   void flushLogs();
+
+  /// Not ok once the safety supervisor (or a software fault) has ended the
+  /// mission: the vehicle has flown the table's response (held, returned home
+  /// on a planned path, or landed) and run() refuses every further step with
+  /// this status (Aborted; Internal for a software fault).
+  [[nodiscard]] Status missionStop() const;
+  /// Not ok once a log could not be written (full disk): logging stopped,
+  /// the flight went on.
+  [[nodiscard]] Status recordError() const;
+  /// The mission's MaxForce, for the supervisor's sustained-overforce detector.
+  void setForceLimit(double force_n);
 
   // Additions for tests, the runner and the metrics (not part of MissionContext).
   [[nodiscard]] const RuntimeConfig& config() const;
@@ -122,6 +138,13 @@ class VehicleRuntime : public MissionContext {
  private:
   void stepTick();
   void logRow(double t_s);
+  void logRowUnguarded(double t_s);
+  void eventUnguarded(const std::string& kind, const std::string& message);
+  void safeEvent(const std::string& kind, const std::string& message);
+  /// One base tick with the supervisor acting on what it found.
+  void advance();
+  void superviseTick(double t_s);
+  void respond(const supervisor::Fault& f);
   void resetHome();
   struct Impl;
   std::unique_ptr<Impl> impl_;

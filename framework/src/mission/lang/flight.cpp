@@ -120,6 +120,7 @@ FlightResult flyMission(const Mission& m, const plugin::Registry& reg, const Fli
     MissionRunner runner(m, reg, adapter, res.targets, ropt);
     res.outcome = runner.run();
     runtime.flushLogs();
+    res.record = runtime.recordError();
     res.status = Status::success();
   } catch (const std::exception& e) {
     // A component that could not be made from its declaration, or anything

@@ -72,6 +72,7 @@ struct MissionRunner::Impl {
   bool abort = false;
   bool return_home = false;
   std::string abort_reason;
+  StatusCode abort_code = StatusCode::Aborted;
   std::map<std::string, ReportRow> rows;  ///< by target id
   std::map<std::string, ReportRow> previous;
   bool foreach_complete = false;
@@ -164,6 +165,7 @@ struct MissionRunner::Impl {
           };
           break;
         case GuardDecl::Type::MaxForce:
+          rt.setForceLimit(decl.value);
           fn = [st, decl, record, ctx](const MissionContext&) -> Status {
             if (!st->enabled) return {};
             const double f = ctx->controller().state().force_estimate_world.norm();
@@ -205,7 +207,7 @@ struct MissionRunner::Impl {
   // ---------- nodes
   NodeResult exec(const Node& n, const ExecCtx& c) {
     if (stop) return NodeResult::failure("stopped by the user", {}, StatusCode::Cancelled);
-    if (abort) return NodeResult::failure(abort_reason);
+    if (abort) return NodeResult::failure(abort_reason, {}, abort_code);
     switch (n.type) {
       case Node::Type::Sequence: return execSequence(n, c);
       case Node::Type::Fallback: {
@@ -297,6 +299,12 @@ struct MissionRunner::Impl {
     emitProgress();
     const StepResult r = rt.run(*step, timeout_s, [this] { return pollStop(); });
     gs->step.clear();
+    if (const Status why = rt.missionStop(); !why.ok() && !abort) {
+      // The supervisor ended the mission and flew its response already.
+      abort = true;
+      abort_code = why.code();
+      abort_reason = why.reason();
+    }
     if (r.state == StepState::Success) return NodeResult::success();
     std::string reason;
     StatusCode code = r.status.ok() ? StatusCode::Aborted : r.status.code();
@@ -412,7 +420,7 @@ struct MissionRunner::Impl {
     progress.target_index = 0;
     progress.target_id.clear();
     if (stop) return NodeResult::failure("stopped by the user", {}, StatusCode::Cancelled);
-    if (abort) return NodeResult::failure(abort_reason);
+    if (abort) return NodeResult::failure(abort_reason, {}, abort_code);
     foreach_complete = true;
     return NodeResult::success();
   }

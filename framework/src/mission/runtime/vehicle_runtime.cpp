@@ -12,6 +12,10 @@
 
 #include "flight_recorder.hpp"
 #include "maneuvers.hpp"
+#include "supervisor/release_ladder.hpp"
+#include "supervisor/response_table.hpp"
+#include "supervisor/safe_ending.hpp"
+#include "supervisor/supervisor.hpp"
 #include "target_stats.hpp"
 
 #include <nlohmann/json.hpp>
@@ -90,6 +94,7 @@ struct VehicleRuntime::Impl {
   Setpoint setpoint;
   std::map<std::string, ParamValue> blackboard;
   std::optional<Target> target;
+  std::optional<Target> last_target;  ///< the target just left (the probe may still hang on it)
   int target_index = -1;
   detail::TargetStats stats;
   std::int64_t ndt_seq_seen = 0;
@@ -100,6 +105,15 @@ struct VehicleRuntime::Impl {
   StepResult result;
   bool halt_needed = false;
   std::vector<std::pair<std::string, Guard>> guards;
+
+  // Safety supervisor (supervisor/response_table.hpp has the table).
+  std::unique_ptr<supervisor::Supervisor> sup;
+  std::optional<supervisor::Fault> fault;     ///< detected, not yet acted upon
+  std::optional<supervisor::Fault> in_step;   ///< aborted the running step; acted upon after its halt
+  bool acting = false;                        ///< a response is being flown
+  Status mission_stop;                        ///< not ok: the mission must end (no more steps)
+  Status record_error;                        ///< not ok: a log could not be written
+  double force_limit_n = 8.0;
 
   [[nodiscard]] double now() const {
     return sim_clock ? sim_clock->now_s() : wall_clock->now_s();
@@ -175,6 +189,8 @@ VehicleRuntime::VehicleRuntime(RuntimeConfig cfg, std::unique_ptr<Platform> plat
     ip->setpoint.t_s = t;
     ip->platform->command(ip->setpoint);
   });
+  I.sup = std::make_unique<supervisor::Supervisor>(I.info);
+  I.exec->add("supervisor", onGrid(base_hz, rates.control_hz), [this](double t) { superviseTick(t); });
   if (I.recorder) {
     I.exec->add("log", onGrid(base_hz, I.cfg.log_rate_hz), [this](double t) { logRow(t); });
   }
@@ -223,6 +239,8 @@ void VehicleRuntime::stepTick() {
   } catch (const std::exception& e) {
     I.result = StepResult::failure(Status::internal(std::string("exception: ") + e.what()));
     I.halt_needed = true;
+    if (!I.in_step) I.in_step = supervisor::Fault{supervisor::Detector::Software,
+                                                 std::string("step threw: ") + e.what(), I.now()};
   }
   // NDT readings the step published this tick count for the report row.
   const std::int64_t seq = intOf(I.blackboard, bb::kNdtSeq);
@@ -248,6 +266,20 @@ void VehicleRuntime::stepTick() {
 
 void VehicleRuntime::logRow(double t) {
   Impl& I = *impl_;
+  if (!I.record_error.ok()) return;  // logging stopped; the controller never does
+  try {
+    logRowUnguarded(t);
+  } catch (const std::exception& e) {
+    I.record_error = Status::ioError(std::string("flight log: ") + e.what());
+    try {
+      if (I.events) I.events->write(I.now(), "warning", "logging stopped: " + std::string(e.what()));
+    } catch (...) {
+    }
+  }
+}
+
+void VehicleRuntime::logRowUnguarded(double t) {
+  Impl& I = *impl_;
   const Telemetry& tel = I.platform->telemetry();
   detail::FlightSample s;
   s.state = static_cast<int>(I.state);
@@ -269,6 +301,7 @@ StepResult VehicleRuntime::run(MissionStep& step, double timeout_s,
                                const std::function<bool()>& stop) {
   Impl& I = *impl_;
   if (I.blackboard.count(bb::kHomePosition) == 0) resetHome();
+  if (!I.mission_stop.ok()) return StepResult::failure(I.mission_stop);
   I.active = &step;
   I.result = StepResult::running();
   I.halt_needed = false;
@@ -293,17 +326,23 @@ StepResult VehicleRuntime::run(MissionStep& step, double timeout_s,
       I.halt_needed = true;
       break;
     }
-    I.exec->step();
+    advance();
   }
   I.active = nullptr;
   StepResult out = I.result;
-  if (I.halt_needed) {
+  const std::optional<supervisor::Fault> aborted_by = I.in_step;
+  I.in_step.reset();
+  // Telemetry that cannot be trusted: no back-off flown on it, land at once.
+  const bool blind = aborted_by && supervisor::responseFor(aborted_by->detector).first ==
+                                       supervisor::Rung::Land;
+  if (I.halt_needed && !blind) {
     step.halt(*this);
     event("state", "SafeStop");
     const double t0 = I.now();
-    while (I.now() - t0 < kFlyOut_s && !detail::arrived(*this, 0.1, 0.25)) I.exec->step();
+    while (I.now() - t0 < kFlyOut_s && !detail::arrived(*this, 0.1, 0.25)) advance();
     detail::holdHere(*this);
   }
+  if (aborted_by) respond(*aborted_by);
   const bool succeeded = out.state == StepState::Success;
   const std::string& reason = out.status.reason();
   nlohmann::json extra{{"status", succeeded ? "success" : "failure"},
@@ -319,14 +358,14 @@ StepResult VehicleRuntime::run(MissionStep& step, double timeout_s,
   }
   I.state = InspectionState::Idle;
   I.state_name = "Idle";
-  if (I.recorder) I.recorder->flush();
+  flushLogs();
   return out;
 }
 
 void VehicleRuntime::idle(double duration_s) {
   Impl& I = *impl_;
   const double t_end = I.now() + std::max(0.0, duration_s);
-  while (I.now() < t_end) I.exec->step();
+  while (I.now() < t_end) advance();
 }
 
 void VehicleRuntime::addGuard(std::string name, Guard g) {
@@ -336,9 +375,11 @@ void VehicleRuntime::addGuard(std::string name, Guard g) {
 void VehicleRuntime::setCurrentTarget(const Target* t) {
   Impl& I = *impl_;
   if (!t) {
+    if (I.target) I.last_target = I.target;
     I.target.reset();
     return;
   }
+  I.last_target.reset();
   I.target = *t;
   I.target->normal.normalize();
   ++I.target_index;
@@ -381,15 +422,125 @@ void VehicleRuntime::safeStop() {
     detail::holdHere(*this);
   }
   const double t0 = I.now();
-  while (I.now() - t0 < kFlyOut_s && !detail::arrived(*this, 0.1, 0.25)) I.exec->step();
+  while (I.now() - t0 < kFlyOut_s && !detail::arrived(*this, 0.1, 0.25)) advance();
   detail::holdHere(*this);
   I.state = InspectionState::Idle;
   I.state_name = "Idle";
   flushLogs();
 }
 
+void VehicleRuntime::superviseTick(double t) {
+  Impl& I = *impl_;
+  supervisor::Sample s;
+  s.t_s = t;
+  s.tel = &I.platform->telemetry();
+  s.thrust_cmd_world = I.setpoint.thrust_acceleration_world;
+  const ControllerState& c = I.controller->state();
+  s.force_est_world = c.force_estimate_world;
+  s.p_reference = c.reference.position;
+  s.p_nominal = c.nominal.position;
+  s.nominal_yaw_rad = c.nominal.yaw_rad;
+  s.state = I.state;
+  s.force_limit_n = I.force_limit_n;
+  if (I.target) {
+    s.has_target = true;
+    s.target_position = I.target->position;
+    s.target_normal = I.target->normal;
+  } else if (I.last_target) {
+    // Between targets the probe may still hang on the last one.
+    s.has_target = true;
+    s.target_position = I.last_target->position;
+    s.target_normal = I.last_target->normal;
+  }
+  if (auto f = I.sup->update(s); f && !I.fault) I.fault = std::move(f);
+}
+
+void VehicleRuntime::advance() {
+  Impl& I = *impl_;
+  try {
+    I.exec->step();
+  } catch (const std::exception& e) {
+    // A component threw inside the tick (platform, controller, logger): a
+    // fault like any other; the next tick tries again.
+    if (!I.fault) I.fault = supervisor::Fault{supervisor::Detector::Software,
+                                              std::string("a component threw: ") + e.what(), I.now()};
+  }
+  if (!I.fault || I.acting) return;
+  const supervisor::Fault f = *I.fault;
+  I.fault.reset();
+  if (I.active && I.result.state == StepState::Running) {
+    // Rung 1: abort the step; the back-off and the rest follow its halt.
+    I.result = StepResult::failure(Status::aborted("supervisor: " + f.text()));
+    I.halt_needed = true;
+    if (!I.in_step) I.in_step = f;
+    safeEvent("supervisor", f.text() + " -> abort the step");
+    return;
+  }
+  respond(f);
+}
+
+void VehicleRuntime::respond(const supervisor::Fault& f) {
+  Impl& I = *impl_;
+  using supervisor::Rung;
+  const supervisor::Response r = supervisor::responseFor(f.detector);
+  I.acting = true;
+  const auto tick = [this] { advance(); };
+  // A worse fault while a response is flown cuts it short: then land.
+  const auto worse = [&I] {
+    return I.fault && supervisor::responseFor(I.fault->detector).ends_mission;
+  };
+  std::string done;
+  if (f.detector == supervisor::Detector::HeldProbe && (I.target || I.last_target)) {
+    const Target t = I.target ? *I.target : *I.last_target;
+    I.sup->setReleasing(true);
+    const supervisor::ReleaseOutcome rel = supervisor::releaseProbe(*this, t, tick, worse);
+    I.sup->setReleasing(false);
+    done = rel.reason;
+    if (!rel.freed && I.mission_stop.ok()) {
+      I.mission_stop = Status::aborted("supervisor: " + f.text() + "; " + rel.reason);
+    }
+  } else if (r.first == Rung::Land) {
+    done = supervisor::landInPlace(*this, tick, [] { return false; });
+  } else {
+    detail::holdHere(*this);
+    if (r.ends_mission) {
+      done = supervisor::flySafeEnding(*this, Rung::Hold, I.home, tick, worse);
+      const Rung last = worse() ? Rung::Land : r.last;
+      I.fault.reset();
+      done += "; " + supervisor::flySafeEnding(*this, last, I.home, tick, [] { return false; });
+    } else {
+      done = "holding; the survey goes on";
+    }
+  }
+  if (r.ends_mission && I.mission_stop.ok()) {
+    I.mission_stop = f.detector == supervisor::Detector::Software
+                         ? Status::internal("supervisor: " + f.text())
+                         : Status::aborted("supervisor: " + f.text());
+  }
+  safeEvent("supervisor", f.text() + " -> " + done);
+  I.fault.reset();
+  I.sup->reset();
+  I.acting = false;
+}
+
+void VehicleRuntime::safeEvent(const std::string& kind, const std::string& message) {
+  event(kind, message);  // never throws
+}
+
+Status VehicleRuntime::missionStop() const { return impl_->mission_stop; }
+Status VehicleRuntime::recordError() const { return impl_->record_error; }
+void VehicleRuntime::setForceLimit(double force_n) {
+  if (std::isfinite(force_n) && force_n > 0.0) impl_->force_limit_n = force_n;
+}
+
 void VehicleRuntime::flushLogs() {
-  if (impl_->recorder) impl_->recorder->flush();
+  Impl& I = *impl_;
+  if (!I.recorder || !I.record_error.ok()) return;
+  try {
+    I.recorder->flush();
+  } catch (const std::exception& e) {
+    I.record_error = Status::ioError(std::string("flight log: ") + e.what());
+  }
 }
 
 const RuntimeConfig& VehicleRuntime::config() const { return impl_->cfg; }
@@ -427,6 +578,17 @@ void VehicleRuntime::reportMeasurement(const NdtMeasurement& m) {
 }
 
 void VehicleRuntime::event(const std::string& kind, const std::string& message) {
+  // A log that cannot be written never stops the flight: the first failure
+  // is kept (exit code 4 at the end) and logging goes on where it can.
+  try {
+    eventUnguarded(kind, message);
+  } catch (const std::exception& e) {
+    if (impl_->record_error.ok())
+      impl_->record_error = Status::ioError(std::string("event log: ") + e.what());
+  }
+}
+
+void VehicleRuntime::eventUnguarded(const std::string& kind, const std::string& message) {
   Impl& I = *impl_;
   if (kind == "state") {
     I.state = inspectionStateFromName(message);
@@ -434,7 +596,7 @@ void VehicleRuntime::event(const std::string& kind, const std::string& message) 
     // NDT flags in the log belong to the Measure state only.
     I.blackboard[bb::kNdtValid] = false;
     I.blackboard[bb::kNdtGoodStable] = false;
-    if (I.recorder) I.recorder->flush();
+    flushLogs();
     if (I.events) {
       nlohmann::json extra{{"state_id", static_cast<int>(I.state)}};
       I.events->writeJson(I.now(), kind, message, extra.dump());

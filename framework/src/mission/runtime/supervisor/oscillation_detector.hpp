@@ -1,19 +1,24 @@
 // Growing oscillation or instability of the attitude, from the body rates and
 // the attitude (IMU and odometry). A slower or later inner loop than the
 // controller assumes (bandwidth below ~12 rad/s, +40 ms of latency) turns the
-// tip-pinned vehicle into an oscillator whose amplitude grows until the cage
-// strikes; the force estimate stays low, so no force guard sees it.
+// vehicle into an oscillator whose amplitude grows until the cage strikes;
+// the force estimate stays low, so no force guard sees it.
 //
-// The roll/pitch rate is summarised per window of kWindowS by its peak; the
-// detector trips when kGrowingWindows windows in a row each grow by
-// kGrowthRatio and the newest is above kGrowingRateRadps (an oscillation that
-// builds up), or at once above kUnstableRateRadps or a tilt beyond the
-// vehicle's max_tilt_rad + kTiltMarginRad (already unstable).
+// The roll and pitch rates are each cut into half-cycles (between sign
+// changes beyond a hysteresis of kHysteresisRadps); the detector trips when
+// kGrowingHalfCycles half-cycles in a row, each shorter than kMaxHalfCycleS,
+// have peaks that grow by kGrowthRatio and the newest is above
+// kGrowingRateRadps: an oscillation that builds up. A single transient (the
+// magnet letting go in Detach, a gust) rings down instead: its peaks shrink.
+// It trips at once above kUnstableRateRadps or a tilt beyond the vehicle's
+// max_tilt_rad + kTiltMarginRad (already unstable).
 #pragma once
 
 #include "fault.hpp"
 #include "sample.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 
@@ -23,24 +28,24 @@ namespace aerondt::mission::supervisor {
 
 class OscillationDetector {
  public:
-  /// 0.25 s holds one period of the 3-5 rad/s... 2-4 Hz oscillation seen when
-  /// the inner loop is too slow, so each window carries one peak.
-  static constexpr double kWindowS = 0.25;
-  /// Nominal flight and contact (campaign, nominal.xml) stay below 0.5 rad/s.
+  /// Rate noise (odometry and IMU) stays below this; smaller swings are no
+  /// half-cycle.
+  static constexpr double kHysteresisRadps = 0.15;
+  /// The oscillations of a too-slow inner loop are 1.5-5 Hz; a half-cycle
+  /// longer than this is a manoeuvre, not an oscillation.
+  static constexpr double kMaxHalfCycleS = 0.4;
+  /// Two full periods growing: a damped ring-down never does that.
+  static constexpr int kGrowingHalfCycles = 4;
+  static constexpr double kGrowthRatio = 1.1;
+  /// Nominal flight and contact (campaign, nominal.xml) stay below 0.5 rad/s
+  /// apart from release transients.
   static constexpr double kGrowingRateRadps = 0.8;
-  static constexpr double kGrowthRatio = 1.15;
-  static constexpr int kGrowingWindows = 3;
   /// Far beyond anything a Table I trajectory asks (0.25 m/s^2 needs < 0.2 rad/s).
   static constexpr double kUnstableRateRadps = 2.5;
   static constexpr double kTiltMarginRad = 0.15;
 
   explicit OscillationDetector(double max_tilt_rad = 0.6) : max_tilt_rad_(max_tilt_rad) {}
-  void reset() {
-    window_start_s_ = -1.0;
-    peak_ = 0.0;
-    growing_ = 0;
-    last_peak_ = 0.0;
-  }
+  void reset() { axes_ = {}; }
 
   [[nodiscard]] std::optional<Fault> update(const Sample& s) {
     const Eigen::Vector3d& w = s.tel->twist.angular_body;
@@ -59,30 +64,62 @@ class OscillationDetector {
                                max_tilt_rad_ + kTiltMarginRad),
                    s.t_s};
     }
-    if (window_start_s_ < 0.0) window_start_s_ = s.t_s;
-    peak_ = std::max(peak_, rate);
-    if (s.t_s - window_start_s_ < kWindowS) return std::nullopt;
-    growing_ = peak_ > kGrowthRatio * last_peak_ && last_peak_ > 0.0 ? growing_ + 1 : 0;
-    last_peak_ = peak_;
-    const double peak = peak_;
-    peak_ = 0.0;
-    window_start_s_ = s.t_s;
-    if (growing_ >= kGrowingWindows && peak > kGrowingRateRadps) {
-      return Fault{Detector::Oscillation,
-                   fmt::format("growing oscillation: roll/pitch rate peaks grew {} windows in a "
-                               "row to {:.2f} rad/s (> {:.2f} rad/s)",
-                               growing_, peak, kGrowingRateRadps),
-                   s.t_s};
+    for (int a = 0; a < 2; ++a) {
+      if (auto f = axes_[static_cast<std::size_t>(a)].update(w[a], s.t_s, a == 0 ? "roll" : "pitch"))
+        return f;
     }
     return std::nullopt;
   }
 
  private:
+  struct Axis {
+    int sign = 0;          ///< side of the current half-cycle (0: none yet)
+    double peak = 0.0;     ///< its peak |rate|
+    double start_s = 0.0;
+    double last_peak = 0.0;
+    int growing = 0;
+
+    std::optional<Fault> update(double r, double t, const char* name) {
+      const int side = r > kHysteresisRadps ? 1 : (r < -kHysteresisRadps ? -1 : 0);
+      if (sign == 0) {
+        if (side != 0) {
+          sign = side;
+          peak = std::abs(r);
+          start_s = t;
+        }
+        return std::nullopt;
+      }
+      if (t - start_s > kMaxHalfCycleS) {  // too slow to be an oscillation
+        growing = 0;
+        last_peak = 0.0;
+        sign = side;
+        peak = std::abs(r);
+        start_s = t;
+        return std::nullopt;
+      }
+      if (side == 0 || side == sign) {
+        peak = std::max(peak, std::abs(r));
+        return std::nullopt;
+      }
+      // The rate crossed over: the half-cycle is complete.
+      growing = last_peak > 0.0 && peak > kGrowthRatio * last_peak ? growing + 1 : 0;
+      last_peak = peak;
+      const double closed = peak;
+      sign = side;
+      peak = std::abs(r);
+      start_s = t;
+      if (growing >= kGrowingHalfCycles && closed > kGrowingRateRadps) {
+        return Fault{Detector::Oscillation,
+                     fmt::format("growing oscillation: {} rate peaks grew {} half-cycles in a "
+                                 "row to {:.2f} rad/s (> {:.2f} rad/s)",
+                                 name, growing, closed, kGrowingRateRadps),
+                     t};
+      }
+      return std::nullopt;
+    }
+  };
   double max_tilt_rad_;
-  double window_start_s_ = -1.0;
-  double peak_ = 0.0;
-  double last_peak_ = 0.0;
-  int growing_ = 0;
+  std::array<Axis, 2> axes_{};
 };
 
 }  // namespace aerondt::mission::supervisor

@@ -22,6 +22,9 @@ class TelemetryWatchdog {
   static constexpr double kStaleS = 0.1;
   /// Odometry at 30-100 Hz holds a pose for at most ~35 ms between updates.
   static constexpr double kFrozenS = 0.25;
+  /// The reference moved this far while the pose stood still: no vehicle
+  /// follows its reference that badly without the odometry showing it.
+  static constexpr double kFrozenMoveM = 0.02;
 
   void reset() { init_ = false; }
 
@@ -38,6 +41,7 @@ class TelemetryWatchdog {
       stamp_seen_s_ = s.t_s;
       pose_ = tel.pose;
       pose_seen_s_ = s.t_s;
+      ref_at_freeze_ = s.p_reference;
       return std::nullopt;
     }
     if (tel.t_s != stamp_) {
@@ -53,10 +57,14 @@ class TelemetryWatchdog {
         tel.pose.orientation.coeffs() != pose_.orientation.coeffs()) {
       pose_ = tel.pose;
       pose_seen_s_ = s.t_s;
-    } else if (s.t_s - pose_seen_s_ > kFrozenS) {
+      ref_at_freeze_ = s.p_reference;
+    } else if (s.t_s - pose_seen_s_ > kFrozenS &&
+               (s.p_reference - ref_at_freeze_).norm() > kFrozenMoveM) {
       return Fault{Detector::Telemetry,
-                   fmt::format("frozen odometry: the same pose for {:.2f} s (> {:.2f} s)",
-                               s.t_s - pose_seen_s_, kFrozenS),
+                   fmt::format("frozen odometry: the same pose for {:.2f} s (> {:.2f} s) while "
+                               "the reference moved {:.2f} m",
+                               s.t_s - pose_seen_s_, kFrozenS,
+                               (s.p_reference - ref_at_freeze_).norm()),
                    s.t_s};
     }
     return std::nullopt;
@@ -68,6 +76,7 @@ class TelemetryWatchdog {
   double stamp_seen_s_ = 0.0;
   Pose pose_;
   double pose_seen_s_ = 0.0;
+  Eigen::Vector3d ref_at_freeze_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace aerondt::mission::supervisor
