@@ -11,6 +11,7 @@
 #include "campaign/plot.hpp"
 #include "campaign/spawn.hpp"
 #include "cli_common.hpp"
+#include "report_html/report_html.hpp"
 #include "subcommand.hpp"
 
 #include <fmt/format.h>
@@ -210,7 +211,16 @@ int runMission(const Options& o) {
 
   const auto metrics = writeMetrics(log_dir);
   if (!metrics.ok() && !o.quiet) std::cerr << "metrics: " << metrics.status.reason() << "\n";
-  if (!o.no_plots) plot(log_dir, o.quiet);
+  // The paper-style figure for a single target; a survey's per-target plots are report.html's cards.
+  if (!o.no_plots && outcome.report.rows.size() <= 1) plot(log_dir, o.quiet);
+  std::string html;
+  if (!o.no_plots && report_error.empty()) {
+    aerondt::report_html::Options ho;
+    ho.out_dir = out;
+    ho.mission_file = o.mission;
+    ho.registry = &reg;
+    html = aerondt::report_html::writeReportHtmlWarn(ho, std::cerr, "aerondt run: ");
+  }
 
   int measured = 0, unreachable = 0, failed = 0;
   for (const auto& r : outcome.report.rows) {
@@ -226,7 +236,7 @@ int runMission(const Options& o) {
                            : outcome.ok()    ? "completed"
                                           : "completed with failure: " + outcome.status.reason());
   std::cout << "report: " << (fs::path(out) / "report.csv").string() << ", "
-            << (fs::path(out) / "report.json").string() << "\n";
+            << (fs::path(out) / "report.json").string() << (html.empty() ? "" : ", " + html) << "\n";
   if (outcome.stopped_by_user) return kUserStop;
   if (!report_error.empty()) {
     std::cerr << "aerondt run: the report could not be written: " << report_error << "\n";
@@ -252,7 +262,7 @@ const aerondt::cli::RegisterSubcommand reg("run", [](CLI::App& app, int& rc) {
                   "seed of the run: every component's ComponentContext::seed and the runtime's");
   sub->add_flag("--realtime", opt->realtime, "pace with the wall clock");
   sub->add_flag("-q,--quiet", opt->quiet, "no progress output");
-  sub->add_flag("--no-plots", opt->no_plots, "do not draw the PNG plots");
+  sub->add_flag("--no-plots", opt->no_plots, "do not draw the PNG plots nor report.html");
   sub->add_flag("--force", opt->force, "write into a non-empty --out (its old files are replaced)");
   sub->footer(
       "Exit codes: 0 every target measured; 1 finished, some target not measured; 2 invalid\n"
