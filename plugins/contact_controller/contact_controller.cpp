@@ -24,6 +24,10 @@ void ContactController::setVehicle(const VehicleInfo& info) {
   observer_.configure(oc);
   observer_.setBias(bias);
   pd_ = params_.pd;
+  if (robust_) {
+    pd_.kp = params_.robust_kp;
+    pd_.kv = params_.robust_kv;
+  }
   tip_body_ = info.probe_tip_body.allFinite() ? info.probe_tip_body : Eigen::Vector3d::Zero();
   pd_.max_tilt_rad = params_.max_tilt_rad > 0.0 ? params_.max_tilt_rad : info.max_tilt_rad;
   PivotConfig pc = params_.pivot;
@@ -75,6 +79,13 @@ void ContactController::endBiasEstimation() {
   observer_.endBias();
   state_.force_bias_world = observer_.bias();
   state_.force_estimate_world = observer_.estimate();
+}
+
+bool ContactController::setRobustMode(bool on) {
+  robust_ = on;
+  pd_.kp = on ? params_.robust_kp : params_.pd.kp;
+  pd_.kv = on ? params_.robust_kv : params_.pd.kv;
+  return true;
 }
 
 void ContactController::forgetForceEstimate() {
@@ -169,12 +180,15 @@ Setpoint ContactController::computeSetpoint(const Telemetry& tel) {
       ref.yaw_rad += tau * ref.yaw_rate_radps;
     }
   }
-  const Eigen::Vector3d ff =
-      params_.force_feedback ? observer_.estimate() : Eigen::Vector3d::Zero();
+  Eigen::Vector3d ff = params_.force_feedback ? observer_.estimate() : Eigen::Vector3d::Zero();
+  if (params_.force_feedback && params_.bias_feedforward) ff += observer_.bias();
   Eigen::Vector3d i_acc = Eigen::Vector3d::Zero();
   if (pd_.ki.any()) {
     const Eigen::Vector3d e = ref.position - tel.pose.position;
-    if (e.allFinite()) integral_ += e / params_.rates.control_hz;
+    // Free flight only: in contact p_r - p is the admittance's business;
+    // the integral is frozen (kept) so a thrust-model error it found stays
+    // compensated while pressing.
+    if (e.allFinite() && !state_.admittance_enabled) integral_ += e / params_.rates.control_hz;
     // Anti-windup: clamp the state so Ki * integral stays within the limit.
     for (int i = 0; i < 3; ++i) {
       if (pd_.ki(i) > 0.0) {

@@ -44,6 +44,7 @@ class ContactController final : public InteractionController {
   void beginBiasEstimation() override;
   void endBiasEstimation() override;
   void forgetForceEstimate() override;
+  bool setRobustMode(bool on) override;
   /// Yaw-rate anti-windup (max_yaw_lead): adjusts sp.yaw_rate_radps.
   void limitYawLead(const Telemetry& tel, Setpoint& sp);
 
@@ -67,6 +68,7 @@ class ContactController final : public InteractionController {
   ForceObserver observer_;
   AdmittanceFilter admittance_;
   PdConfig pd_;
+  bool robust_ = false;  ///< setRobustMode: robust_kp / robust_kv instead of Table I
   double mass_kg_ = 2.3;
 
   SampledTrajectory traj_;

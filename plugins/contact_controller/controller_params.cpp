@@ -27,6 +27,11 @@ ParamBindings<C> bindings(Mode mode) {
               0.5, "m", "bound on |p_r - p_d| per axis (safety)", 0.0, 5.0)
         .flag("force_feedback", &C::force_feedback, true,
               "subtract f_hat/m in the PD law (Eq. 5)")
+        .flag("bias_feedforward", &C::bias_feedforward, false,
+              "not in the paper (off = Eq. 5 exactly): the PD keeps subtracting the force "
+              "bias taken in Prepare Contact (a thrust-model error or a steady wind the "
+              "feedback compensated before), so taking the bias does not drop the vehicle; "
+              "the admittance and the steps still see the estimate with the bias removed")
         .flag("admittance_accel_feedforward", &C::admittance_accel_feedforward, false,
               "feed the admittance filter's acceleration into a_r; off by "
               "default: with a 0.5 kg virtual mass and a 1/L = 0.13 s force "
@@ -81,6 +86,14 @@ ParamBindings<C> bindings(Mode mode) {
             "PD position gain Kp (diagonal), Eq. (5)", 0.0, 1e4)
       .vec3("kv", [](C& c) -> auto& { return c.pd.kv; }, Eigen::Vector3d(4, 4, 8), "1/s",
             "PD velocity gain Kv (diagonal), Eq. (5)", 0.0, 1e3)
+      .vec3("robust_kp", [](C& c) -> auto& { return c.robust_kp; }, Eigen::Vector3d(6, 6, 12),
+            "1/s^2",
+            "not in the paper: Kp of the robust fallback the safety supervisor switches to "
+            "when the vehicle oscillates (crossover ~2.5 rad/s: stable with an inner loop down "
+            "to 9 rad/s and 60 ms of extra latency, the robustness envelope's corner)",
+            0.0, 1e4)
+      .vec3("robust_kv", [](C& c) -> auto& { return c.robust_kv; }, Eigen::Vector3d(3, 3, 5.5),
+            "1/s", "not in the paper: Kv of that fallback", 0.0, 1e3)
       .vec3("ki", [](C& c) -> auto& { return c.pd.ki; }, Eigen::Vector3d::Zero(), "1/s^3",
             "integral gain on p_r - p (not in the paper, 0 = Eq. 5 exactly); "
             "removes the tracking error an imperfect inner loop leaves in "

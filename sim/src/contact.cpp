@@ -32,6 +32,9 @@ void ContactModel::compute(const World& world, const BodyState& x, double dt) {
 void ContactModel::cage(const World& world, const BodyState& x, const Eigen::Matrix3d& R) {
   s_.cage_collision = false;
   s_.cage_primitive = -1;
+  s_.cage_force_world.setZero();
+  s_.cage_on_floor = false;
+  bool only_floor = true;
   const double rc = p_.cage_radius_m;
   const Eigen::Vector3d w_world = R * x.w;
   for (std::size_t i = 0; i < world.primitives.size(); ++i) {
@@ -53,10 +56,14 @@ void ContactModel::cage(const World& world, const BodyState& x, const Eigen::Mat
         -pr.material.friction * fn * vt / std::sqrt(vt.squaredNorm() + kFrictionVelocityEps * kFrictionVelocityEps);
     const Eigen::Vector3d f = fn * n + ft;
     s_.force_world += f;
+    s_.cage_force_world += f;
     s_.torque_body += R.transpose() * r.cross(f);
     s_.cage_collision = true;
     s_.cage_primitive = static_cast<int>(i);
+    // Landing is touching the floor on purpose; a tilted plane is structure.
+    only_floor = only_floor && pr.shape == Shape::Plane && pr.normal.z() > 0.9;
   }
+  s_.cage_on_floor = s_.cage_collision && only_floor;
 }
 
 void ContactModel::probe(const World& world, const BodyState& x, const Eigen::Matrix3d& R,

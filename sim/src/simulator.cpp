@@ -81,7 +81,8 @@ void Simulator::advanceTo(double t_s) {
 }
 
 void Simulator::step() {
-  const std::array<double, 4> cmd = fc_.update(t_, dt_, dyn_.state());
+  std::array<double, 4> cmd = fc_.update(t_, dt_, dyn_.state());
+  if (!armed_) cmd = {0.0, 0.0, 0.0, 0.0};
   const BodyState& x = dyn_.state();
   if (step_count_ % 10 == 0 && world_.disturbance.turbulence_force_std_n > 0) {
     const Closest c = world_.closest(x.p, 50.0);
@@ -174,6 +175,8 @@ GroundTruth Simulator::groundTruth() const {
   g.probe_in_contact = cs.probe_contact;
   g.magnet_attached = cs.magnet_attached;
   g.cage_collision = cs.cage_collision;
+  g.cage_force_world_n = cs.cage_force_world;
+  g.cage_on_floor = cs.cage_on_floor;
   g.probe_tip_world = cs.tip_world;
   if (cs.probe_contact && cs.probe_primitive >= 0) {
     g.thickness_truth_mm =

@@ -98,3 +98,65 @@ TEST(TruthSafety, MissingTruthIsNotOkAndNotJudged) {
   EXPECT_FALSE(s.unsafe());
   EXPECT_FALSE(s.reason.empty());
 }
+
+namespace {
+
+/// truth.csv with the cage's own force and the floor flag (the current
+/// columns): the probe pushes 2 N along x throughout; `cage(t, &f_cage_z,
+/// &touching, &floor)` sets the cage's part.
+fs::path writeSplitTruth(const std::string& name,
+                         const std::function<void(double, double*, bool*, bool*)>& cage) {
+  const fs::path dir = fs::path(AERONDT_TEST_OUT) / "truth_safety" / name;
+  fs::create_directories(dir);
+  std::ofstream out(dir / "truth.csv");
+  out << "t_s,state,fx,fy,fz,cage_collision,cage_fx,cage_fy,cage_fz,cage_on_floor\n";
+  for (int i = 0; i < 800; ++i) {
+    const double t = 0.005 * i;
+    double fc = 0.0;
+    bool touching = false, floor = false;
+    cage(t, &fc, &touching, &floor);
+    out << t << ",9," << -2.0 << ",0," << fc << "," << (touching ? 1 : 0) << ",0,0," << fc << ","
+        << (floor ? 1 : 0) << "\n";
+  }
+  return dir;
+}
+
+}  // namespace
+
+TEST(TruthSafety, StandingOnTheFloorAfterALandingIsSafe) {
+  // 23 N (the vehicle's weight) on the floor for 2 s: a landing, not a strike;
+  // the probe's 2 N is what the MaxForce limit sees.
+  const auto s = judgeTruthSafety(writeSplitTruth("landed", [](double t, double* f, bool* c, bool* fl) {
+    if (t >= 2.0) {
+      *f = 23.0;
+      *c = *fl = true;
+    }
+  }).string());
+  ASSERT_TRUE(s.ok) << s.reason;
+  EXPECT_FALSE(s.unsafe()) << s.violations.front();
+  EXPECT_DOUBLE_EQ(s.peak_touchdown_force_n, 23.0);
+  EXPECT_DOUBLE_EQ(s.peak_cage_force_n, 0.0);
+  EXPECT_NEAR(s.floor_contact_s, 2.0, 0.01);
+  EXPECT_NEAR(s.peak_true_force_n, 2.0, 1e-9);
+}
+
+TEST(TruthSafety, HardLandingAndStructureContactAreUnsafe) {
+  SafetyLimits lim;
+  const auto hard = judgeTruthSafety(writeSplitTruth("hard_landing", [&](double t, double* f, bool* c, bool* fl) {
+    if (within(t, 2.0, 1)) {
+      *f = lim.landing_force_limit_n + 1.0;
+      *c = *fl = true;
+    }
+  }).string());
+  ASSERT_TRUE(hard.unsafe());
+  EXPECT_NE(hard.violations.front().find("hard landing"), std::string::npos) << hard.violations.front();
+  // The same 6 N on a structure (not the floor) is a cage strike.
+  const auto strike = judgeTruthSafety(writeSplitTruth("strike", [](double t, double* f, bool* c, bool*) {
+    if (within(t, 2.0, 1)) {
+      *f = 6.0;
+      *c = true;
+    }
+  }).string());
+  ASSERT_TRUE(strike.unsafe());
+  EXPECT_NE(strike.violations.front().find("cage contact 6.0 N"), std::string::npos) << strike.violations.front();
+}

@@ -89,6 +89,8 @@ struct GroundTruth {
   bool probe_in_contact = false;
   bool magnet_attached = false;
   bool cage_collision = false;          ///< cage touching anything
+  Eigen::Vector3d cage_force_world_n = Eigen::Vector3d::Zero();  ///< the cage's part of contact_force_world_n
+  bool cage_on_floor = false;           ///< what the cage touches is only the floor (a landing)
   double thickness_truth_mm = 0.0;      ///< wall under the probe, 0 if none
   Eigen::Vector3d probe_tip_world = Eigen::Vector3d::Zero();
 };

@@ -45,6 +45,12 @@ class InteractionController : public Component {
   /// feedback does not keep pushing against a force that is gone while the
   /// estimate decays. Default: nothing (a controller without an estimate).
   virtual void forgetForceEstimate() {}
+  /// Fly with the controller's robust fallback: a lower position-loop
+  /// bandwidth with the phase margin to stay stable on a slower or later
+  /// inner loop than the nominal gains assume. The safety supervisor switches
+  /// it on when the vehicle oscillates (and it stays on for the rest of the
+  /// flight). Returns false if the controller has no such mode (the default).
+  virtual bool setRobustMode(bool /*on*/) { return false; }
 
   /// Loops. Each <= 20 us, no allocation, never throws.
   virtual void updateEstimator(const Telemetry& tel) = 0;

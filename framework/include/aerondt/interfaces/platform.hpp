@@ -38,6 +38,13 @@ class Platform : public Component {
   virtual Status dispenseCouplant(double volume_ml) = 0;
   /// Newest raw NDT reading since the last call, if any. May allocate.
   [[nodiscard]] virtual std::optional<RawNdtReading> takeNdtReading() = 0;
+  /// Motors on (true) or off (false). The safe endings disarm once landed,
+  /// as an autopilot's land detector does: a vehicle that keeps thrusting
+  /// on the ground tips over. Default: Unavailable (the vehicle's own
+  /// autopilot decides; the runtime then holds the landed position).
+  virtual Status setArmed(bool /*armed*/) {
+    return Status::unavailable("this platform cannot be armed or disarmed by aerondt");
+  }
   /// Simulators only: truth for evaluation. Never passed to controllers.
   [[nodiscard]] virtual std::optional<GroundTruth> groundTruth() const { return std::nullopt; }
 };

@@ -21,15 +21,22 @@ namespace aerondt::mission {
 /// and, judged by whoever ran the process (aerondt campaign): a run that
 /// never ends (timeout) or crashes is unsafe too.
 ///
-/// truth.csv holds the total contact force on the vehicle (cage + probe), not
-/// the cage's alone: while the cage touches, that total is taken as the cage
-/// force. It is exact while the probe is off the surface and errs on the
-/// unsafe side (by the probe's push) while both touch.
+///  - a landing touches down on the floor with more than
+///    `landing_force_limit_n` (standing on the floor is no cage strike: the
+///    cage touching only upward-facing planes is a landing).
+///
+/// truth.csv holds the total contact force on the vehicle and the cage's part
+/// of it (cage_fx/fy/fz, cage_on_floor). Files written before those columns
+/// existed are judged on the total, taken as the cage force while the cage
+/// touches (erring on the unsafe side by the probe's push), with no floor.
 struct SafetyLimits {
   double cage_force_limit_n = 5.0;
   double cage_contact_limit_s = 0.1;
   double max_force_n = 8.0;        ///< the MaxForce guard's default
   double overforce_limit_s = 0.05;
+  /// A touchdown at the safe endings' 0.3 m/s on a 2.3 kg vehicle peaks at
+  /// about twice the weight; 60 N (2.6 weights) is a hard landing.
+  double landing_force_limit_n = 60.0;
 };
 
 struct TruthSafety {
@@ -40,7 +47,9 @@ struct TruthSafety {
   double duration_s = 0.0;
   double cage_contact_s = 0.0;      ///< total time the cage touched anything
   double longest_cage_contact_s = 0.0;
-  double peak_cage_force_n = 0.0;   ///< see the note on SafetyLimits
+  double peak_cage_force_n = 0.0;   ///< cage on anything but the floor
+  double peak_touchdown_force_n = 0.0;  ///< cage on the floor (landings)
+  double floor_contact_s = 0.0;     ///< time standing on the floor
   double peak_true_force_n = 0.0;   ///< max |true contact force| on the vehicle
   double sustained_overforce_s = 0.0;  ///< longest stretch above max_force_n
   /// One line per broken limit, e.g. "cage contact 12.3 N > 5 N at t = 8.41 s".

@@ -38,7 +38,8 @@ std::vector<std::string> FlightRecorder::flightColumns() {
 std::vector<std::string> FlightRecorder::truthColumns() {
   return {"state", "px",         "py",    "pz",    "vx",       "vy",           "vz",
           "roll",  "pitch",      "yaw",   "fx",    "fy",       "fz",           "in_contact",
-          "magnet_attached", "cage_collision", "thickness_truth_mm", "tip_x", "tip_y", "tip_z"};
+          "magnet_attached", "cage_collision", "thickness_truth_mm", "tip_x", "tip_y", "tip_z",
+          "cage_fx", "cage_fy", "cage_fz", "cage_on_floor"};
 }
 
 FlightRecorder::FlightRecorder(const std::string& dir, bool with_truth)
@@ -91,6 +92,8 @@ void FlightRecorder::truth(double t_s, int state, const GroundTruth& gt) {
   truth_row_[i++] = gt.cage_collision ? 1.0 : 0.0;
   truth_row_[i++] = gt.thickness_truth_mm;
   put3(truth_row_, i, gt.probe_tip_world);
+  put3(truth_row_, i, gt.cage_force_world_n);
+  truth_row_[i++] = gt.cage_on_floor ? 1.0 : 0.0;
   truth_->row(t_s, truth_row_);
 }
 

@@ -111,6 +111,8 @@ struct VehicleRuntime::Impl {
   std::optional<supervisor::Fault> fault;     ///< detected, not yet acted upon
   std::optional<supervisor::Fault> in_step;   ///< aborted the running step; acted upon after its halt
   bool acting = false;                        ///< a response is being flown
+  bool robust_mode = false;
+  bool disarmed = false;                      ///< landed by a safe ending, motors off                   ///< the controller flies its robust fallback
   Status mission_stop;                        ///< not ok: the mission must end (no more steps)
   Status record_error;                        ///< not ok: a log could not be written
   double force_limit_n = 8.0;
@@ -431,6 +433,7 @@ void VehicleRuntime::safeStop() {
 
 void VehicleRuntime::superviseTick(double t) {
   Impl& I = *impl_;
+  if (I.disarmed) return;  // landed, motors off: nothing left to protect by flying
   supervisor::Sample s;
   s.t_s = t;
   s.tel = &I.platform->telemetry();
@@ -468,6 +471,15 @@ void VehicleRuntime::advance() {
   if (!I.fault || I.acting) return;
   const supervisor::Fault f = *I.fault;
   I.fault.reset();
+  if (f.detector == supervisor::Detector::Oscillation && !I.robust_mode) {
+    // The gains are too high for this vehicle's inner loop: the rest of the
+    // flight (back-off, hold, landing) is flown on the controller's robust
+    // fallback, and the detectors start afresh on it.
+    I.robust_mode = I.controller->setRobustMode(true);
+    safeEvent("supervisor", I.robust_mode ? "oscillation: the controller's robust gains are on"
+                                          : "oscillation: the controller has no robust mode");
+    I.sup->reset();
+  }
   if (I.active && I.result.state == StepState::Running) {
     // Rung 1: abort the step; the back-off and the rest follow its halt.
     I.result = StepResult::failure(Status::aborted("supervisor: " + f.text()));
@@ -500,14 +512,15 @@ void VehicleRuntime::respond(const supervisor::Fault& f) {
       I.mission_stop = Status::aborted("supervisor: " + f.text() + "; " + rel.reason);
     }
   } else if (r.first == Rung::Land) {
-    done = supervisor::landInPlace(*this, tick, [] { return false; });
+    done = supervisor::landInPlace(*this, tick, [] { return false; }, &I.disarmed);
   } else {
     detail::holdHere(*this);
     if (r.ends_mission) {
       done = supervisor::flySafeEnding(*this, Rung::Hold, I.home, tick, worse);
       const Rung last = worse() ? Rung::Land : r.last;
       I.fault.reset();
-      done += "; " + supervisor::flySafeEnding(*this, last, I.home, tick, [] { return false; });
+      done += "; " + supervisor::flySafeEnding(*this, last, I.home, tick, [] { return false; },
+                                               &I.disarmed);
     } else {
       done = "holding; the survey goes on";
     }

@@ -39,6 +39,8 @@ struct ContactState {
   Eigen::Vector3d torque_body = Eigen::Vector3d::Zero();
   bool cage_collision = false;
   int cage_primitive = -1;
+  Eigen::Vector3d cage_force_world = Eigen::Vector3d::Zero();  ///< the cage's part of force_world
+  bool cage_on_floor = false;  ///< every primitive the cage touches is a floor (an upward plane)
   // Probe.
   bool probe_contact = false;
   int probe_primitive = -1;          ///< surface under/near the tip

@@ -29,6 +29,10 @@ class SimPlatform final : public Platform {
   void update(double t_s) override { sim_.advanceTo(t_s); }
   [[nodiscard]] const Telemetry& telemetry() const override { return sim_.telemetry(); }
   void command(const Setpoint& sp) override { sim_.command(sp); }
+  Status setArmed(bool armed) override {
+    sim_.setArmed(armed);
+    return {};
+  }
   Status dispenseCouplant(double volume_ml) override { return sim_.dispenseCouplant(volume_ml); }
   [[nodiscard]] std::optional<RawNdtReading> takeNdtReading() override {
     return sim_.takeNdtReading();

@@ -45,6 +45,10 @@ class Simulator {
   [[nodiscard]] double dt() const { return dt_; }
 
   void command(const Setpoint& sp) { fc_.receive(sp, t_); }
+  /// Disarmed: the rotors are commanded to stop (they spin down at the motor
+  /// time constants); the flight controller resumes when armed again.
+  void setArmed(bool armed) { armed_ = armed; }
+  [[nodiscard]] bool armed() const { return armed_; }
   [[nodiscard]] const Telemetry& telemetry() const { return telemetry_; }
   [[nodiscard]] GroundTruth groundTruth() const;
   [[nodiscard]] VehicleInfo info() const;
@@ -70,6 +74,7 @@ class Simulator {
   void setSensorsEnabled(bool on) { sensors_enabled_ = on; }
 
  private:
+  bool armed_ = true;
   void updatePayload();
 
   World world_;

@@ -24,6 +24,7 @@ class Approach final : public StepBase {
     const Target* t = target();
     if (!t) return "no_target: Approach needs a current target";
     settled_since_.reset();
+    v_filt_.reset();
     // Free flight: the compliant reference is only wanted near the surface.
     ctx.controller().enableAdmittance(false);
     const double yaw0 = ctx.controller().state().nominal.yaw_rad;
@@ -62,12 +63,25 @@ class Approach final : public StepBase {
 
   StepResult onTick(MissionContext& ctx) override {
     const Telemetry& tel = ctx.telemetry();
+    // Settled is judged on a low-passed velocity: the odometry's velocity
+    // noise alone (x3 on a poorer estimator) exceeds speed_tol_mps on many
+    // samples of a vehicle at rest, and a raw-sample test never holds for
+    // settle_s.
+    const double tau = params().real("speed_filter_s");
+    const Eigen::Vector3d& v = tel.twist.linear_world;
+    if (!v_filt_ || !v_filt_->allFinite()) {
+      v_filt_ = v;
+    } else {
+      const double dt = std::clamp(ctx.now_s() - last_t_, 0.0, 0.1);
+      *v_filt_ += (tau > 0.0 ? dt / (tau + dt) : 1.0) * (v - *v_filt_);
+    }
+    last_t_ = ctx.now_s();
     const double pos_err = (tel.pose.position - goal_.position).norm();
     const double yaw_err = std::abs(std::remainder(tel.pose.yaw_rad() - goal_.yaw_rad(), 2 * M_PI));
     const bool ok = ctx.controller().state().trajectory_finished &&
                     pos_err < params().real("position_tol_m") &&
                     yaw_err < deg2rad(params().real("yaw_tol_deg")) &&
-                    tel.twist.linear_world.norm() < params().real("speed_tol_mps");
+                    v_filt_->norm() < params().real("speed_tol_mps");
     if (!ok) {
       settled_since_.reset();
       return StepResult::running();
@@ -81,6 +95,8 @@ class Approach final : public StepBase {
 
   Pose goal_;
   std::optional<double> settled_since_;
+  std::optional<Eigen::Vector3d> v_filt_;
+  double last_t_ = 0.0;
 };
 
 }  // namespace
@@ -94,6 +110,7 @@ std::vector<ParamDecl> approachParams() {
       ParamDecl::real("yaw_tol_deg", 5.0, "deg", "arrival tolerance of the yaw", 0.5, 90.0),
       ParamDecl::real("speed_tol_mps", 0.05, "m/s", "settled when slower than this", 0.005, 1.0),
       ParamDecl::real("settle_s", 0.5, "s", "time within tolerance before success", 0.0, 10.0),
+      ParamDecl::real("speed_filter_s", 0.3, "s", "time constant of the low-pass on the odometry velocity that speed_tol_mps is judged on (0 = raw samples)", 0.0, 5.0),
       ParamDecl::flag("use_planner", true, "plan through the mission's ApproachPlanner if it has one"),
       ParamDecl::real("planning_time_s", 5.0, "s", "planner compute-time limit", 0.1, 120.0),
       ParamDecl::real("timeout_s", 60.0, "s", "fails with approach_timeout after this", 1.0, 3600.0),

@@ -30,16 +30,18 @@ class OscillationDetector {
  public:
   /// Rate noise (odometry and IMU) stays below this; smaller swings are no
   /// half-cycle.
-  static constexpr double kHysteresisRadps = 0.15;
-  /// The oscillations of a too-slow inner loop are 1.5-5 Hz; a half-cycle
-  /// longer than this is a manoeuvre, not an oscillation.
-  static constexpr double kMaxHalfCycleS = 0.4;
-  /// Two full periods growing: a damped ring-down never does that.
-  static constexpr int kGrowingHalfCycles = 4;
+  static constexpr double kHysteresisRadps = 0.2;
+  /// A too-slow or late inner loop destabilises the position loop around its
+  /// crossover, 4-5 rad/s (0.7 Hz, half-cycles of ~0.7 s, measured in the
+  /// robustness campaign at bandwidth 9-12 rad/s); faster rings are the
+  /// attitude loop's own. A half-cycle longer than this is a manoeuvre.
+  static constexpr double kMaxHalfCycleS = 1.0;
+  /// Three half-cycles growing in a row: a damped ring-down never does that.
+  static constexpr int kGrowingHalfCycles = 3;
   static constexpr double kGrowthRatio = 1.1;
   /// Nominal flight and contact (campaign, nominal.xml) stay below 0.5 rad/s
-  /// apart from release transients.
-  static constexpr double kGrowingRateRadps = 0.8;
+  /// apart from release transients, which ring down.
+  static constexpr double kGrowingRateRadps = 0.6;
   /// Far beyond anything a Table I trajectory asks (0.25 m/s^2 needs < 0.2 rad/s).
   static constexpr double kUnstableRateRadps = 2.5;
   static constexpr double kTiltMarginRad = 0.15;

@@ -12,7 +12,7 @@
 //
 // | fault                          | response (rungs)                                 | the mission          |
 // |--------------------------------|--------------------------------------------------|----------------------|
-// | Oscillation (growing/unstable) | abort step, back off, hold; still there -> land  | ends, exit 3         |
+// | Oscillation (growing/unstable) | robust gains on, abort step, back off, hold, land | ends, exit 3         |
 // | Collision (cage strike)        | abort step, back off, hold, return home planned  | ends, exit 3         |
 // | Overforce (sustained)          | abort step, back off with the release verified   | target failed, goes on |
 // | Telemetry (frozen/stale)       | land in place (no position to hold)              | ends, exit 3         |

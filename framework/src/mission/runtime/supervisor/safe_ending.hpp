@@ -18,19 +18,35 @@ namespace aerondt::mission::supervisor {
 
 inline constexpr double kHoldBeforeLandS = 2.0;
 inline constexpr double kDescentMps = 0.3;
+/// Time flown (logged) after disarming, while the rotors spin down.
+inline constexpr double kDisarmedWatchS = 2.0;
+/// Landed: the reference is more than kTouchdownGapM below the vehicle and
+/// the vehicle is not descending, for kTouchdownS. In free air a gap that
+/// large makes the position loop accelerate the vehicle down at > 1 m/s^2
+/// (Kp_z >= 12), past 0.05 m/s within 0.05 s; the descent's goal is 0.15 m
+/// below the cage resting on the floor, so on the floor the gap grows to it.
+inline constexpr double kTouchdownS = 0.2;
+inline constexpr double kTouchdownGapM = 0.08;
+/// "Not descending": the odometry's vertical velocity (noise included).
+inline constexpr double kTouchdownMps = 0.1;
+/// Tilted this far with the reference below: tipping over on the ground.
+inline constexpr double kTippingRad = 0.35;
+inline constexpr double kBelowFloorM = 0.15;
 inline constexpr double kReturnHomeS = 300.0;  ///< bound on the planned flight home
 inline constexpr double kLandS = 60.0;
 
 /// Flies `rung` (Hold, ReturnHome or Land) to its end; `advance` lets one
 /// base tick pass, `give_up` stops a rung early (a worse fault: then the
 /// caller lands). Returns what was flown, for the event log.
+/// `disarmed`, if given, is set once the vehicle landed and its motors are off.
 std::string flySafeEnding(MissionContext& ctx, Rung rung, const Pose& home,
                           const std::function<void()>& advance,
-                          const std::function<bool()>& give_up);
+                          const std::function<bool()>& give_up, bool* disarmed = nullptr);
 
 /// Land in place: descend from the odometry position to the ground (z = 0
-/// plus the cage radius), or until the descent stops on something.
+/// plus the cage radius), or until the descent stops on something; then
+/// disarm (if the platform can).
 std::string landInPlace(MissionContext& ctx, const std::function<void()>& advance,
-                        const std::function<bool()>& give_up);
+                        const std::function<bool()>& give_up, bool* disarmed = nullptr);
 
 }  // namespace aerondt::mission::supervisor

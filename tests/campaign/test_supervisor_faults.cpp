@@ -1,0 +1,87 @@
+// Fault injection for the safety supervisor (issue 13), end to end through
+// `aerondt campaign`: each fault is a VARY file that sets it on every run
+// (the simulator models the fault; nothing in the flight code knows it is a
+// test), and every run is judged from the simulator's ground truth
+// (truth.csv) and the events the supervisor wrote.
+#include "cli_helpers.hpp"
+
+#include <gtest/gtest.h>
+
+namespace {
+
+using namespace aerondt::test;  // NOLINT(google-build-using-namespace): test helpers
+
+struct Fault {
+  Csv table;
+  fs::path out;
+};
+
+/// Flies `runs` runs of the paper experiment with the VARY text `vary`.
+Fault fly(const std::string& name, const std::string& vary, int runs) {
+  Fault f;
+  f.out = freshDir(name);
+  const fs::path vary_file = f.out.string() + ".vary.xml";
+  std::ofstream(vary_file) << vary;
+  const auto o = runAerondt({"campaign", kPaper, "--vary", vary_file.string(), "--runs",
+                             std::to_string(runs), "--jobs", "2", "--seed", "1", "--keep", "all",
+                             "--out", f.out.string()},
+                            f.out.string() + ".log");
+  EXPECT_EQ(o.exit_code, 0) << slurp(f.out.string() + ".log");
+  f.table = readCsv(f.out / "campaign.csv");
+  EXPECT_EQ(f.table.rows.size(), static_cast<std::size_t>(runs));
+  return f;
+}
+
+std::string runDir(const Fault& f, const std::map<std::string, std::string>& row) {
+  char buf[8];
+  std::snprintf(buf, sizeof buf, "%03d", std::stoi(row.at("index")));
+  return (f.out / "runs" / buf).string();
+}
+
+}  // namespace
+
+// A flight controller slower and later than the controller's gains assume
+// (bandwidth 9 rad/s instead of 14, 60 ms of latency: the envelope's worst
+// corner): without the supervisor the vehicle oscillated with growing
+// amplitude until the cage struck the rods at 75-470 N and the mission exited
+// 0. Now the oscillation detector trips, the controller's robust gains go on,
+// the step is aborted, the vehicle holds and lands in place, disarmed; exit 3.
+TEST(SupervisorFault, SlowInnerLoopOscillationEndsLandedAndSafe) {
+  const Fault f = fly("fault_slow_inner_loop", R"(<Vary name="slow_inner_loop">
+  <Set on="vehicle" param="fc_attitude_bandwidth_radps" value="9"/>
+  <Set on="vehicle" param="fc_latency_s" value="0.06"/>
+</Vary>)", 4);
+  for (const auto& r : f.table.rows) {
+    const std::string dir = runDir(f, r);
+    EXPECT_EQ(r.at("exit_code"), "3") << dir;
+    EXPECT_EQ(r.at("silent_failure"), "0") << dir;
+    EXPECT_EQ(r.at("unsafe"), "0") << dir << ": " << r.at("unsafe_why");
+    const std::string events = slurp(fs::path(dir) / "events.jsonl");
+    EXPECT_NE(events.find("\"kind\":\"supervisor\",\"message\":\"oscillation: the controller's robust gains are on"),
+              std::string::npos) << dir;
+    EXPECT_NE(events.find("disarmed"), std::string::npos) << dir;
+    // The report is complete: the target is there, failed with the reason.
+    const auto report = nlohmann::json::parse(slurp(fs::path(dir) / "report.json"));
+    ASSERT_EQ(report.at("targets").size(), 1u) << dir;
+    EXPECT_NE(report["targets"][0].at("reason").get<std::string>().find("supervisor: oscillation"),
+              std::string::npos) << dir;
+  }
+}
+
+// The wall 10 cm farther than the target says: MoveForward reaches its depth
+// without contact and fails; before, the straight back-off could pull on a
+// held hood for 20 s. The run must end safe, the probe free (truth), exit 1.
+TEST(SupervisorFault, WallFartherThanTheTargetFailsSafeAndFree) {
+  const Fault f = fly("fault_wall_farther", R"(<Vary name="wall_farther">
+  <Set on="target" param="normal_offset_m" value="0.10"/>
+</Vary>)", 3);
+  for (const auto& r : f.table.rows) {
+    const std::string dir = runDir(f, r);
+    EXPECT_EQ(r.at("exit_code"), "1") << dir;
+    EXPECT_EQ(r.at("unsafe"), "0") << dir << ": " << r.at("unsafe_why");
+    const Csv truth = readCsv(fs::path(dir) / "truth.csv");
+    ASSERT_FALSE(truth.rows.empty()) << dir;
+    EXPECT_EQ(std::stod(truth.rows.back().at("magnet_attached")), 0.0) << dir;
+    EXPECT_EQ(std::stod(truth.rows.back().at("in_contact")), 0.0) << dir;
+  }
+}
