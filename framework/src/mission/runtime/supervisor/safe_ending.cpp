@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <optional>
 
 namespace aerondt::mission::supervisor {
 
@@ -44,24 +45,31 @@ std::string landInPlace(MissionContext& ctx, const std::function<void()>& advanc
     return "land in place failed: " + *err;
   }
   const double t0 = ctx.now_s();
-  double still_since = -1.0;
+  // Touched down (on the ground, a pipe, a floor higher than z = 0): the
+  // reference went on down by kTouchdownGapM since the vehicle stopped
+  // descending, and the vehicle stayed where it stopped. An offset between
+  // the vehicle and its reference (a mass error, an oscillation) is no
+  // touchdown: only the reference moving past a vehicle that does not follow.
+  // Decided within ~0.3 s, as an autopilot's land detector does: a caged
+  // vehicle thrusting on the ground with friction at its lowest point tips
+  // over.
+  std::optional<double> stop_z, stop_ref_z;
   while (ctx.now_s() - t0 < kLandS && !give_up()) {
     advance();
-    // Touched down (on the ground, a pipe, a floor higher than z = 0): the
-    // reference goes on down, the vehicle does not. Decided within
-    // kTouchdownS, as an autopilot's land detector does: a caged vehicle
-    // thrusting on the ground with friction at its lowest point tips over.
-    const bool below = ctx.controller().state().nominal.position.z() <
-                       ctx.telemetry().pose.position.z() - kTouchdownGapM;
-    // Tipping while held up by what is below: on the ground already.
-    const Eigen::Vector3d up = ctx.telemetry().pose.orientation * Eigen::Vector3d::UnitZ();
-    if (below && up.z() < std::cos(kTippingRad)) break;
-    if (below && std::abs(ctx.telemetry().twist.linear_world.z()) < kTouchdownMps) {
-      if (still_since < 0.0) still_since = ctx.now_s();
-      if (ctx.now_s() - still_since > kTouchdownS) break;
-    } else {
-      still_since = -1.0;
+    const double z = ctx.telemetry().pose.position.z();
+    const double ref_z = ctx.controller().state().nominal.position.z();
+    const double vz = ctx.telemetry().twist.linear_world.z();
+    if (std::abs(vz) >= kTouchdownMps || (stop_z && std::abs(z - *stop_z) > kTouchdownStillM)) {
+      stop_z.reset();
+      stop_ref_z.reset();
+      continue;
     }
+    if (!stop_z) {
+      stop_z = z;
+      stop_ref_z = ref_z;
+    }
+    const double passed = *stop_ref_z - ref_z;  // how far the reference went on down
+    if (passed > kTouchdownGapM) break;
   }
   holdAtOdometry(ctx);  // do not keep pushing into what it landed on
   std::string landed = fmt::format("landed in place at z = {:.2f} m", ctx.telemetry().pose.position.z());

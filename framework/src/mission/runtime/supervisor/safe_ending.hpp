@@ -20,17 +20,14 @@ inline constexpr double kHoldBeforeLandS = 2.0;
 inline constexpr double kDescentMps = 0.3;
 /// Time flown (logged) after disarming, while the rotors spin down.
 inline constexpr double kDisarmedWatchS = 2.0;
-/// Landed: the reference is more than kTouchdownGapM below the vehicle and
-/// the vehicle is not descending, for kTouchdownS. In free air a gap that
-/// large makes the position loop accelerate the vehicle down at > 1 m/s^2
-/// (Kp_z >= 12), past 0.05 m/s within 0.05 s; the descent's goal is 0.15 m
-/// below the cage resting on the floor, so on the floor the gap grows to it.
-inline constexpr double kTouchdownS = 0.2;
+/// Landed: the vehicle stopped descending (|vz| < kTouchdownMps, staying
+/// within kTouchdownStillM) while its reference went on down by
+/// kTouchdownGapM (at 0.3 m/s: ~0.27 s; tilt is no sign: an oscillating
+/// vehicle tilts in the air too). The descent's goal is kBelowFloorM below the cage
+/// resting on the floor, so the reference always passes a landed vehicle.
 inline constexpr double kTouchdownGapM = 0.08;
-/// "Not descending": the odometry's vertical velocity (noise included).
 inline constexpr double kTouchdownMps = 0.1;
-/// Tilted this far with the reference below: tipping over on the ground.
-inline constexpr double kTippingRad = 0.35;
+inline constexpr double kTouchdownStillM = 0.02;
 inline constexpr double kBelowFloorM = 0.15;
 inline constexpr double kReturnHomeS = 300.0;  ///< bound on the planned flight home
 inline constexpr double kLandS = 60.0;
