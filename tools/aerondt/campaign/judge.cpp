@@ -1,5 +1,7 @@
 #include "campaign/judge.hpp"
 
+#include "campaign/layout.hpp"
+
 #include "aerondt/mission/truth_safety.hpp"
 
 #include <fmt/format.h>
@@ -20,16 +22,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 double num(const json& j, const char* key) {
   const auto it = j.find(key);
   return it != j.end() && it->is_number() ? it->get<double>() : kNaN;
-}
-
-std::optional<json> readJson(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return std::nullopt;
-  try {
-    return json::parse(in);
-  } catch (const json::exception&) {
-    return std::nullopt;
-  }
 }
 
 void addWhy(RunRecord& r, const std::string& why) {
@@ -72,7 +64,7 @@ RunRecord judgeRun(const std::string& run_dir) {
   }
   const ProcessOutcome& p = r.process;
 
-  if (const auto rep = readJson(run_dir + "/report.json")) {
+  if (const auto rep = readJsonFile(run_dir + "/report.json")) {
     r.targets_total = rep->value("targets_total", 0);
     r.targets_measured = rep->value("targets_measured", 0);
   }
@@ -98,7 +90,7 @@ RunRecord judgeRun(const std::string& run_dir) {
 
   r.force_est_std_n = r.force_truth_std_n = r.force_mean_n = kNaN;
   r.thickness_error_mm = r.contact_yz_error_m = r.detach_reconverge_s = kNaN;
-  if (const auto m = readJson(run_dir + "/metrics.json")) {
+  if (const auto m = readJsonFile(run_dir + "/metrics.json")) {
     r.force_est_std_n = num(*m, "measure_force_std_n");
     r.force_truth_std_n = num(*m, "measure_force_truth_std_n");
     r.force_mean_n = num(*m, "measure_force_mean_n");

@@ -22,8 +22,9 @@ void writeJson(const std::string& path, const json& j) {
   }
   std::rename(tmp.c_str(), path.c_str());  // readers never see half a file
 }
+}  // namespace
 
-std::optional<json> readJson(const std::string& path) {
+std::optional<json> readJsonFile(const std::string& path) {
   std::ifstream in(path);
   if (!in) return std::nullopt;
   try {
@@ -32,7 +33,6 @@ std::optional<json> readJson(const std::string& path) {
     return std::nullopt;
   }
 }
-}  // namespace
 
 std::string runFolderName(int index, int runs) {
   const int width = std::max(3, static_cast<int>(std::to_string(std::max(runs - 1, 0)).size()));
@@ -52,7 +52,7 @@ void writeRunSpec(const std::string& run_dir, const RunSpec& s) {
 
 RunSpec readRunSpec(const std::string& run_dir) {
   const std::string path = run_dir + "/draw.json";
-  const auto j = readJson(path);
+  const auto j = readJsonFile(path);
   if (!j) throw ConfigError(path, 0, "missing or not JSON (not a campaign run folder?)");
   try {
     RunSpec s;
@@ -74,7 +74,7 @@ void writeOutcome(const std::string& run_dir, const ProcessOutcome& o) {
 }
 
 std::optional<ProcessOutcome> readOutcome(const std::string& run_dir) {
-  const auto j = readJson(run_dir + "/outcome.json");
+  const auto j = readJsonFile(run_dir + "/outcome.json");
   if (!j) return std::nullopt;
   ProcessOutcome o;
   o.exit_code = j->value("exit_code", -1);

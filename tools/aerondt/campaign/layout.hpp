@@ -10,6 +10,8 @@
 
 #include "campaign/vary.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -35,6 +37,10 @@ struct ProcessOutcome {
   std::string error;       ///< could not be started
 };
 constexpr int kTimeoutExitCode = 124;
+
+/// The JSON document in `path`, or nothing if it is missing or not JSON (a
+/// run folder a kill left half-written is read as not there).
+[[nodiscard]] std::optional<nlohmann::json> readJsonFile(const std::string& path);
 
 [[nodiscard]] std::string runFolderName(int index, int runs);
 void writeRunSpec(const std::string& run_dir, const RunSpec& s);

@@ -1,5 +1,7 @@
 #include "campaign/summary.hpp"
 
+#include "campaign/layout.hpp"
+
 #include "aerondt/core/error.hpp"
 
 #include <fmt/format.h>
@@ -181,15 +183,14 @@ void writeCampaignInfo(const std::string& dir, const CampaignInfo& info) {
 
 CampaignInfo readCampaignInfo(const std::string& dir) {
   CampaignInfo c;
-  std::ifstream in(dir + "/campaign.json");
-  if (!in) return c;
+  const auto j = readJsonFile(dir + "/campaign.json");
+  if (!j) return c;
   try {
-    const json j = json::parse(in);
-    c.mission = j.value("mission", "");
-    c.vary = j.value("vary", "");
-    c.runs = j.value("runs", 0);
-    c.seed = j.value("seed", std::uint64_t{1});
-  } catch (const json::exception&) {
+    c.mission = j->value("mission", "");
+    c.vary = j->value("vary", "");
+    c.runs = j->value("runs", 0);
+    c.seed = j->value("seed", std::uint64_t{1});
+  } catch (const json::exception&) {  // a field of the wrong type: the defaults
   }
   return c;
 }

@@ -126,6 +126,19 @@ void holdHere(MissionContext& ctx) {
   ctx.controller().hold(h);
 }
 
+void holdAtOdometry(MissionContext& ctx) {
+  ReferenceState h;
+  h.position = ctx.telemetry().pose.position;
+  h.yaw_rad = ctx.telemetry().pose.yaw_rad();
+  ctx.controller().hold(h);
+}
+
+void waitFor(MissionContext& ctx, double s, const std::function<void()>& advance,
+             const std::function<bool()>& give_up) {
+  const double t0 = ctx.now_s();
+  while (ctx.now_s() - t0 < s && !give_up()) advance();
+}
+
 double detachTwistLimitRad(const VehicleInfo& v, double clearance_m) {
   // With the tip held on a flat surface and the body turned by theta about
   // it, the body centre is reach * cos(theta) off the surface.

@@ -12,6 +12,7 @@
 #include "aerondt/interfaces/mission_step.hpp"
 #include "aerondt/trajectory/reference.hpp"
 
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -62,6 +63,13 @@ struct MoveLimits {
 
 /// Holds the current nominal position (or the odometry if the nominal is far off).
 void holdHere(MissionContext& ctx);
+/// Holds where the odometry says the vehicle is (the supervisor's responses:
+/// the nominal may be what the vehicle could not follow).
+void holdAtOdometry(MissionContext& ctx);
+/// Lets `s` seconds pass one `advance` (base tick) at a time, or until
+/// `give_up` says stop.
+void waitFor(MissionContext& ctx, double s, const std::function<void()>& advance,
+             const std::function<bool()>& give_up);
 
 /// The detach twist (paper, Section "Inspection algorithm": a 60 deg yaw
 /// while moving backward and laterally releases the magnetic hood most

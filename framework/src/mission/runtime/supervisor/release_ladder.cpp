@@ -10,22 +10,8 @@
 
 namespace aerondt::mission::supervisor {
 
-namespace {
-
-void holdAtOdometry(MissionContext& ctx) {
-  ReferenceState h;
-  h.position = ctx.telemetry().pose.position;
-  h.yaw_rad = ctx.telemetry().pose.yaw_rad();
-  ctx.controller().hold(h);
-}
-
-void wait(double s, MissionContext& ctx, const std::function<void()>& advance,
-          const std::function<bool()>& give_up) {
-  const double t0 = ctx.now_s();
-  while (ctx.now_s() - t0 < s && !give_up()) advance();
-}
-
-}  // namespace
+using detail::holdAtOdometry;
+using detail::waitFor;
 
 ReleaseOutcome releaseProbe(MissionContext& ctx, const Target& target,
                             const std::function<void()>& advance,
@@ -40,7 +26,7 @@ ReleaseOutcome releaseProbe(MissionContext& ctx, const Target& target,
   for (int k = 1; k <= kReleaseTries && !give_up(); ++k) {
     out.tries = k;
     holdAtOdometry(ctx);  // relieve the pull first
-    wait(0.5, ctx, advance, give_up);
+    waitFor(ctx, 0.5, advance, give_up);
     // The surface where the tip is held (the believed target may be off).
     Target t = target;
     t.position = held_tip;

@@ -10,26 +10,11 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <optional>
 
 namespace aerondt::mission::supervisor {
 
-namespace {
-
-void holdAtOdometry(MissionContext& ctx) {
-  ReferenceState h;
-  h.position = ctx.telemetry().pose.position;
-  h.yaw_rad = ctx.telemetry().pose.yaw_rad();
-  ctx.controller().hold(h);
-}
-
-void waitFor(MissionContext& ctx, double s, const std::function<void()>& advance,
-             const std::function<bool()>& give_up) {
-  const double t0 = ctx.now_s();
-  while (ctx.now_s() - t0 < s && !give_up()) advance();
-}
-
-}  // namespace
+using detail::holdAtOdometry;
+using detail::waitFor;
 
 std::string landInPlace(MissionContext& ctx, const std::function<void()>& advance,
                         const std::function<bool()>& give_up, bool* disarmed) {
@@ -37,8 +22,8 @@ std::string landInPlace(MissionContext& ctx, const std::function<void()>& advanc
   ctx.controller().enableAdmittance(false);
   const Pose& p = ctx.telemetry().pose;
   Eigen::Vector3d goal = p.position;
-  // Aim 10 cm below the cage resting on the ground, so the descent surely
-  // ends on it (or on whatever is below) and the stop below is seen.
+  // Aim kBelowFloorM below the cage resting on the ground, so the descent
+  // surely ends on it (or on whatever is below) and the reference passes it.
   goal.z() = ctx.vehicle().cage_radius_m - kBelowFloorM;
   holdAtOdometry(ctx);
   if (auto err = detail::flyTo(ctx, goal, p.yaw_rad(), {kDescentMps, 0.25})) {
@@ -53,23 +38,22 @@ std::string landInPlace(MissionContext& ctx, const std::function<void()>& advanc
   // Decided within ~0.3 s, as an autopilot's land detector does: a caged
   // vehicle thrusting on the ground with friction at its lowest point tips
   // over.
-  std::optional<double> stop_z, stop_ref_z;
+  struct Stop {
+    bool on = false;     ///< the vehicle has stopped descending
+    double z = 0.0;      ///< where it stopped
+    double ref_z = 0.0;  ///< where its reference was then
+  } stop;
   while (ctx.now_s() - t0 < kLandS && !give_up()) {
     advance();
     const double z = ctx.telemetry().pose.position.z();
     const double ref_z = ctx.controller().state().nominal.position.z();
     const double vz = ctx.telemetry().twist.linear_world.z();
-    if (std::abs(vz) >= kTouchdownMps || (stop_z && std::abs(z - *stop_z) > kTouchdownStillM)) {
-      stop_z.reset();
-      stop_ref_z.reset();
+    if (std::abs(vz) >= kTouchdownMps || (stop.on && std::abs(z - stop.z) > kTouchdownStillM)) {
+      stop.on = false;
       continue;
     }
-    if (!stop_z) {
-      stop_z = z;
-      stop_ref_z = ref_z;
-    }
-    const double passed = *stop_ref_z - ref_z;  // how far the reference went on down
-    if (passed > kTouchdownGapM) break;
+    if (!stop.on) stop = Stop{true, z, ref_z};
+    if (stop.ref_z - ref_z > kTouchdownGapM) break;  // the reference went on down
   }
   holdAtOdometry(ctx);  // do not keep pushing into what it landed on
   std::string landed = fmt::format("landed in place at z = {:.2f} m", ctx.telemetry().pose.position.z());
@@ -78,8 +62,7 @@ std::string landInPlace(MissionContext& ctx, const std::function<void()>& advanc
   if (const Status s = ctx.platform().setArmed(false); s.ok()) {
     landed += ", disarmed";
     if (disarmed) *disarmed = true;
-    const double t1 = ctx.now_s();
-    while (ctx.now_s() - t1 < kDisarmedWatchS) advance();  // the motors spin down
+    waitFor(ctx, kDisarmedWatchS, advance, [] { return false; });  // the motors spin down
   }
   return landed;
 }
