@@ -24,10 +24,7 @@ void ContactController::setVehicle(const VehicleInfo& info) {
   observer_.configure(oc);
   observer_.setBias(bias);
   pd_ = params_.pd;
-  if (robust_) {
-    pd_.kp = params_.robust_kp;
-    pd_.kv = params_.robust_kv;
-  }
+  selectGains();
   tip_body_ = info.probe_tip_body.allFinite() ? info.probe_tip_body : Eigen::Vector3d::Zero();
   pd_.max_tilt_rad = params_.max_tilt_rad > 0.0 ? params_.max_tilt_rad : info.max_tilt_rad;
   PivotConfig pc = params_.pivot;
@@ -83,9 +80,13 @@ void ContactController::endBiasEstimation() {
 
 bool ContactController::setRobustMode(bool on) {
   robust_ = on;
-  pd_.kp = on ? params_.robust_kp : params_.pd.kp;
-  pd_.kv = on ? params_.robust_kv : params_.pd.kv;
+  selectGains();
   return true;
+}
+
+void ContactController::selectGains() {
+  pd_.kp = robust_ ? params_.robust_kp : params_.pd.kp;
+  pd_.kv = robust_ ? params_.robust_kv : params_.pd.kv;
 }
 
 void ContactController::forgetForceEstimate() {

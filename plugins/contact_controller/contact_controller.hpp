@@ -61,6 +61,7 @@ class ContactController final : public InteractionController {
 
  private:
   void initFromTelemetry(const Telemetry& tel);
+  void selectGains();  ///< pd_'s Kp/Kv: Table I, or the robust fallback
   /// Nominal at t, then p_r = p_d + admittance offset (no filter step).
   void compose(double t_s);
 

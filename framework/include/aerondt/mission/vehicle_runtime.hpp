@@ -140,7 +140,6 @@ class VehicleRuntime : public MissionContext {
   void logRow(double t_s);
   void logRowUnguarded(double t_s);
   void eventUnguarded(const std::string& kind, const std::string& message);
-  void safeEvent(const std::string& kind, const std::string& message);
   /// One base tick with the supervisor acting on what it found.
   void advance();
   void superviseTick(double t_s);

@@ -111,11 +111,17 @@ struct VehicleRuntime::Impl {
   std::optional<supervisor::Fault> fault;     ///< detected, not yet acted upon
   std::optional<supervisor::Fault> in_step;   ///< aborted the running step; acted upon after its halt
   bool acting = false;                        ///< a response is being flown
-  bool robust_mode = false;
-  bool disarmed = false;                      ///< landed by a safe ending, motors off                   ///< the controller flies its robust fallback
+  bool robust_mode = false;                   ///< the controller flies its robust fallback
+  bool disarmed = false;                      ///< landed by a safe ending, motors off
   Status mission_stop;                        ///< not ok: the mission must end (no more steps)
   Status record_error;                        ///< not ok: a log could not be written
   double force_limit_n = 8.0;
+
+  /// The target the probe may be on: the current one, or between targets the
+  /// one just left (the probe may still hang on it).
+  [[nodiscard]] const Target* supervisedTarget() const {
+    return target ? &*target : (last_target ? &*last_target : nullptr);
+  }
 
   [[nodiscard]] double now() const {
     return sim_clock ? sim_clock->now_s() : wall_clock->now_s();
@@ -445,15 +451,10 @@ void VehicleRuntime::superviseTick(double t) {
   s.nominal_yaw_rad = c.nominal.yaw_rad;
   s.state = I.state;
   s.force_limit_n = I.force_limit_n;
-  if (I.target) {
+  if (const Target* tg = I.supervisedTarget()) {
     s.has_target = true;
-    s.target_position = I.target->position;
-    s.target_normal = I.target->normal;
-  } else if (I.last_target) {
-    // Between targets the probe may still hang on the last one.
-    s.has_target = true;
-    s.target_position = I.last_target->position;
-    s.target_normal = I.last_target->normal;
+    s.target_position = tg->position;
+    s.target_normal = tg->normal;
   }
   if (auto f = I.sup->update(s); f && !I.fault) I.fault = std::move(f);
 }
@@ -476,7 +477,7 @@ void VehicleRuntime::advance() {
     // flight (back-off, hold, landing) is flown on the controller's robust
     // fallback, and the detectors start afresh on it.
     I.robust_mode = I.controller->setRobustMode(true);
-    safeEvent("supervisor", I.robust_mode ? "oscillation: the controller's robust gains are on"
+    event("supervisor", I.robust_mode ? "oscillation: the controller's robust gains are on"
                                           : "oscillation: the controller has no robust mode");
     I.sup->reset();
   }
@@ -485,7 +486,7 @@ void VehicleRuntime::advance() {
     I.result = StepResult::failure(Status::aborted("supervisor: " + f.text()));
     I.halt_needed = true;
     if (!I.in_step) I.in_step = f;
-    safeEvent("supervisor", f.text() + " -> abort the step");
+    event("supervisor", f.text() + " -> abort the step");
     return;
   }
   respond(f);
@@ -502,8 +503,8 @@ void VehicleRuntime::respond(const supervisor::Fault& f) {
     return I.fault && supervisor::responseFor(I.fault->detector).ends_mission;
   };
   std::string done;
-  if (f.detector == supervisor::Detector::HeldProbe && (I.target || I.last_target)) {
-    const Target t = I.target ? *I.target : *I.last_target;
+  if (f.detector == supervisor::Detector::HeldProbe && I.supervisedTarget()) {
+    const Target t = *I.supervisedTarget();
     I.sup->setReleasing(true);
     const supervisor::ReleaseOutcome rel = supervisor::releaseProbe(*this, t, tick, worse);
     I.sup->setReleasing(false);
@@ -530,14 +531,10 @@ void VehicleRuntime::respond(const supervisor::Fault& f) {
                          ? Status::internal("supervisor: " + f.text())
                          : Status::aborted("supervisor: " + f.text());
   }
-  safeEvent("supervisor", f.text() + " -> " + done);
+  event("supervisor", f.text() + " -> " + done);
   I.fault.reset();
   I.sup->reset();
   I.acting = false;
-}
-
-void VehicleRuntime::safeEvent(const std::string& kind, const std::string& message) {
-  event(kind, message);  // never throws
 }
 
 Status VehicleRuntime::missionStop() const { return impl_->mission_stop; }
