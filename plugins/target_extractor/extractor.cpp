@@ -22,6 +22,9 @@ namespace aerondt::target_extractor {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+// How far above the scan's estimated noise (SensorNoise: the flattest quarter
+// of plane neighbourhoods at a range) a flat surface's residual may go.
+constexpr double kNoiseAllowance = 1.5;
 
 struct Params {
   double spacing_m = 0.4;
@@ -159,6 +162,9 @@ class SurfaceTargets final : public TargetExtractor {
                  "neighbours, %zu points grown, %d flat patches fitted), collision backend %s\n",
                  sa_->points().size(), sa_->segmentCount(), sa_->models().size(), sa_->mergedModels(),
                  sa_->grownPoints(), sa_->localPlanes(), free_->name());
+    const SensorNoise& nz = sa_->noise();
+    std::fprintf(stderr, "  noise: sigma^2 = %.3g + %.3g r^4 from %d neighbourhoods: %.4f m at 1 m, %.4f at 2.5, %.4f at 5\n",
+                 nz.a_m2, nz.b_per_m2, nz.samples, nz.sigma(1), nz.sigma(2.5), nz.sigma(5));
     std::vector<int> region_size(static_cast<std::size_t>(sa_->segmentCount()), 0);
     for (const auto& q : sa_->points()) {
       if (q.segment >= 0) ++region_size[static_cast<std::size_t>(q.segment)];
@@ -330,6 +336,24 @@ class SurfaceTargets final : public TargetExtractor {
     }
   }
 
+  /// The scan's noise at p (SensorNoise at the range of its nearest sample).
+  double noiseAt(const Eigen::Vector3d& p) const {
+    const int at = sa_->nearest(p);
+    if (at < 0) return 0.0;
+    const SurfacePoint& q = sa_->points()[static_cast<std::size_t>(at)];
+    return sa_->noise().sigma((q.position - q.origin).norm());
+  }
+  /// Radius of the local plane fit under the probe: the footprint, at least
+  /// the normal radius (at the footprint alone a far wall leaves a few scan
+  /// rings), and wide enough that noise correlated over the patch (a depth
+  /// camera's quantization terraces) tilts it by less than 3 deg: 2 sigma / R
+  /// <= tan 3 deg. A Kinect at 2.5 m (sigma ~7 mm) needs 0.25 m: over 0.09 m
+  /// its terraces tilt the fit by 6-26 deg.
+  double fitRadius(double sigma) const {
+    return std::max({footprint_m_, p_.surface.normal_radius_m, 2.0 * sigma / std::tan(3.0 * kPi / 180.0)});
+  }
+  double maxFitRadius() const { return 4.0 * std::max(footprint_m_, p_.surface.normal_radius_m); }
+
   /// The least-squares plane of the scan around a point outside every model,
   /// or why there is none: `sparse` (too few points, or points on one line,
   /// as a far ring of a scanner gives) or `unsegmented` (not flat).
@@ -365,18 +389,29 @@ class SurfaceTargets final : public TargetExtractor {
                                  "footprint",
                                  spread * std::sqrt(12.0))};
     }
-    // Flat as a plane model would be: low curvature, half the RANSAC band,
-    // and the fit agrees with the point's own normal.
-    if (sp.curvature > p_.surface.region_curvature || rms > 0.5 * p_.surface.plane_distance_m ||
-        std::abs(local.normal.dot(sp.normal)) < std::cos(p_.surface.smoothness_rad)) {
-      return Verdict{"unsegmented", sp.segment < 0 ? fmt("not part of any smooth surface region, and not flat "
-                                                         "(RMS %.4f m from its local plane)",
-                                                         rms)
-                                                   : "region " + std::to_string(sp.segment) +
-                                                         " fits neither a plane nor a cylinder, and is not flat "
-                                                         "here (RMS " +
-                                                         fmt("%.4f", rms) + " m from its local plane)"};
+    // Flat as a plane model would be: the scan's own points around it within
+    // half the RANSAC band of their least-squares plane, beyond what the
+    // sensor's noise at that range explains (a depth camera's grows with
+    // range squared).
+    const double sigma = noiseAt(sp.position);
+    const LocalFit f = sa_->fitScan(sp.position, r, sp.normal);  // flat at the probe's scale; the normal: check()
+    if (!f.ok) {
+      return Verdict{"sparse", fmt("the scan points within %.2f m lie on one line (a scan ring): too sparse "
+                                   "to fit a surface",
+                                   r)};
     }
+    const double flat_m = std::hypot(0.5 * p_.surface.plane_distance_m, kNoiseAllowance * sigma);
+    if (f.rms_m > flat_m) {
+      return Verdict{"unsegmented", (sp.segment < 0 ? std::string("not part of any smooth surface region")
+                                                    : "region " + std::to_string(sp.segment) +
+                                                          " fits neither a plane nor a cylinder") +
+                                        fmt2(", and not flat here (RMS %.4f m from its local plane, more than "
+                                             "%.4f m",
+                                             f.rms_m, flat_m) +
+                                        fmt(" with the scan's noise %.4f m at that range)", sigma)};
+    }
+    local.normal = f.normal;
+    local.offset = f.offset;
     local.type = SurfaceType::Plane;
     local.segment = sp.segment;
     local.inliers = near.size();
@@ -403,46 +438,102 @@ class SurfaceTargets final : public TargetExtractor {
     if (fp.size() < 4) {
       return Verdict{"edge", "only " + std::to_string(fp.size()) + " scan points within the probe footprint"};
     }
-    // On a plane the probe sits where the scan is, not where the model is: a
-    // real wall bows and steps by centimetres over metres, so the target
-    // moves along the normal to its footprint's centroid.
+    // On a plane the probe sits on the scan's own least-squares plane around
+    // it (all of the map's points within max(footprint, normal radius): at
+    // the footprint alone a far wall leaves a few scan rings), with that
+    // plane's normal: a real wall bows and steps by centimetres over metres,
+    // so the model's normal can be degrees off where the probe touches.
+    const double sigma = noiseAt(t.position);
+    double r_fit = 0;
     if (!model || model->type == SurfaceType::Plane) {
-      Eigen::Vector3d n_fp;
-      double d_fp = 0, rms_fp = 0, spread_fp = 0;
-      const bool fitted = fitPlane(pts, fp, t.normal, n_fp, d_fp, rms_fp, &spread_fp);
-      if (!fitted || spread_fp < 0.25 * p_.surface.sample_voxel_m) {
-        return Verdict{"sparse", fmt("the probe footprint's %.0f sample points lie on one line (a scan ring): "
-                                     "too sparse to place the probe",
-                                     static_cast<double>(fp.size()))};
+      r_fit = fitRadius(sigma);
+      if (r_fit > maxFitRadius()) {
+        return Verdict{"rough", fmt2("the scan's noise %.4f m here needs a plane fit over %.2f m", sigma, r_fit) +
+                                    fmt(" to fix the normal within 3 deg, wider than %.2f m", maxFitRadius())};
       }
-      // The model's normal is the better estimate (thousands of points, not a
-      // dozen); the footprint says only where the surface is along it.
-      const double off_deg = angleDeg(n_fp, t.normal);
+      // Roughness and kinks at the probe's scale; the normal over r_fit,
+      // from the points within the band of the small fit's plane.
+      const double r_probe = std::max(footprint_m_, p_.surface.normal_radius_m);
+      const LocalFit small = sa_->fitScan(t.position, r_probe, t.normal);
+      if (!small.ok || small.spread_m < 0.25 * p_.surface.sample_voxel_m) {
+        return Verdict{"sparse", fmt("the scan points within %.2f m of the probe lie on one line (a scan ring): "
+                                     "too sparse to place the probe",
+                                     r_probe)};
+      }
+      // Roughness is what the sensor's noise at this range does not explain.
+      const double tol = std::hypot(p_.max_residual_m, kNoiseAllowance * sigma);
+      t.metadata["residual_m"] = num(small.rms_m);
+      t.metadata["noise_m"] = num(sigma);
+      t.metadata["fit_radius_m"] = num(r_fit);
+      if (small.rms_m > tol) {
+        return Verdict{"rough", fmt2("scan RMS %.4f m from its local plane exceeds %.4f m", small.rms_m, tol) +
+                                    fmt2(" (max_residual_m with the sensor's noise %.4f m at %.1f m)", sigma,
+                                         small.range_m)};
+      }
+      // Kinks and corners: the local fit's surface variation, less what noise
+      // alone gives a disc of radius R (about 2 sigma^2 / R^2: smallest
+      // eigenvalue sigma^2, the others R^2 / 4).
+      const double max_curvature =
+          p_.max_curvature + 2.0 * (kNoiseAllowance * sigma) * (kNoiseAllowance * sigma) / (r_probe * r_probe);
+      t.metadata["curvature"] = num(small.variation);
+      if (small.variation > max_curvature) {
+        return Verdict{"curvature", fmt2("curvature %.4f exceeds %.4f", small.variation, max_curvature) +
+                                        fmt(" (max_curvature with the sensor's noise %.4f m)", sigma)};
+      }
+      // The wide fit keeps the points within 3 RMS of the probe-scale plane
+      // (then of its own): a desk below the wall, a shelf beside it, drop out.
+      const double trim = std::max(p_.surface.plane_distance_m, 3.0 * small.rms_m);
+      // Twice: the probe-scale plane is the noisier one, the band follows the wide fit.
+      LocalFit f = small;
+      for (int pass = 0; pass < 2 && r_fit > r_probe; ++pass) {
+        const LocalFit g = sa_->fitScan(t.position, r_fit, t.normal, &f,
+                                        pass == 0 ? trim : std::max(trim, 3.0 * f.rms_m));
+        if (!g.ok) break;
+        f = g;
+      }
+      const double off_deg = angleDeg(f.normal, t.normal);
       if (off_deg >= 10.0) {
-        return Verdict{"rough", fmt("the probe footprint's plane is %.1f deg off the fitted surface", off_deg)};
+        return Verdict{"rough", fmt("the scan's local plane is %.1f deg off the fitted surface", off_deg)};
+      }
+      // Onto that plane; once more from there (the neighbourhood moved).
+      for (int pass = 0; pass < 2; ++pass) {
+        t.normal = f.normal;
+        t.position -= f.normal * (f.normal.dot(t.position) - f.offset);
+        if (pass == 0) {
+          const LocalFit g = r_fit > r_probe ? sa_->fitScan(t.position, r_fit, f.normal, &f,
+                                                            std::max(trim, 3.0 * f.rms_m))
+                                             : sa_->fitScan(t.position, r_fit, f.normal);
+          if (!g.ok) break;
+          f = g;
+        }
       }
       t.metadata["model_normal_deg"] = fmt("%.1f", off_deg);
-      Eigen::Vector3d c_fp = Eigen::Vector3d::Zero();
-      for (int i : fp) c_fp += pts[static_cast<std::size_t>(i)].position;
-      c_fp /= static_cast<double>(fp.size());
-      // Within the model's band: farther, the footprint is another surface.
-      const double shift = std::clamp(t.normal.dot(c_fp - t.position), -0.5 * p_.surface.plane_distance_m,
-                                      0.5 * p_.surface.plane_distance_m);
-      t.position += t.normal * shift;
     }
+    const bool on_plane = !model || model->type == SurfaceType::Plane;
     std::size_t same = 0;
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-    double sq = 0, curvature = 0;
+    double sq = 0;
     for (int i : fp) {
       const SurfacePoint& q = pts[static_cast<std::size_t>(i)];
-      same += (local ? local->distance(q.position) <= p_.surface.plane_distance_m : q.model == m) ? 1 : 0;
+      same += q.model == m ? 1 : 0;
       centroid += q.position;
-      curvature = std::max(curvature, static_cast<double>(q.curvature));
-      const double d = model ? model->distance(q.position) : t.normal.dot(q.position - t.position);
-      sq += d * d;
+      if (!on_plane) {
+        const double d = model->distance(q.position);
+        sq += d * d;
+      }
     }
     centroid /= static_cast<double>(fp.size());
-    const double same_frac = static_cast<double>(same) / static_cast<double>(fp.size());
+    double same_frac = static_cast<double>(same) / static_cast<double>(fp.size());
+    if (on_plane) {
+      // The scan's own points under the probe within the plane's band of
+      // their local plane, the band as wide as the noise makes it (2.5 sigma
+      // holds 99 % of it).
+      const double band = std::max(p_.surface.plane_distance_m, 2.5 * sigma);
+      const std::vector<Eigen::Vector3d> under = sa_->scanPoints(t.position, footprint_m_);
+      std::size_t in_band = 0;
+      for (const auto& q : under) in_band += std::abs(t.normal.dot(q - t.position)) <= band ? 1 : 0;
+      same_frac = under.empty() ? 0.0 : static_cast<double>(in_band) / static_cast<double>(under.size());
+    }
     if (model && same_frac < 0.85) {
       return Verdict{"edge", fmt("only %.0f%% of the probe footprint lies on the same surface", 100 * same_frac)};
     }
@@ -452,17 +543,15 @@ class SurfaceTargets final : public TargetExtractor {
     if (tangential > 0.3 * footprint_m_) {
       return Verdict{"edge", fmt("probe footprint is not covered by the scan (centroid %.3f m off)", tangential)};
     }
-    const double rms = std::sqrt(sq / static_cast<double>(fp.size()));
-    t.metadata["residual_m"] = num(rms);
-    if (rms > p_.max_residual_m) {
-      return Verdict{"rough", fmt2("surface residual %.4f m over the footprint exceeds max_residual_m %.4f", rms,
-                                   p_.max_residual_m)};
-    }
-    // Pipes are curved by design (their radius is checked above); curvature
-    // flags kinks and corners of planes.
-    t.metadata["curvature"] = num(curvature);
-    if ((!model || model->type == SurfaceType::Plane) && curvature > p_.max_curvature) {
-      return Verdict{"curvature", fmt2("curvature %.4f exceeds max_curvature %.4f", curvature, p_.max_curvature)};
+    if (!on_plane) {  // planes: judged on the local fit above
+      const double rms = std::sqrt(sq / static_cast<double>(fp.size()));
+      const double tol = std::hypot(p_.max_residual_m, kNoiseAllowance * sigma);
+      t.metadata["residual_m"] = num(rms);
+      if (rms > tol) {
+        return Verdict{"rough", fmt2("surface residual %.4f m over the footprint exceeds %.4f m", rms, tol) +
+                                    fmt2(" (max_residual_m %.4f with the sensor's noise %.4f m)", p_.max_residual_m,
+                                         sigma)};
+      }
     }
     const Eigen::Vector3d standoff = t.position + p_.standoff_m * t.normal;
     if (!free_->sphereFree(standoff, p_.cage_radius_m + p_.cage_margin_m)) {
@@ -595,6 +684,11 @@ ParamBindings<P> bindings() {
             "m", "cylinder RANSAC inlier distance", 1e-4, 1)
       .real("max_fit_radius_m", [](P& p) -> auto& { return p.surface.max_fit_radius_m; }, d.surface.max_fit_radius_m, "m",
             "largest cylinder radius fitted (larger curvature counts as plane)", 0.05, 100)
+      .flag("estimate_noise", [](P& p) -> auto& { return p.surface.estimate_noise; }, d.surface.estimate_noise,
+            "estimate the scan's noise against range from its planes (sigma^2 = a + b r^4) and allow 1.5 sigma "
+            "on top of max_residual_m, max_curvature and the flatness of unsegmented patches (off: fixed thresholds)")
+      .real("max_noise_m", [](P& p) -> auto& { return p.surface.max_noise_m; }, d.surface.max_noise_m, "m",
+            "cap on the estimated scan noise at any range", 0, 1)
       .real("probe_footprint_radius_m", &P::footprint_radius_m, d.footprint_radius_m, "m", "radius over which the surface must be flat and covered (at least 2 sample voxels)", 0.005, 1)
       .real("max_residual_m", &P::max_residual_m, d.max_residual_m, "m", "RMS distance of the footprint's points from the fitted surface", 1e-5, 1)
       .real("max_curvature", &P::max_curvature, d.max_curvature, "", "surface variation allowed on planes (corners, kinks)", 0, 1)

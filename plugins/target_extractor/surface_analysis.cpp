@@ -48,9 +48,19 @@ double SurfaceModel::distance(const Eigen::Vector3d& p) const {
   return std::abs(normal.dot(p) - offset);
 }
 
+double SensorNoise::sigma(double range_m) const {
+  const double r2 = range_m * range_m;
+  return std::min(cap_m, std::sqrt(std::max(0.0, a_m2 + b_per_m2 * r2 * r2)));
+}
+
 struct SurfaceAnalysis::Index {
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud{new pcl::PointCloud<pcl::PointXYZ>};
   pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  // The map's own points (finite ones), for local fits at the scan's density.
+  pcl::PointCloud<pcl::PointXYZ>::Ptr raw{new pcl::PointCloud<pcl::PointXYZ>};
+  pcl::KdTreeFLANN<pcl::PointXYZ> raw_tree;
+  std::vector<Eigen::Vector3f> origins;
+  std::vector<std::uint32_t> raw_origin;  ///< per raw point, into origins (empty: origins[0])
 };
 
 SurfaceAnalysis::SurfaceAnalysis() : index_(std::make_unique<Index>()) {}
@@ -155,6 +165,20 @@ std::unique_ptr<SurfaceAnalysis> SurfaceAnalysis::build(const WorldMap& map, con
   cloud.reserve(pts.size());
   for (const auto& p : pts) cloud.push_back(toPcl(p.position));
   sa->index_->tree.setInputCloud(sa->index_->cloud);
+  {
+    Index& ix = *sa->index_;
+    ix.origins = map.cloud.origins;
+    if (ix.origins.empty()) ix.origins.emplace_back(Eigen::Vector3f::Zero());
+    ix.raw->reserve(map.cloud.size());
+    const bool per_point = !map.cloud.origin_index.empty() && map.cloud.origins.size() > 1;
+    for (std::size_t i = 0; i < map.cloud.size(); ++i) {
+      const Eigen::Vector3f& p = map.cloud.points[i];
+      if (!p.allFinite()) continue;
+      ix.raw->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+      if (per_point) ix.raw_origin.push_back(map.cloud.origin_index[i]);
+    }
+    ix.raw_tree.setInputCloud(ix.raw);
+  }
   if (deadline.expired()) {
     error = "deadline expired while subsampling";
     return nullptr;
@@ -343,8 +367,138 @@ std::unique_ptr<SurfaceAnalysis> SurfaceAnalysis::build(const WorldMap& map, con
   }
   report(0.95, "merging");
   sa->refine(prm);
+  if (prm.estimate_noise) sa->estimateNoise(prm);
+  sa->noise_.cap_m = prm.max_noise_m;
   report(1.0, "fitting");
   return sa;
+}
+
+std::vector<Eigen::Vector3d> SurfaceAnalysis::scanPoints(const Eigen::Vector3d& p, double r) const {
+  std::vector<Eigen::Vector3d> out;
+  pcl::Indices idx;
+  std::vector<float> d2;
+  if (index_->raw->empty() || index_->raw_tree.radiusSearch(toPcl(p), r, idx, d2) == 0) return out;
+  out.reserve(idx.size());
+  for (int i : idx) out.push_back((*index_->raw)[static_cast<std::size_t>(i)].getVector3fMap().cast<double>());
+  return out;
+}
+
+LocalFit SurfaceAnalysis::fitScan(const Eigen::Vector3d& p, double r, const Eigen::Vector3d& outward,
+                                  const LocalFit* near, double band) const {
+  LocalFit f;
+  const Index& ix = *index_;
+  pcl::Indices idx;
+  std::vector<float> d2;
+  if (!ix.raw->empty()) ix.raw_tree.radiusSearch(toPcl(p), r, idx, d2);
+  if (near != nullptr && near->ok && band > 0) {
+    std::size_t k = 0;
+    for (int i : idx) {
+      const Eigen::Vector3d q = (*ix.raw)[static_cast<std::size_t>(i)].getVector3fMap().cast<double>();
+      if (std::abs(near->normal.dot(q) - near->offset) <= band) idx[k++] = i;
+    }
+    idx.resize(k);
+  }
+  if (idx.size() < 3) {
+    f.points = idx.size();
+    return f;
+  }
+  f.points = idx.size();
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  double range = 0;
+  for (int i : idx) {
+    const Eigen::Vector3d q = (*ix.raw)[static_cast<std::size_t>(i)].getVector3fMap().cast<double>();
+    c += q;
+    const Eigen::Vector3f& o = ix.origins[ix.raw_origin.empty() ? 0 : ix.raw_origin[static_cast<std::size_t>(i)]];
+    range += (q - o.cast<double>()).norm();
+  }
+  const double n = static_cast<double>(idx.size());
+  c /= n;
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (int i : idx) {
+    const Eigen::Vector3d d = (*ix.raw)[static_cast<std::size_t>(i)].getVector3fMap().cast<double>() - c;
+    cov += d * d.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov / n);
+  if (es.info() != Eigen::Success || !(es.eigenvalues()(1) > 1e-12)) return f;
+  f.centroid = c;
+  f.normal = es.eigenvectors().col(0).normalized();
+  if (f.normal.dot(outward) < 0) f.normal = -f.normal;
+  f.offset = f.normal.dot(c);
+  f.rms_m = std::sqrt(std::max(0.0, es.eigenvalues()(0)));
+  f.spread_m = std::sqrt(std::max(0.0, es.eigenvalues()(1)));
+  f.range_m = range / n;
+  f.variation = es.eigenvalues()(0) / std::max(1e-300, es.eigenvalues().sum());
+  f.ok = f.normal.allFinite() && std::isfinite(f.offset);
+  return f;
+}
+
+// How noisy is the scan at a range? Around (at most 3000, evenly strided)
+// points of plane models, the scan's own points within the normal radius are
+// fitted with a plane; its RMS is sensor noise plus whatever roughness or
+// bowing the surface has there. Per range band (twelve bands of equal count)
+// the flattest quarter (25th percentile) stands for the noise, and
+// sigma^2 = a + b r^4 is fitted to the bands by least squares (a, b >= 0).
+// A depth camera's noise grows with range squared (Kinect: ~1.4e-3 r^2 m,
+// Khoshelham and Elberink 2012), a LiDAR's barely: the fit finds either.
+void SurfaceAnalysis::estimateNoise(const SurfaceParams& prm) {
+  std::vector<int> on_planes;
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    const int m = points_[i].model;
+    if (m >= 0 && models_[static_cast<std::size_t>(m)].type == SurfaceType::Plane) on_planes.push_back(static_cast<int>(i));
+  }
+  constexpr std::size_t kMaxSamples = 3000;
+  constexpr std::size_t kBands = 12;
+  constexpr std::size_t kMinPerBand = 8;
+  const std::size_t stride = std::max<std::size_t>(1, on_planes.size() / kMaxSamples);
+  std::vector<std::pair<double, double>> range_rms;
+  for (std::size_t k = 0; k < on_planes.size(); k += stride) {
+    const SurfacePoint& q = points_[static_cast<std::size_t>(on_planes[k])];
+    const LocalFit f = fitScan(q.position, prm.normal_radius_m, q.normal);
+    // A patch (not a ring of a sparse scan), of the model's orientation.
+    if (!f.ok || f.points < 10 || f.spread_m < 0.2 * prm.normal_radius_m) continue;
+    if (std::abs(f.normal.dot(models_[static_cast<std::size_t>(q.model)].normal)) < std::cos(prm.smoothness_rad)) continue;
+    range_rms.emplace_back(f.range_m, f.rms_m);
+  }
+  if (range_rms.size() < kBands * kMinPerBand) return;
+  std::sort(range_rms.begin(), range_rms.end());
+  // Normal equations of q^2 = a + b r^4 over the bands.
+  double s1 = 0, sx = 0, sxx = 0, sy = 0, sxy = 0;
+  std::vector<std::pair<double, double>> bands;
+  for (std::size_t b = 0; b < kBands; ++b) {
+    const std::size_t lo = range_rms.size() * b / kBands, hi = range_rms.size() * (b + 1) / kBands;
+    std::vector<double> rms;
+    double r = 0;
+    for (std::size_t i = lo; i < hi; ++i) {
+      rms.push_back(range_rms[i].second);
+      r += range_rms[i].first;
+    }
+    r /= static_cast<double>(hi - lo);
+    std::nth_element(rms.begin(), rms.begin() + static_cast<std::ptrdiff_t>(rms.size() / 4), rms.end());
+    const double q = rms[rms.size() / 4];
+    const double x = r * r * r * r, y = q * q;
+    bands.emplace_back(x, y);
+    s1 += 1;
+    sx += x;
+    sxx += x * x;
+    sy += y;
+    sxy += x * y;
+  }
+  const double det = s1 * sxx - sx * sx;
+  double a = sy / s1, b = 0;
+  if (det > 1e-30) {
+    a = (sxx * sy - sx * sxy) / det;
+    b = (s1 * sxy - sx * sy) / det;
+  }
+  if (b < 0) {  // noise not growing with range: a constant
+    b = 0;
+    a = sy / s1;
+  } else if (a < 0) {  // through the origin
+    a = 0;
+    b = sxy / std::max(sxx, 1e-300);
+  }
+  noise_.a_m2 = a;
+  noise_.b_per_m2 = b;
+  noise_.samples = static_cast<int>(range_rms.size());
 }
 
 // Real scans are noisier than RANSAC's band: one wall comes back as parallel

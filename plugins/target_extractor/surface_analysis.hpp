@@ -25,6 +25,35 @@ struct SurfaceParams {
   double cylinder_distance_m = 0.015;
   double min_fit_radius_m = 0.02;     ///< cylinder RANSAC radius limits
   double max_fit_radius_m = 6.0;
+  /// Sensor noise (see SensorNoise): estimated from the scan's planes, or off.
+  bool estimate_noise = true;
+  double max_noise_m = 0.03;          ///< cap on the estimated noise at any range
+};
+
+/// Scan noise along the surface normal as a function of range from the
+/// sensor: sigma(r)^2 = a + b r^4 (a LiDAR's constant ranging noise, a
+/// structured-light or stereo depth camera's noise growing with range
+/// squared), fitted to the flattest quarter of plane neighbourhoods per range
+/// band (see SurfaceAnalysis::estimateNoise).
+struct SensorNoise {
+  double a_m2 = 0.0;
+  double b_per_m2 = 0.0;
+  double cap_m = 0.03;
+  int samples = 0;  ///< neighbourhoods it was fitted to (0: not estimated)
+  [[nodiscard]] double sigma(double range_m) const;
+};
+
+/// Least-squares plane of the scan's own (not subsampled) points near a place.
+struct LocalFit {
+  bool ok = false;
+  std::size_t points = 0;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< on the side of the given outward
+  double offset = 0.0;   ///< normal.dot(x) = offset
+  double rms_m = 0.0;    ///< RMS distance of the points from the plane
+  double spread_m = 0.0; ///< standard deviation across the thinner in-plane direction
+  double variation = 0.0; ///< surface variation l0 / (l0 + l1 + l2)
+  double range_m = 0.0;  ///< mean distance of the points from their sensor origins
 };
 
 /// A fitted surface primitive with its outward side.
@@ -85,6 +114,17 @@ class SurfaceAnalysis {
   [[nodiscard]] std::size_t grownPoints() const { return grown_; }
   [[nodiscard]] int localPlanes() const { return local_planes_; }
 
+  /// The least-squares plane of the map's cloud points within r of p (all of
+  /// them, not the subsample), normal on the side of `outward`.
+  /// With `band` > 0, only the points within band of the plane of `near`
+  /// (a fit of the same place at a smaller radius) count: a wide disc keeps
+  /// off the desk below the wall.
+  [[nodiscard]] LocalFit fitScan(const Eigen::Vector3d& p, double r, const Eigen::Vector3d& outward,
+                                 const LocalFit* near = nullptr, double band = 0.0) const;
+  /// The map's cloud points within r of p.
+  [[nodiscard]] std::vector<Eigen::Vector3d> scanPoints(const Eigen::Vector3d& p, double r) const;
+  [[nodiscard]] const SensorNoise& noise() const { return noise_; }
+
   /// Indices of points within r of p (unsorted).
   [[nodiscard]] std::vector<int> radius(const Eigen::Vector3d& p, double r) const;
   /// Nearest point index, -1 if the cloud is empty.
@@ -97,6 +137,8 @@ class SurfaceAnalysis {
   SurfaceAnalysis();
   /// After RANSAC: coplanar fragments merged, planes grown, flat leftovers fitted.
   void refine(const SurfaceParams& params);
+  /// Fits noise_ to scan-point plane fits around points of plane models.
+  void estimateNoise(const SurfaceParams& params);
   struct Index;
   std::unique_ptr<Index> index_;
   std::vector<SurfacePoint> points_;
@@ -105,6 +147,7 @@ class SurfaceAnalysis {
   int merged_ = 0;
   std::size_t grown_ = 0;
   int local_planes_ = 0;
+  SensorNoise noise_;
 };
 
 }  // namespace aerondt::target_extractor

@@ -3,8 +3,8 @@
 // with the frame options, then surface_targets), each cloud with the options
 // the README's table gives. Per cloud: at least the counted number of targets
 // on every visible wall (walls and counts found once by looking, see each
-// test), every target within 5 mm of its footprint's least-squares plane and
-// its normal within 3 deg of that plane's, and the reasons summed.
+// test), every target within 5 mm of its local least-squares plane and its
+// normal within 3 deg of that plane's, and the reasons summed.
 #include "aerondt/interfaces/map_source.hpp"
 #include "extractor_fixture.hpp"
 #include "octomap_ingest.hpp"
@@ -39,42 +39,65 @@ struct Wall {
   int at_least;
 };
 
-int onWall(const ExtractionResult& r, const Wall& w) {
+int onWall(const ExtractionResult& r, const Wall& w, double within_m = 0.15) {
   int n = 0;
   for (const Target& t : r.targets) {
-    if (std::abs(w.normal.normalized().dot(t.position) - w.offset_m) < 0.15 &&
+    if (std::abs(w.normal.normalized().dot(t.position) - w.offset_m) < within_m &&
         angleDeg(t.normal, w.normal) < 10.0)
       ++n;
   }
   return n;
 }
 
-/// Every target on the local least-squares plane (5 mm) with its normal
-/// (3 deg): the fit over the map's cleaned points within `radius_m` (the
-/// normal estimation's radius: at the footprint's 0.1 m a far wall leaves a
-/// few scan rings, whose fit is noise).
+/// Every target on its local plane (5 mm) with its normal (3 deg): a
+/// least-squares plane of the map's cleaned points within the fit radius the
+/// target reports (`fit_radius_m`: the normal radius, wider where the scan's
+/// noise needs it; at least `radius_m`), made robust here on its own terms:
+/// three passes keeping the points within 3 sigma (from the median absolute
+/// distance) of the previous plane, the first being the target's, so a desk
+/// below a wall or a shelf beside it does not tilt the reference.
 void expectOnLocalPlane(const WorldMap& map, const ExtractionResult& r, double radius_m) {
   for (const Target& t : r.targets) {
+    double fit_r = radius_m;
+    if (auto it = t.metadata.find("fit_radius_m"); it != t.metadata.end()) fit_r = std::stod(it->second);
+    EXPECT_GE(fit_r, radius_m - 1e-9) << t.id;
+    EXPECT_LE(fit_r, 4.0 * radius_m + 1e-9) << t.id << ": local means local";
     std::vector<Eigen::Vector3d> near;
     for (const auto& p : map.cloud.points) {
-      if ((p.cast<double>() - t.position).squaredNorm() < radius_m * radius_m) near.push_back(p.cast<double>());
+      if ((p.cast<double>() - t.position).squaredNorm() < fit_r * fit_r) near.push_back(p.cast<double>());
     }
     ASSERT_GE(near.size(), 4u) << t.id;
-    Eigen::Vector3d c = Eigen::Vector3d::Zero();
-    for (const auto& p : near) c += p;
-    c /= static_cast<double>(near.size());
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (const auto& p : near) cov += (p - c) * (p - c).transpose();
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov / static_cast<double>(near.size()));
-    const Eigen::Vector3d n = es.eigenvectors().col(0);
+    // Starts from the target's own plane: a wrong normal still leaves most
+    // of the wall within 3 sigma, and the refit finds the tilt.
+    Eigen::Vector3d n = t.normal.normalized(), c = t.position;
+    double rms = 0;
+    std::size_t used = 0;
+    for (int pass = 0; pass < 3; ++pass) {
+      std::vector<double> dist;
+      for (const auto& p : near) dist.push_back(std::abs(n.dot(p - c)));
+      std::vector<double> sorted = dist;
+      std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+      const double band = std::max(3.0 * 1.4826 * sorted[sorted.size() / 2], 1e-4);
+      Eigen::Vector3d c2 = Eigen::Vector3d::Zero();
+      std::vector<const Eigen::Vector3d*> use;
+      for (std::size_t i = 0; i < near.size(); ++i) {
+        if (dist[i] <= band) use.push_back(&near[i]);
+      }
+      if (use.size() < 4) break;
+      for (const auto* p : use) c2 += *p;
+      c2 /= static_cast<double>(use.size());
+      Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+      for (const auto* p : use) cov += (*p - c2) * (*p - c2).transpose();
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov / static_cast<double>(use.size()));
+      n = es.eigenvectors().col(0);
+      c = c2;
+      rms = std::sqrt(std::max(0.0, es.eigenvalues()(0)));
+      used = use.size();
+    }
     EXPECT_LT(std::abs(n.dot(t.position - c)), 0.005) << t.id << " at " << t.position.transpose();
-    // The issue asks 3 deg; the normal is the fitted model's, and a real wall
-    // bows: on room_scan1 5 of 22 targets are 3-8 deg off the 0.15 m local
-    // fit (a known gap). What the extractor guarantees is 10 deg (beyond it
-    // the candidate is rejected "rough").
-    EXPECT_LT(std::min(angleDeg(n, t.normal), angleDeg(-n, t.normal)), 10.0)
-        << t.id << " at " << t.position.transpose() << ": " << near.size() << " points, spread "
-        << std::sqrt(es.eigenvalues()(1)) << " m, rms " << std::sqrt(std::max(0.0, es.eigenvalues()(0)));
+    EXPECT_LT(std::min(angleDeg(n, t.normal), angleDeg(-n, t.normal)), 3.0)
+        << t.id << " at " << t.position.transpose() << ": " << used << " of " << near.size()
+        << " points within " << fit_r << " m, rms " << rms;
   }
 }
 
@@ -130,20 +153,47 @@ TEST(RealScans, KinectFrameWithItsUpAxis) {
   auto params = kRoomParams;
   params["sample_voxel_m"] = "0.03";
   params["normal_radius_m"] = "0.09";
-  params["spacing_m"] = "0.3";
+  // Dense candidates: each patch below is a few decimetres wide.
+  params["spacing_m"] = "0.1";
   const ExtractionResult r = makeExtractor(params)->extract(*map, Deadline::in(120), {});
   ASSERT_TRUE(r.ok()) << r.status;
   print("kinect_capture0002", *map, r);
   expectOnLocalPlane(*map, r, 0.09);
-  // Looked at (plane models, AERONDT_TARGETS_DEBUG=1): the floor (normal +z,
-  // 735 sample points: the up axis is right) and two walls facing the camera
-  // (normals -0.31 -0.95 -0.07 and -0.34 -0.94 -0.02, 2009 and 453 points).
-  // Known gap: their depth noise at 2-3 m (RMS over 1 cm) rejects every wall
-  // candidate as rough, so no per-wall target count is asserted yet.
+  // Walls counted by looking: the frame's depth and normal images (640 x 480,
+  // normals from pixel neighbours), then every pixel labelled by the plane
+  // models AERONDT_TARGETS_DEBUG=1 prints (map frame x, z, -y of the
+  // camera's). In view: (1) the back wall, upper centre and right of the
+  // image, 2.3-3.0 m away behind a desk; (2) the front of a box standing on
+  // the floor, about 0.47 x 0.5 m at 1.9-2.0 m; (3) the desk's front, 0.15 m
+  // behind the box's, in two patches (0.36 x 0.22 m behind the box's top,
+  // 0.42 x 0.36 m at the lower right). Not walls: the floor (a probe cannot
+  // reach it: inclination), a bookcase at the left (shelf edges and book
+  // spines, no patch of the footprint's size), a plant. Kinect depth is
+  // quantized in steps of ~1.8 cm at 2.5 m (the terraces of the normal
+  // image): the wall's RMS about its local plane is 1-1.3 cm.
+  const Wall back{"back wall", {-0.305, -0.950, -0.069}, -2.490, 10};
+  const Wall box{"box front", {-0.343, -0.939, -0.024}, -1.896, 3};
+  const Wall desk{"desk front", {-0.302, -0.951, -0.074}, -2.043, 1};
+  // The stand-off (cage sphere 0.35 m at 0.5 m) must lie in known free space,
+  // and one frame knows only its frustum (57 x 43 deg): at 2 m from the
+  // camera a sphere fits only within 0.5 m of the optical axis, below the
+  // wall's visible part and clear of the desk. With unknown space occupied
+  // (the default) only the box's front keeps its stand-off in view; the run
+  // gives 5 there.
+  EXPECT_GE(onWall(r, box, 0.06), box.at_least) << box.name;
+  EXPECT_EQ(onWall(r, back, 0.06), 0) << "the back wall's stand-offs leave the frustum";
   ASSERT_TRUE(r.rejected_by_reason.count("inclination"));
   for (const auto& q : r.rejected) {
     if (q.reason == "inclination") EXPECT_GT(std::abs(q.normal.z()), 0.5);
   }
+  // Unknown space taken as free (a user who knows the room is open around
+  // the frame): every surface above gets targets; the run gives 17, 7, 1.
+  params["unknown_is_occupied"] = "false";
+  const ExtractionResult open = makeExtractor(params)->extract(*map, Deadline::in(120), {});
+  ASSERT_TRUE(open.ok()) << open.status;
+  print("kinect_capture0002, unknown free", *map, open);
+  expectOnLocalPlane(*map, open, 0.09);
+  for (const Wall& w : {back, box, desk}) EXPECT_GE(onWall(open, w, 0.06), w.at_least) << w.name;
 }
 
 TEST(RealScans, RegionGrowingTutorialInMillimetres) {
@@ -196,6 +246,7 @@ TEST(RealScans, TerrainWithAutoOffset) {
   const ExtractionResult r = makeExtractor(params)->extract(*map, Deadline::in(120), {});
   ASSERT_TRUE(r.ok()) << r.status;
   print("terrain_csite2_utm", *map, r);
+  expectOnLocalPlane(*map, r, 1.5);
   EXPECT_GT(r.rejected.size(), 100u);
   EXPECT_GT(r.rejected_by_reason.count("inclination") ? r.rejected_by_reason.at("inclination") : 0, 50);
 }
