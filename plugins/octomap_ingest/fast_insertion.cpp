@@ -58,6 +58,8 @@ void castPoint(const ScanJob& job, const point3d& p, BlockMap& map, WorkerCounts
 void castRange(const ScanJob& job, std::size_t begin, std::size_t end, BlockMap& map,
                WorkerCounts& counts) {
   const auto& pts = job.cloud->points;
+  OcTreeKey last;
+  bool have_last = false;
   for (std::size_t i = begin; i < end; ++i) {
     const Eigen::Vector3f& q = pts[(*job.indices)[i]];
     const point3d p(q.x(), q.y(), q.z());
@@ -71,8 +73,66 @@ void castRange(const ScanJob& job, std::size_t begin, std::size_t end, BlockMap&
       ++counts.out_of_bounds;
       continue;
     }
+    // Neighbouring points of a scan (pixels of an RGB-D frame) mostly share
+    // their voxel: the one just seen needs no look-up.
+    if (have_last && k == last) continue;
+    last = k;
+    have_last = true;
     if (map.markSeen(k)) castPoint(job, job.tree->keyToCoord(k), map, counts);
   }
+}
+
+// How many threads a scan's ray casting gets. Threads are paid for in work,
+// not in points: a second thread starts, fills its own block map and has it
+// merged (a few hundred microseconds on a dense map), so each thread must get
+// at least kMinStepsPerThread DDA steps (about 5 ms of ray casting) and
+// kChunk points. The steps are estimated from every 16th point's distance to
+// the origin in voxels (discrete mode: one ray per distinct endpoint voxel,
+// estimated from the sample). A 250k-point RGB-D frame at 0.1 m (~10M steps)
+// gets 2 threads in exact mode and one in discrete mode (~2000 endpoint
+// voxels); a 10k-point scan of a 3 m room at 0.1 m (~0.5M steps) one.
+constexpr std::size_t kMinStepsPerThread = 1'000'000;
+
+unsigned rayThreads(const OcTree& tree, const PointCloud& cloud, const std::vector<std::uint32_t>& idx,
+                    const point3d& origin, const InsertionOptions& options, unsigned n_threads,
+                    std::size_t chunk) {
+  if (n_threads <= 1 || idx.size() < 2 * chunk) return 1;
+  const double inv_res = 1.0 / tree.getResolution();
+  double steps = 0;
+  std::size_t sampled = 0;
+  std::unordered_map<std::uint64_t, char> voxels;  // discrete: distinct endpoint voxels of the sample
+  for (std::size_t i = 0; i < idx.size(); i += 16, ++sampled) {
+    const Eigen::Vector3f& q = cloud.points[idx[i]];
+    if (options.mode == RayMode::Discrete && i % 64 == 0) {  // every 64th: the hash is the costly part
+      OcTreeKey k;
+      if (tree.coordToKeyChecked(point3d(q.x(), q.y(), q.z()), k)) {
+        voxels.emplace((std::uint64_t(k[0]) << 32) | (std::uint64_t(k[1]) << 16) | k[2], 0);
+      }
+    }
+    double d = std::sqrt(double(q.x() - origin.x()) * (q.x() - origin.x()) +
+                         double(q.y() - origin.y()) * (q.y() - origin.y()) +
+                         double(q.z() - origin.z()) * (q.z() - origin.z()));
+    if (options.max_range_m >= 0) d = std::min(d, options.max_range_m);
+    steps += d * inv_res * 1.7;  // a DDA step per voxel face crossed: |dx|+|dy|+|dz| ~ 1.7 |d| on average
+  }
+  steps *= static_cast<double>(idx.size()) / static_cast<double>(std::max<std::size_t>(1, sampled));
+  if (options.mode == RayMode::Discrete && sampled > 0) {
+    // One ray per distinct endpoint voxel: the sample's share of distinct
+    // voxels, squared, scales the points to them (1 for a sparse scan, where
+    // every point has its own voxel; ~0.1 for a dense frame, whose sample
+    // already repeats its voxels).
+    const double unique = static_cast<double>(voxels.size()) / static_cast<double>((sampled + 3) / 4);
+    steps *= unique * unique;
+  }
+  const auto by_work = static_cast<unsigned>(std::min<double>(n_threads, steps / double(kMinStepsPerThread)));
+  const auto by_points = static_cast<unsigned>(idx.size() / chunk);
+  return std::max(1u, std::min({n_threads, by_work, by_points}));
+}
+
+/// Tree-building threads: one per kMinBlocksPerThread 16^3 blocks written.
+unsigned treeThreads(std::size_t blocks, unsigned n_threads) {
+  constexpr std::size_t kMinBlocksPerThread = 64;
+  return static_cast<unsigned>(std::clamp<std::size_t>(blocks / kMinBlocksPerThread, 1, n_threads));
 }
 
 }  // namespace
@@ -122,10 +182,8 @@ InsertionStats insertCloud(octomap::OcTree& tree, const PointCloud& cloud,
     const ScanJob job{&tree,       &cloud, &idx, point3d(o.x(), o.y(), o.z()), options.max_range_m,
                       options.mode};
     const bool discrete = options.mode == RayMode::Discrete;
-    const unsigned workers =
-        idx.size() < 2 * kChunk
-            ? 1u
-            : std::min<unsigned>(n_threads, static_cast<unsigned>(idx.size() / kChunk));
+    const unsigned workers = rayThreads(tree, cloud, idx, job.origin, options, n_threads, kChunk);
+    stats.threads = std::max<std::size_t>(stats.threads, workers);
     std::vector<BlockMap> maps;
     maps.reserve(workers);
     for (unsigned w = 0; w < workers; ++w) maps.emplace_back(discrete);
@@ -168,8 +226,8 @@ InsertionStats insertCloud(octomap::OcTree& tree, const PointCloud& cloud,
       const float cmin = tree.getClampingThresMinLog(), cmax = tree.getClampingThresMaxLog();
       const float v_hit = std::clamp(hit, cmin, cmax), v_miss = std::clamp(miss, cmin, cmax);
       buildEmptyTree(
-          tree, maps[0], [&](bool occupied) { return occupied ? v_hit : v_miss; }, n_threads,
-          stats);
+          tree, maps[0], [&](bool occupied) { return occupied ? v_hit : v_miss; },
+          treeThreads(maps[0].blocks(), n_threads), stats);
     } else {
       MortonUpdater updater(tree);
       maps[0].forEachCube([&](const OcTreeKey& k, unsigned depth, bool occupied) {
@@ -188,7 +246,8 @@ InsertionStats insertCloud(octomap::OcTree& tree, const PointCloud& cloud,
   if (grid) {
     if (progress) progress(0.92, "updating nodes");
     buildEmptyTree(
-        tree, *grid, [](float log_odds) { return log_odds; }, n_threads, stats);
+        tree, *grid, [](float log_odds) { return log_odds; }, treeThreads(grid->blockKeys().size(), n_threads),
+        stats);
   }
   if (options.update_inner) tree.updateInnerOccupancy();
   if (progress) progress(1.0, "octree done");

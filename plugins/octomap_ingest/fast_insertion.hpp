@@ -27,7 +27,10 @@ enum class RayMode {
 
 struct InsertionOptions {
   double max_range_m = -1.0;  ///< < 0: unlimited (octomap's maxrange semantics)
-  unsigned threads = 2;       ///< ray-casting and tree-building threads, >= 1
+  /// Most ray-casting and tree-building threads, >= 1; a scan gets fewer
+  /// when they would not pay (at least 1M ray steps and 64 blocks each, see
+  /// rayThreads in fast_insertion.cpp).
+  unsigned threads = 2;
   RayMode mode = RayMode::Exact;
   bool update_inner = true;  ///< updateInnerOccupancy() once at the end
 };
@@ -38,6 +41,7 @@ struct InsertionStats {
   std::size_t occupied_updates = 0;  ///< node (cube) updates to occupied
   std::size_t free_updates = 0;      ///< node (cube) updates to free
   std::size_t out_of_bounds = 0;     ///< endpoints outside the octree's key range
+  std::size_t threads = 0;           ///< most ray-casting threads a scan got
   bool completed = true;             ///< false: the deadline expired, tree partially updated
 };
 

@@ -63,16 +63,18 @@ bool forEachRayKey(const OcTree& t, const point3d& origin, const point3d& end, V
   const auto sy = static_cast<octomap::key_type>(step[1]);
   const auto sz = static_cast<octomap::key_type>(step[2]);
   const double len = length;
+  // octomap steps the axis of the smallest t_max, then stops if the new
+  // smallest t_max is beyond the length: that smallest one is the axis the
+  // next step takes, so it is chosen once (the same comparisons in the same
+  // order, ties to z as octomap's), not once for the step and again for the
+  // stop test.
+  auto axis = [&] { return tx < ty ? (tx < tz ? 0 : 2) : (ty < tz ? 1 : 2); };
+  int a = axis();
   while (true) {
-    if (tx < ty) {
-      if (tx < tz) {
-        kx = static_cast<octomap::key_type>(kx + sx);
-        tx += dx;
-      } else {
-        kz = static_cast<octomap::key_type>(kz + sz);
-        tz += dz;
-      }
-    } else if (ty < tz) {
+    if (a == 0) {
+      kx = static_cast<octomap::key_type>(kx + sx);
+      tx += dx;
+    } else if (a == 1) {
       ky = static_cast<octomap::key_type>(ky + sy);
       ty += dy;
     } else {
@@ -80,7 +82,8 @@ bool forEachRayKey(const OcTree& t, const point3d& origin, const point3d& end, V
       tz += dz;
     }
     if (kx == ex && ky == ey && kz == ez) break;
-    if (std::min(std::min(tx, ty), tz) > len) break;
+    a = axis();
+    if ((a == 0 ? tx : a == 1 ? ty : tz) > len) break;
     visit(OcTreeKey(kx, ky, kz));
   }
   return true;

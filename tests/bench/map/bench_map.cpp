@@ -6,7 +6,10 @@
 // Environment: AERONDT_BENCH_SCAN=scan.pcd replaces the synthetic 1M-point
 // survey (10 origins) by that scan, AERONDT_BENCH_SCAN_RES sets its resolution.
 //   occupied_iou, free_iou              (voxel agreement with the stock map)
-// Goal: >= 5x stock and >= 2x best at 0.05 m, occupied IoU >= 0.995, free >= 0.99.
+// Goal: >= 5x stock and >= 2x best at 0.05 m, occupied IoU >= 0.995, free >= 0.99;
+// issue 14: fast >= 3x stock and fast_discrete >= 2x best on the room scan,
+// the RGB-D frame and the terrain, in one run (the table printed at the end):
+//   bench_map --benchmark_filter='room|rgbd|terrain'
 #include "cloud_io.hpp"
 #include "fast_insertion.hpp"
 #include "map_compare.hpp"
@@ -18,6 +21,7 @@
 #include <octomap/OcTree.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -99,6 +103,21 @@ const PointCloud* dataset(const std::string& name) {
   return (cache[name] = std::move(c)).get();
 }
 
+std::size_t& last_threads() {
+  static std::size_t n = 0;
+  return n;
+}
+
+/// Ratios of each case, printed together at the end against the goals.
+struct Ratios {
+  double fast_vs_stock = 0, discrete_vs_best = 0;
+  std::size_t fast_threads = 0;
+};
+std::map<std::string, Ratios>& ratios() {
+  static std::map<std::string, Ratios> r;
+  return r;
+}
+
 double insert(octomap::OcTree& t, const PointCloud& c, Mode m) {
   const auto t0 = Clock::now();
   switch (m) {
@@ -110,7 +129,7 @@ double insert(octomap::OcTree& t, const PointCloud& c, Mode m) {
       oi::InsertionOptions o;
       o.threads = m == Mode::FastOneThread ? 1 : 2;
       o.mode = m == Mode::FastDiscrete ? oi::RayMode::Discrete : oi::RayMode::Exact;
-      (void)oi::insertCloud(t, c, o);
+      last_threads() = oi::insertCloud(t, c, o).threads;
       break;
     }
   }
@@ -172,6 +191,14 @@ void run(benchmark::State& state, const std::string& data, double res, Mode mode
   const oi::MapAgreement a = oi::compareMaps(*b.stock_map, *last);
   state.counters["speedup_vs_stock"] = b.stock_s / mean_s;
   if (mode != Mode::Best) state.counters["speedup_vs_best"] = b.best_s / mean_s;
+  if (mode == Mode::Fast || mode == Mode::FastDiscrete || mode == Mode::FastOneThread) {
+    state.counters["threads"] = double(last_threads());
+  }
+  if (mode == Mode::Fast) {
+    ratios()[key].fast_vs_stock = b.stock_s / mean_s;
+    ratios()[key].fast_threads = last_threads();
+  }
+  if (mode == Mode::FastDiscrete) ratios()[key].discrete_vs_best = b.best_s / mean_s;
   state.counters["occupied_iou"] = a.occupied_iou;
   state.counters["free_iou"] = a.free_iou;
 }
@@ -200,7 +227,10 @@ int main(int argc, char** argv) {
   registerCase("room", 0.05, 3);
   registerCase("rgbd", 0.05, 3);
   registerCase("rgbd", 0.1, 3);
-  registerCase("terrain", 0.1, 1);
+  // The terrain at the resolution a km-sized airborne scan is mapped at (the
+  // README's 1 m; its 100 m rays make stock insertion take ~1 min at 0.5 m,
+  // many at 0.1 m).
+  registerCase("terrain", 1.0, 3);
   // AERONDT_BENCH_SCAN_RES: resolution of the 1M case (a large world at 0.05 m
   // has ~15M nodes; octomap's stock insertion then takes many minutes)
   const char* res = std::getenv("AERONDT_BENCH_SCAN_RES");
@@ -209,5 +239,12 @@ int main(int argc, char** argv) {
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
+  // Goals (issue 14): fast >= 3x stock, fast_discrete >= 2x discretize+lazy.
+  std::cout << "\nratios (same run):  case  fast/stock (goal 3)  fast_discrete/best_mode (goal 2)  fast threads\n";
+  for (const auto& [key, r] : ratios()) {
+    std::printf("  %-16s %6.2f %-4s %6.2f %-4s %zu\n", key.substr(0, key.find('@') + 5).c_str(), r.fast_vs_stock,
+                r.fast_vs_stock >= 3 ? "ok" : "MISS", r.discrete_vs_best, r.discrete_vs_best >= 2 ? "ok" : "MISS",
+                r.fast_threads);
+  }
   return 0;
 }
