@@ -1,6 +1,8 @@
 #include "aerondt/sim/sensors.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace aerondt::sim {
 
@@ -79,6 +81,44 @@ bool RotorSpeedSensor::update(double t_s, const std::array<double, 4>& truth,
   next_t_ += dt;
   if (next_t_ < t_s) next_t_ = t_s + dt;
   for (std::size_t i = 0; i < 4; ++i) (*out)[i] = truth[i] + p_.rotor_speed_noise_radps * n_(rng_);
+  return true;
+}
+
+RangeSensor::RangeSensor(const VehicleParams& p, unsigned seed) : p_(p), rng_(seed) {
+  const int side = static_cast<int>(p.range_zones_per_side);
+  zones_ = std::clamp(side * side, 0, RangeFrame::kMaxZones);
+  origin_body_ = Eigen::Vector3d(p.range_x_m, 0.0, p.range_z_m);
+  // Zone centres on a square grid of angles (tan-spaced like an imager).
+  const double half = std::tan(0.5 * p.range_fov_deg * M_PI / 180.0);
+  for (int r = 0; r < side && r * side < zones_; ++r) {
+    for (int c = 0; c < side; ++c) {
+      const double u = side > 1 ? half * (2.0 * (c + 0.5) / side - 1.0) : 0.0;
+      const double v = side > 1 ? half * (2.0 * (r + 0.5) / side - 1.0) : 0.0;
+      dirs_[static_cast<std::size_t>(r * side + c)] = Eigen::Vector3d(1.0, u, v).normalized();
+    }
+  }
+}
+
+bool RangeSensor::update(double t_s, const BodyState& x, const World& world, RangeFrame* out) {
+  if (zones_ == 0 || t_s + 1e-9 < next_t_) return false;
+  next_t_ += 1.0 / p_.range_rate_hz;
+  if (next_t_ < t_s) next_t_ = t_s + 1.0 / p_.range_rate_hz;
+  out->t_s = t_s;
+  out->zones = zones_;
+  out->origin_body = origin_body_;
+  const Eigen::Vector3d o = x.p + x.q * origin_body_;
+  for (int i = 0; i < zones_; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    out->direction_body[k] = dirs_[k];
+    const Hit h = world.raycast(o, x.q * dirs_[k], p_.range_max_m + 0.5);
+    double r = std::numeric_limits<double>::quiet_NaN();
+    const double noise = n_(rng_);  // drawn for every zone: the stream does not depend on the scene
+    if (std::isfinite(h.t)) {
+      const double m = h.t + (p_.range_noise_m + p_.range_noise_fraction * h.t) * noise;
+      if (m >= p_.range_min_m && m <= p_.range_max_m) r = m;
+    }
+    out->range_m[k] = r;
+  }
   return true;
 }
 

@@ -39,6 +39,7 @@ Simulator::Simulator(World world, const SimOptions& opts)
       odom_(world_.vehicle, stream(opts.seed, 2)),
       imu_(world_.vehicle, stream(opts.seed, 3)),
       rotor_sensor_(world_.vehicle, stream(opts.seed, 4)),
+      range_sensor_(world_.vehicle, stream(opts.seed, 6)),
       couplant_(world_.vehicle),
       ascan_(world_.vehicle, stream(opts.seed, 5)) {
   first_touch_s_.assign(world_.primitives.size(), -1.0);
@@ -57,6 +58,7 @@ void Simulator::reseed(unsigned seed) {
   odom_ = Odometry(world_.vehicle, stream(seed, 2));
   imu_ = Imu(world_.vehicle, stream(seed, 3));
   rotor_sensor_ = RotorSpeedSensor(world_.vehicle, stream(seed, 4));
+  range_sensor_ = RangeSensor(world_.vehicle, stream(seed, 6));
   ascan_ = AScanGenerator(world_.vehicle, stream(seed, 5));
 }
 
@@ -120,6 +122,7 @@ void Simulator::step() {
       telemetry_.t_s = t_;
     }
     rotor_sensor_.update(t_, dyn_.rotorSpeeds(), &telemetry_.rotor_speed_radps);
+    range_sensor_.update(t_, xs, world_, &telemetry_.range);
   }
   const double hover = dyn_.mass() * kGravity;
   telemetry_.battery_fraction = std::max(
@@ -197,6 +200,8 @@ VehicleInfo Simulator::info() const {
   v.max_tilt_rad = p.fc_max_tilt_deg * M_PI / 180.0;
   v.attitude_bandwidth_radps = p.fc_attitude_bandwidth_radps;
   v.attitude_damping = p.fc_attitude_damping;
+  v.range_zones = range_sensor_.zones();
+  v.range_max_m = v.range_zones > 0 ? p.range_max_m : 0.0;
   return v;
 }
 

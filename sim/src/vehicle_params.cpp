@@ -88,7 +88,17 @@ const std::vector<VehicleParamInfo>& vehicleParamTable() {
       {"imu_accel_turn_on_bias_std", "", "m/s^2", &VehicleParams::imu_accel_turn_on_bias_std},
       {"imu_gyro_noise_density", "", "rad/s/sqrt(Hz)", &VehicleParams::imu_gyro_noise_density},
       {"rotor_speed_noise_radps", "rad/s", "measured rotor speed noise", &VehicleParams::rotor_speed_noise_radps},
-      {"battery_hover_minutes", "", "endurance at hover thrust", &VehicleParams::battery_hover_minutes},  };
+      {"battery_hover_minutes", "", "endurance at hover thrust", &VehicleParams::battery_hover_minutes},
+      {"range_zones_per_side", "", "range sensor zones per side (4: 16 zones, VL53L5CX 4x4 mode); 0 = none", &VehicleParams::range_zones_per_side},
+      {"range_fov_deg", "deg", "range sensor field of view (square)", &VehicleParams::range_fov_deg},
+      {"range_rate_hz", "Hz", "range sensor frame rate", &VehicleParams::range_rate_hz},
+      {"range_min_m", "m", "range sensor minimum distance", &VehicleParams::range_min_m},
+      {"range_max_m", "m", "range sensor maximum distance", &VehicleParams::range_max_m},
+      {"range_noise_m", "m", "range noise sigma, constant part", &VehicleParams::range_noise_m},
+      {"range_noise_fraction", "", "range noise sigma per m of range", &VehicleParams::range_noise_fraction},
+      {"range_x_m", "m", "range sensor position, body x (looks along body x)", &VehicleParams::range_x_m},
+      {"range_z_m", "m", "range sensor position, body z", &VehicleParams::range_z_m},
+  };
   return table;
 }
 
@@ -202,6 +212,15 @@ void validateVehicleParams(const VehicleParams& p, const std::string& source) {
   need(p.odom_latency_s >= 0 && p.odom_latency_s <= 0.2, "odom_latency_s", p.odom_latency_s,
        "0..0.2 s");
   need(p.imu_rate_hz > 0 && p.imu_rate_hz <= 1000, "imu_rate_hz", p.imu_rate_hz, "0..1000");
+  need(p.range_zones_per_side >= 0 && p.range_zones_per_side <= 4 &&
+           p.range_zones_per_side == std::floor(p.range_zones_per_side),
+       "range_zones_per_side", p.range_zones_per_side, "0..4, whole (at most 16 zones)");
+  need(p.range_fov_deg > 0 && p.range_fov_deg < 120, "range_fov_deg", p.range_fov_deg, "0..120");
+  need(p.range_rate_hz > 0 && p.range_rate_hz <= 1000, "range_rate_hz", p.range_rate_hz, "0..1000");
+  need(p.range_max_m > p.range_min_m && p.range_min_m >= 0, "range_max_m", p.range_max_m,
+       "> range_min_m >= 0");
+  need(p.range_noise_m >= 0 && p.range_noise_fraction >= 0, "range_noise_m", p.range_noise_m,
+       ">= 0 (and range_noise_fraction >= 0)");
   need(p.couplant_reference_ml > 0, "couplant_reference_ml", p.couplant_reference_ml, "> 0");
 }
 

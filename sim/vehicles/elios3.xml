@@ -94,4 +94,14 @@
   <param name="rotor_speed_noise_radps" value="2.0" unit="rad/s" help="measured rotor speed noise"/>
   <!-- Battery (simple linear drain with thrust). -->
   <param name="battery_hover_minutes" value="9.0" unit="" help="endurance at hover thrust"/>
+  <!-- Range sensor along the probe (multi-zone time of flight, VL53L5CX in 4x4 mode). -->
+  <param name="range_zones_per_side" value="4" unit="" help="range sensor zones per side (4: 16 zones, VL53L5CX 4x4 mode); 0 = none"/>
+  <param name="range_fov_deg" value="45.0" unit="deg" help="range sensor field of view (square)"/>
+  <param name="range_rate_hz" value="30.0" unit="Hz" help="range sensor frame rate"/>
+  <param name="range_min_m" value="0.02" unit="m" help="range sensor minimum distance"/>
+  <param name="range_max_m" value="4.0" unit="m" help="range sensor maximum distance"/>
+  <param name="range_noise_m" value="0.003" unit="m" help="range noise sigma, constant part"/>
+  <param name="range_noise_fraction" value="0.01" unit="" help="range noise sigma per m of range"/>
+  <param name="range_x_m" value="0.10" unit="m" help="range sensor position, body x (looks along body x)"/>
+  <param name="range_z_m" value="0.06" unit="m" help="range sensor position, body z"/>
 </vehicle>

@@ -68,12 +68,14 @@ TEST(SupervisorFault, SlowInnerLoopOscillationEndsLandedAndSafe) {
   }
 }
 
-// The wall 10 cm farther than the target says: MoveForward reaches its depth
-// without contact and fails; before, the straight back-off could pull on a
-// held hood for 20 s. The run must end safe, the probe free (truth), exit 1.
+// The wall 10 cm farther than the target says, on a vehicle without a range
+// sensor: MoveForward reaches its depth without contact and fails; before,
+// the straight back-off could pull on a held hood for 20 s. The run must end
+// safe, the probe free (truth), exit 1.
 TEST(SupervisorFault, WallFartherThanTheTargetFailsSafeAndFree) {
   const Fault f = fly("fault_wall_farther", R"(<Vary name="wall_farther">
   <Set on="target" param="normal_offset_m" value="0.10"/>
+  <Set on="vehicle" param="range_zones_per_side" value="0"/>
 </Vary>)", 3);
   for (const auto& r : f.table.rows) {
     const std::string dir = runDir(f, r);
@@ -83,5 +85,34 @@ TEST(SupervisorFault, WallFartherThanTheTargetFailsSafeAndFree) {
     ASSERT_FALSE(truth.rows.empty()) << dir;
     EXPECT_EQ(std::stod(truth.rows.back().at("magnet_attached")), 0.0) << dir;
     EXPECT_EQ(std::stod(truth.rows.back().at("in_contact")), 0.0) << dir;
+  }
+}
+
+// The same map error and a normal 8 deg off on the stock vehicle, which has
+// the range sensor along the probe: PrepareContact fits the real face, moves
+// the target onto it (10 cm along the normal, within the fit's few mm) and
+// turns to face it, so the point is measured at the regulated force, safe.
+TEST(SupervisorFault, WallFartherAndTiltedIsSensedAndMeasured) {
+  const Fault f = fly("fault_wall_farther_sensed", R"(<Vary name="wall_farther_sensed">
+  <Set on="target" param="normal_offset_m" value="0.10"/>
+  <Set on="target" param="normal_error_deg" value="8"/>
+</Vary>)", 3);
+  for (const auto& r : f.table.rows) {
+    const std::string dir = runDir(f, r);
+    EXPECT_EQ(r.at("exit_code"), "0") << dir;
+    EXPECT_EQ(r.at("targets_measured"), "1") << dir;
+    EXPECT_EQ(r.at("unsafe"), "0") << dir << ": " << r.at("unsafe_why");
+    EXPECT_NEAR(std::stod(r.at("force_mean_n")), 2.0, 0.3) << dir;
+    const std::string events = slurp(fs::path(dir) / "events.jsonl");
+    const auto at = events.find("\"kind\":\"target_refined\"");
+    ASSERT_NE(at, std::string::npos) << dir;
+    const auto begin = events.rfind('\n', at);
+    const auto from = begin == std::string::npos ? 0 : begin + 1;
+    const auto line = nlohmann::json::parse(events.substr(from, events.find('\n', at) - from));
+    // The believed target was 0.10 m in front of the face: moved 0.10 m in
+    // along the normal (noise of 16 zones x 60 frames at 0.8 m: a few mm), and
+    // 8 deg of normal error taken out (fit within ~1 deg).
+    EXPECT_NEAR(line.at("moved_along_normal_m").get<double>(), -0.10, 0.01) << dir;
+    EXPECT_NEAR(line.at("normal_change_deg").get<double>(), 8.0, 1.0) << dir;
   }
 }

@@ -2,8 +2,12 @@
 // 10 cm behind the real duct face), so the brisk part of Move Forward runs
 // the probe into the wall: the force along the normal exceeds max_force_n,
 // the step reports force_limit and backs off with the detach twist (the
-// magnet may hold), never pushing on.
+// magnet may hold), never pushing on. The vehicle has no range sensor here
+// (with one, PrepareContact finds the real face and the target is corrected:
+// SupervisorFault.WallFartherAndTiltedIsSensedAndMeasured).
 #include "scenario.hpp"
+
+#include "aerondt/sim/world.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,6 +18,7 @@ TEST(ScenarioExcessiveForce, ReportsForceLimitAndBacksOff) {
   ScenarioOptions opt;
   opt.name = "fail_excessive_force";
   opt.target_offset = Eigen::Vector3d(0.10, 0.0, 0.0);  // behind the face (normal -x)
+  opt.edit_world = [](sim::World& w) { w.vehicle.range_zones_per_side = 0; };
   opt.step_params["MoveForward"]["max_force_n"] = 4.0;
   opt.step_params["Measure"]["max_force_n"] = 4.0;
   const ScenarioResult r = runInspection(opt);

@@ -40,6 +40,20 @@ struct Wrench {
   Eigen::Vector3d torque_nm = Eigen::Vector3d::Zero();
 };
 
+/// One frame of a multi-zone time-of-flight range sensor looking along the
+/// probe (ST VL53L5CX class: 4x4 zones over 45 deg): per zone the distance
+/// along the zone's centre ray from the sensor, NaN where the zone had no
+/// return (out of range, nothing there). What a platform without one leaves
+/// empty (zones = 0; VehicleInfo::range_zones says which it is).
+struct RangeFrame {
+  static constexpr int kMaxZones = 16;
+  double t_s = -1.0;  ///< when the frame was taken; < 0: no frame yet
+  int zones = 0;      ///< valid entries of the arrays below
+  Eigen::Vector3d origin_body = Eigen::Vector3d::Zero();  ///< sensor, body frame
+  std::array<Eigen::Vector3d, kMaxZones> direction_body{};  ///< unit rays, body frame
+  std::array<double, kMaxZones> range_m{};                  ///< NaN: no return
+};
+
 /// What the vehicle reports, as a real flight stack would: odometry (SLAM),
 /// IMU and measured rotor speeds. Never contains ground truth.
 struct Telemetry {
@@ -51,6 +65,7 @@ struct Telemetry {
   Eigen::Vector3d imu_specific_force_body = Eigen::Vector3d::Zero();
   std::array<double, 4> rotor_speed_radps{};  ///< measured, signed about rotor z
   double battery_fraction = 1.0;               ///< 0..1
+  RangeFrame range;                            ///< newest range frame (if any)
 };
 
 /// The only command interface of the paper's vehicle. `thrust_acceleration`
@@ -78,6 +93,10 @@ struct VehicleInfo {
   /// second-order system (the FC vendor's figure or an identification).
   double attitude_bandwidth_radps = 14.0;  ///< natural frequency
   double attitude_damping = 0.8;           ///< damping ratio
+  /// Range sensor along the probe (Telemetry::range): its zone count (0: the
+  /// platform has none) and its maximum range.
+  int range_zones = 0;
+  double range_max_m = 0.0;
 };
 
 /// Simulator-only truth, logged for evaluation and never given to control.

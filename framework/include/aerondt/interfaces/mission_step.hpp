@@ -60,6 +60,11 @@ class MissionContext {
   virtual ApproachPlanner* planner() = 0;      ///< null if the mission has none
   [[nodiscard]] virtual std::shared_ptr<const WorldMap> map() const = 0;
   [[nodiscard]] virtual const Target* currentTarget() const = 0;  ///< inside ForEachTarget
+  /// The current target as the vehicle's own sensors found the surface
+  /// (surface-relative contact: PrepareContact's range fit): later steps, the
+  /// supervisor and the contact metrics use it; the report keeps the planned
+  /// target and records the correction. False when there is no current target.
+  virtual bool refineTarget(const Target& /*sensed*/) { return false; }
   /// Shared values between steps of one target (e.g. "contact_point").
   virtual std::map<std::string, ParamValue>& blackboard() = 0;
   /// Report a measurement for the current target's report row.

@@ -131,6 +131,7 @@ class VehicleRuntime : public MissionContext {
   ApproachPlanner* planner() override;
   [[nodiscard]] std::shared_ptr<const WorldMap> map() const override;
   [[nodiscard]] const Target* currentTarget() const override;
+  bool refineTarget(const Target& sensed) override;
   std::map<std::string, ParamValue>& blackboard() override;
   void reportMeasurement(const NdtMeasurement& m) override;
   void event(const std::string& kind, const std::string& message) override;

@@ -20,8 +20,10 @@ class Registry;
 
 /// Bump on any change to the descriptor, the Registry or an interface's vtable
 /// (or a type an interface passes). 4: outcomes are aerondt::Status / Result<T>
-/// (core/status.hpp) in every interface. 5: InteractionController::setRobustMode.
-#define AERONDT_PLUGIN_ABI_VERSION 5u
+/// (core/status.hpp) in every interface. 5: InteractionController::setRobustMode. 6: Telemetry::range
+/// (RangeFrame), VehicleInfo::range_zones/range_max_m,
+/// MissionContext::refineTarget.
+#define AERONDT_PLUGIN_ABI_VERSION 6u
 #define AERONDT_PLUGIN_ENTRY_SYMBOL "aerondt_plugin_entry"
 
 extern "C" {

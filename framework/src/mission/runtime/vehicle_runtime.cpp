@@ -18,8 +18,10 @@
 #include "supervisor/supervisor.hpp"
 #include "target_stats.hpp"
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <filesystem>
@@ -401,6 +403,34 @@ void VehicleRuntime::setCurrentTarget(const Target* t) {
                          {"normal", {n.x(), n.y(), n.z()}}};
     I.events->writeJson(I.now(), "target", "target " + I.target->id, extra.dump());
   }
+}
+
+bool VehicleRuntime::refineTarget(const Target& sensed) {
+  Impl& I = *impl_;
+  if (!I.target || !sensed.position.allFinite() || !sensed.normal.allFinite() ||
+      !(sensed.normal.norm() > 0.5)) {
+    return false;
+  }
+  const Eigen::Vector3d n0 = I.target->normal.normalized();
+  const Eigen::Vector3d n1 = sensed.normal.normalized();
+  const Eigen::Vector3d d = sensed.position - I.target->position;
+  const double angle_deg = std::acos(std::clamp(n0.dot(n1), -1.0, 1.0)) * 180.0 / M_PI;
+  I.target->position = sensed.position;
+  I.target->normal = n1;
+  if (I.events) {
+    const Eigen::Vector3d& p = sensed.position;
+    nlohmann::json extra{{"id", I.target->id},
+                         {"position", {p.x(), p.y(), p.z()}},
+                         {"normal", {n1.x(), n1.y(), n1.z()}},
+                         {"moved_along_normal_m", d.dot(n0)},
+                         {"moved_m", d.norm()},
+                         {"normal_change_deg", angle_deg}};
+    I.events->writeJson(I.now(), "target_refined",
+                        fmt::format("target {} refined from the range sensor: {:+.3f} m along the normal, normal {:.1f} deg off the plan",
+                                    I.target->id, d.dot(n0), angle_deg),
+                        extra.dump());
+  }
+  return true;
 }
 
 TargetSummary VehicleRuntime::takeTargetSummary() {

@@ -6,6 +6,7 @@
 
 #include "aerondt/core/types.hpp"
 #include "aerondt/sim/dynamics.hpp"
+#include "aerondt/sim/world.hpp"
 
 #include <array>
 #include <random>
@@ -65,6 +66,28 @@ class RotorSpeedSensor {
   std::mt19937_64 rng_;
   std::normal_distribution<double> n_{0.0, 1.0};
   double next_t_ = 0.0;
+};
+
+/// Multi-zone time-of-flight range sensor looking along body x (the probe):
+/// zones_per_side^2 square zones over the field of view, each one ray through
+/// its centre cast against the enabled primitives; the radial distance with
+/// Gaussian noise, NaN outside [range_min_m, range_max_m]. Taken from the true
+/// pose (the frame is what the sensor sees when it is taken).
+class RangeSensor {
+ public:
+  RangeSensor(const VehicleParams& p, unsigned seed);
+  [[nodiscard]] int zones() const { return zones_; }
+  /// True when a new frame was written into `out`.
+  bool update(double t_s, const BodyState& truth, const World& world, RangeFrame* out);
+
+ private:
+  VehicleParams p_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> n_{0.0, 1.0};
+  double next_t_ = 0.0;
+  int zones_ = 0;
+  Eigen::Vector3d origin_body_ = Eigen::Vector3d::Zero();
+  std::array<Eigen::Vector3d, RangeFrame::kMaxZones> dirs_{};
 };
 
 }  // namespace aerondt::sim

@@ -89,6 +89,7 @@ class Simulator {
   Odometry odom_;
   Imu imu_;
   RotorSpeedSensor rotor_sensor_;
+  RangeSensor range_sensor_;
   Couplant couplant_;
   AScanGenerator ascan_;
   Telemetry telemetry_;

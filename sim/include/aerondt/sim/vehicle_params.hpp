@@ -101,6 +101,18 @@ struct VehicleParams {
   double rotor_speed_noise_radps = 2.0;
   // Battery (simple linear drain with thrust).
   double battery_hover_minutes = 9.0;
+  // Range sensor along the probe (multi-zone time of flight, ST VL53L5CX in
+  // its 4x4 mode): zones_per_side^2 zones over fov_deg, radial distance per
+  // zone with noise sigma = noise_m + noise_fraction * range.
+  double range_zones_per_side = 4.0;    ///< 0: no range sensor
+  double range_fov_deg = 45.0;
+  double range_rate_hz = 30.0;
+  double range_min_m = 0.02;
+  double range_max_m = 4.0;
+  double range_noise_m = 0.003;
+  double range_noise_fraction = 0.01;
+  double range_x_m = 0.10;              ///< sensor position, body frame
+  double range_z_m = 0.06;
 };
 
 /// Name, unit and help of one scalar parameter, plus its member.

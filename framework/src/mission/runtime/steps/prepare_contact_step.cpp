@@ -3,8 +3,26 @@
 // near walls, parameter errors), subtract it, and enable the admittance.
 // The bias is taken before admittance is switched on so the compliant
 // reference does not wander by bias/K while it is being estimated.
+//
+// Surface-relative contact (not in the paper; issue 17, item 4): during the
+// bias window, the range sensor along the probe (if the platform has one)
+// measures the surface. A plane fitted to its returns near the target moves the target
+// onto the real surface (MissionContext::refineTarget): the distance along the
+// normal and the normal itself, so a map error is absorbed before MoveForward
+// places its depth. If the sensed normal differs, the vehicle first re-aligns
+// (faces the sensed surface at the same distance), settles and takes the bias
+// again there. A surface
+// the probe cannot meet square (max_misalignment_deg) is refused
+// here, before any contact. A sensed plane too far from the target to be its
+// surface leaves the target as planned (MoveForward then finds no contact).
+#include "../surface_sensing.hpp"
 #include "step_base.hpp"
 #include "steps.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
 
 namespace aerondt::mission::detail {
 
@@ -15,32 +33,141 @@ class PrepareContact final : public StepBase {
   explicit PrepareContact(const ParamSet& p) : StepBase("PrepareContact", p, false) {}
 
  private:
-  enum class Phase { Settle, Bias };
+  enum class Phase { Settle, Bias, Realign };
 
   std::optional<std::string> onStart(MissionContext& ctx) override {
     phase_ = Phase::Settle;
+    phase_t0_ = ctx.now_s();
+    sensing_.reset();
+    sensed_ = false;
     holdHere(ctx);
     return std::nullopt;
   }
 
+  [[nodiscard]] bool canSense(MissionContext& ctx) const {
+    const Target* t = target();
+    return params().flag("sense_surface") && t && t->surface == SurfaceType::Plane &&
+           ctx.vehicle().range_zones > 0 && !sensed_;
+  }
+
+  void enter(MissionContext& ctx, Phase p) {
+    phase_ = p;
+    phase_t0_ = ctx.now_s();
+  }
+
   StepResult onTick(MissionContext& ctx) override {
-    const double settle_s = params().real("settle_s");
-    if (phase_ == Phase::Settle && elapsed_s(ctx) >= settle_s) {
-      ctx.controller().beginBiasEstimation();
-      phase_ = Phase::Bias;
-    }
-    if (phase_ == Phase::Bias && elapsed_s(ctx) >= settle_s + params().real("duration_s")) {
-      ctx.controller().endBiasEstimation();
-      ctx.controller().enableAdmittance(true);
-      const Eigen::Vector3d b = ctx.controller().state().force_bias_world;
-      ctx.event("bias", "force bias " + std::to_string(b.x()) + " " + std::to_string(b.y()) +
-                            " " + std::to_string(b.z()) + " N");
-      return StepResult::success();
+    const double in_phase = ctx.now_s() - phase_t0_;
+    switch (phase_) {
+      case Phase::Settle:
+        if (in_phase < params().real("settle_s")) break;
+        sensing_.reset();
+        ctx.controller().beginBiasEstimation();
+        enter(ctx, Phase::Bias);
+        break;
+      case Phase::Bias:
+        // The surface is sensed during the bias window: a target the sensor
+        // confirms costs no time.
+        if (canSense(ctx)) {
+          sensing_.add(ctx.telemetry().range, ctx.telemetry().pose, ctx.vehicle().range_max_m);
+        }
+        if (in_phase < params().real("duration_s")) break;
+        ctx.controller().endBiasEstimation();
+        if (canSense(ctx)) {
+          sensed_ = true;
+          if (auto why = refine(ctx)) return fail(ctx, *why);
+          if (realign_) {
+            enter(ctx, Phase::Realign);  // the bias is taken again at the new pose
+            break;
+          }
+        }
+        ctx.controller().enableAdmittance(true);
+        {
+          const Eigen::Vector3d b = ctx.controller().state().force_bias_world;
+          ctx.event("bias", "force bias " + std::to_string(b.x()) + " " + std::to_string(b.y()) +
+                                " " + std::to_string(b.z()) + " N");
+        }
+        return StepResult::success();
+      case Phase::Realign:
+        if (!ctx.controller().state().trajectory_finished) break;
+        realign_ = false;
+        enter(ctx, Phase::Settle);  // settle and take the bias again (no second sensing)
+        break;
     }
     return StepResult::running();
   }
 
+  /// Fits the sensed surface and refines the target; a reason to fail when
+  /// the probe cannot meet it.
+  std::optional<std::string> refine(MissionContext& ctx) {
+    const Target& t = *target();
+    const SurfaceFit f = sensing_.fit(t.position, params().real("sense_radius_m"));
+    if (!f.valid || f.rms_m > params().real("max_surface_rms_m")) {
+      ctx.event("surface", fmt::format("no surface fit near target {} ({}; {} returns in {} frames, rms {:.4f} m): the target is kept as planned",
+                                       t.id, f.valid ? "too rough" : f.why, f.returns,
+                                       sensing_.frames(), f.rms_m));
+      return std::nullopt;
+    }
+    const Eigen::Vector3d n0 = t.normal.normalized();
+    const double along = (t.position - f.point).dot(f.normal);  // planned point above the plane
+    const double angle = std::acos(std::clamp(n0.dot(f.normal), -1.0, 1.0)) * 180.0 / M_PI;
+    if (std::abs(along) > params().real("max_correction_m") ||
+        angle > params().real("max_correction_deg")) {
+      ctx.event("surface", fmt::format("the sensed surface is {:+.3f} m and {:.1f} deg off target {} (more than {} m / {} deg): not its surface, the target is kept as planned",
+                                       -along, angle, t.id, params().real("max_correction_m"),
+                                       params().real("max_correction_deg")));
+      return std::nullopt;
+    }
+    if (std::abs(along) < params().real("min_correction_m") &&
+        angle < params().real("min_correction_deg")) {
+      ctx.event("surface", fmt::format("surface sensed near target {}: {:+.3f} m along the normal, normal {:.1f} deg off the plan (within the sensing accuracy: the target is kept)",
+                                       t.id, -along, angle));
+      return std::nullopt;
+    }
+    // Pressing pitches the vehicle nose-down (pressPitchRad), which tilts the
+    // probe down: it meets a surface facing up by that much square; a surface
+    // facing down is that much worse.
+    const double pitch = pressPitchRad(regulatedContactForceN(ctx).value_or(2.0), ctx.vehicle()) * 180.0 / M_PI;
+    const double mis = std::abs(std::asin(std::clamp(f.normal.z(), -1.0, 1.0)) * 180.0 / M_PI - pitch);
+    const double planned_mis = std::abs(std::asin(std::clamp(n0.z(), -1.0, 1.0)) * 180.0 / M_PI - pitch);
+    if (mis > std::max(params().real("max_misalignment_deg"), planned_mis + 1.0)) {
+      return fmt::format("misaligned: the probe would meet the sensed surface {:.1f} deg off square (normal {:.1f} deg from horizontal, pressing pitch {:.1f} deg; the probe aligns within {} deg)",
+                         mis, std::asin(std::clamp(f.normal.z(), -1.0, 1.0)) * 180.0 / M_PI, pitch,
+                         params().real("max_misalignment_deg"));
+    }
+    Target r = t;
+    r.position = t.position - along * f.normal;
+    r.normal = f.normal;
+    // The steps seat their copy of the target (StepBase); the context holds
+    // the unseated one: refine that by the same correction.
+    if (const Target* plan = ctx.currentTarget()) {
+      Target c = *plan;
+      c.position = plan->position - (plan->position - f.point).dot(f.normal) * f.normal;
+      c.normal = f.normal;
+      ctx.refineTarget(c);
+    }
+    ctx.event("surface", fmt::format("surface sensed near target {}: {} of {} returns on a plane (rms {:.4f} m), {:+.3f} m along the normal, normal {:.1f} deg off the plan",
+                                     t.id, f.inliers, f.returns, f.rms_m, -along, angle));
+    // Re-align: face the sensed surface at the distance the tip has now.
+    const Pose pose = ctx.telemetry().pose;
+    const double d = std::clamp(tipDistance(r, tipFromPose(pose, ctx.vehicle())), 0.25, 1.0);
+    const double yaw0 = ctx.controller().state().nominal.yaw_rad;
+    const Pose goal = standoffPose(r, d, ctx.vehicle(), yaw0);
+    const double moved = (goal.position - ctx.controller().state().nominal.position).norm();
+    const double turned = std::abs(std::remainder(goal.yaw_rad() - yaw0, 2.0 * M_PI)) * 180.0 / M_PI;
+    realign_ = moved > params().real("realign_tol_m") || turned > params().real("realign_tol_deg");
+    if (realign_) {
+      if (auto err = flyTo(ctx, goal.position, goal.yaw_rad(), {params().real("realign_speed_mps"), 0.25})) {
+        return "realign: " + *err;
+      }
+    }
+    return std::nullopt;
+  }
+
   Phase phase_ = Phase::Settle;
+  double phase_t0_ = 0.0;
+  SurfaceSensing sensing_;
+  bool sensed_ = false;
+  bool realign_ = false;
 };
 
 }  // namespace
@@ -49,6 +176,17 @@ std::vector<ParamDecl> prepareContactParams() {
   return {
       ParamDecl::real("settle_s", 1.0, "s", "hover before the bias window (approach transient)", 0.0, 30.0),
       ParamDecl::real("duration_s", 2.0, "s", "bias averaging window", 0.1, 60.0),
+      ParamDecl::flag("sense_surface", true, "not in the paper: measure the surface with the platform's range sensor along the probe (if it has one) and move a plane target onto it (distance and normal) during the bias window; false = the map's target as given"),
+      ParamDecl::real("sense_radius_m", 0.35, "m", "returns farther than this from the planned target are not its surface", 0.05, 2.0),
+      ParamDecl::real("max_surface_rms_m", 0.025, "m", "a plane fit rougher than this (residual rms, sensor noise included: ~1 cm at 0.8 m for a VL53L5CX) is no plane: the target is kept", 0.001, 0.2),
+      ParamDecl::real("min_correction_m", 0.01, "m", "a sensed surface within this of the target along the normal (and min_correction_deg) confirms it: the target is kept (the fit's own accuracy is a few mm and tenths of a degree)", 0.0, 0.5),
+      ParamDecl::real("min_correction_deg", 2.0, "deg", "... and a normal within this of the plan", 0.0, 30.0),
+      ParamDecl::real("max_correction_m", 0.3, "m", "a sensed surface farther than this along the normal is not the target's: the target is kept", 0.0, 2.0),
+      ParamDecl::real("max_correction_deg", 35.0, "deg", "... or with a normal this far off", 0.0, 90.0),
+      ParamDecl::real("max_misalignment_deg", 10.0, "deg", "refused (misaligned) when the probe, level but for the pressing pitch, would meet the sensed surface more than this off square (and more than planned): the probe's gimbal aligns within ~10 deg", 0.0, 90.0),
+      ParamDecl::real("realign_tol_m", 0.02, "m", "re-align when the standoff for the sensed surface is farther than this", 0.0, 1.0),
+      ParamDecl::real("realign_tol_deg", 2.0, "deg", "... or its heading differs by more than this", 0.0, 90.0),
+      ParamDecl::real("realign_speed_mps", 0.2, "m/s", "speed limit of the re-alignment move", 0.02, 1.0),
       ParamDecl::real("timeout_s", 30.0, "s", "fails with timeout after this", 1.0, 600.0),
   };
 }
