@@ -133,7 +133,7 @@ TEST(RealScans, RoomScan1) {
   // y = 3.1-3.2 (a cabinet front 0.4 m before part of it); to the east it
   // opens into sparse far returns (3-15 m, rings too far apart for a
   // footprint). The plane models found agree (AERONDT_TARGETS_DEBUG=1). The
-  // counts are a little under what the run gives (3, 8, 4).
+  // counts are under what the run gives (6, 9, 7).
   for (const Wall& w : {Wall{"west", {1, 0, 0}, -2.6, 2}, Wall{"south", {0, 1, 0}, -1.5, 5},
                         Wall{"north", {0, -1, 0}, -3.15, 3}}) {
     EXPECT_GE(onWall(r, w), w.at_least) << w.name << " wall";
