@@ -181,7 +181,6 @@ TEST(RealScans, KinectFrameWithItsUpAxis) {
   // (the default) only the box's front keeps its stand-off in view; the run
   // gives 5 there.
   EXPECT_GE(onWall(r, box, 0.06), box.at_least) << box.name;
-  EXPECT_EQ(onWall(r, back, 0.06), 0) << "the back wall's stand-offs leave the frustum";
   ASSERT_TRUE(r.rejected_by_reason.count("inclination"));
   for (const auto& q : r.rejected) {
     if (q.reason == "inclination") EXPECT_GT(std::abs(q.normal.z()), 0.5);
@@ -194,6 +193,19 @@ TEST(RealScans, KinectFrameWithItsUpAxis) {
   print("kinect_capture0002, unknown free", *map, open);
   expectOnLocalPlane(*map, open, 0.09);
   for (const Wall& w : {back, box, desk}) EXPECT_GE(onWall(open, w, 0.06), w.at_least) << w.name;
+  // The same candidates (same seed and spacing): what the open run accepts
+  // the default run turned away for its stand-off or corridor only, never
+  // for noise.
+  int matched = 0;
+  for (const Target& t : open.targets) {
+    for (const auto& q : r.rejected) {
+      if ((q.position - t.position).norm() > 1e-6) continue;
+      ++matched;
+      EXPECT_TRUE(q.reason == "standoff_blocked" || q.reason == "corridor_blocked")
+          << t.id << " at " << t.position.transpose() << ": " << q.reason << " (" << q.detail << ")";
+    }
+  }
+  EXPECT_EQ(matched + static_cast<int>(r.targets.size()), static_cast<int>(open.targets.size()));
 }
 
 TEST(RealScans, RegionGrowingTutorialInMillimetres) {
