@@ -74,6 +74,10 @@ void ContactController::beginBiasEstimation() { observer_.beginBias(); }
 
 void ContactController::endBiasEstimation() {
   observer_.endBias();
+  // The bias now takes out of the force feedback what the integral was
+  // compensating (the observer's offset under force feedback): keeping both
+  // would count it twice. Bumpless: -(f - b)/m replaces -f/m + b/m.
+  integral_.setZero();
   state_.force_bias_world = observer_.bias();
   state_.force_estimate_world = observer_.estimate();
 }
@@ -84,9 +88,17 @@ bool ContactController::setRobustMode(bool on) {
   return true;
 }
 
+bool ContactController::setTransitMode(bool on) {
+  transit_ = on;
+  selectGains();
+  return params_.transit_robust_gains;
+}
+
 void ContactController::selectGains() {
-  pd_.kp = robust_ ? params_.robust_kp : params_.pd.kp;
-  pd_.kv = robust_ ? params_.robust_kv : params_.pd.kv;
+  const bool robust = robust_ || (transit_ && params_.transit_robust_gains);
+  pd_.kp = robust ? params_.robust_kp : params_.pd.kp;
+  pd_.kv = robust ? params_.robust_kv : params_.pd.kv;
+  pd_.ki = robust ? params_.robust_ki : params_.pd.ki;
 }
 
 void ContactController::forgetForceEstimate() {
@@ -183,24 +195,19 @@ Setpoint ContactController::computeSetpoint(const Telemetry& tel) {
   }
   Eigen::Vector3d ff = params_.force_feedback ? observer_.estimate() : Eigen::Vector3d::Zero();
   if (params_.force_feedback && params_.bias_feedforward) ff += observer_.bias();
-  Eigen::Vector3d i_acc = Eigen::Vector3d::Zero();
-  if (pd_.ki.any()) {
+  // Integral action, kept as the acceleration it adds (Ki integrated in), so
+  // switching gains (robust in transit, Table I in contact) is bumpless: in
+  // free flight with a Ki it integrates; otherwise (contact, where p_r - p is
+  // the admittance's business, or gains without a Ki) it is frozen, so a
+  // thrust-model error it found stays compensated while pressing.
+  if (pd_.ki.any() && !state_.admittance_enabled) {
     const Eigen::Vector3d e = ref.position - tel.pose.position;
-    // Free flight only: in contact p_r - p is the admittance's business;
-    // the integral is frozen (kept) so a thrust-model error it found stays
-    // compensated while pressing.
-    if (e.allFinite() && !state_.admittance_enabled) integral_ += e / params_.rates.control_hz;
-    // Anti-windup: clamp the state so Ki * integral stays within the limit.
-    for (int i = 0; i < 3; ++i) {
-      if (pd_.ki(i) > 0.0) {
-        const double lim = pd_.integral_limit_mps2 / pd_.ki(i);
-        integral_(i) = std::clamp(integral_(i), -lim, lim);
-      } else {
-        integral_(i) = 0.0;
-      }
-    }
-    i_acc = pd_.ki.cwiseProduct(integral_);
+    if (e.allFinite()) integral_ += pd_.ki.cwiseProduct(e) / params_.rates.control_hz;
+    // Anti-windup: the term stays within the limit per axis.
+    const double lim = pd_.integral_limit_mps2;
+    integral_ = integral_.cwiseMax(-lim).cwiseMin(lim);
   }
+  Eigen::Vector3d i_acc = integral_;
   if (state_.admittance_enabled) {
     const double tn = tip_body_.norm();
     const double push =

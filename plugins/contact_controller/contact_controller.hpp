@@ -45,6 +45,7 @@ class ContactController final : public InteractionController {
   void endBiasEstimation() override;
   void forgetForceEstimate() override;
   bool setRobustMode(bool on) override;
+  bool setTransitMode(bool on) override;
   /// Yaw-rate anti-windup (max_yaw_lead): adjusts sp.yaw_rate_radps.
   void limitYawLead(const Telemetry& tel, Setpoint& sp);
 
@@ -70,6 +71,7 @@ class ContactController final : public InteractionController {
   AdmittanceFilter admittance_;
   PdConfig pd_;
   bool robust_ = false;  ///< setRobustMode: robust_kp / robust_kv instead of Table I
+  bool transit_ = false;  ///< setTransitMode (with params_.transit_robust_gains: robust gains too)
   double mass_kg_ = 2.3;
 
   SampledTrajectory traj_;
@@ -78,7 +80,7 @@ class ContactController final : public InteractionController {
   bool initialized_ = false;  // a nominal exists (command or first telemetry)
   ReferenceState hold_;
   double t_ref_s_ = 0.0;      // time the reference was composed for
-  Eigen::Vector3d integral_ = Eigen::Vector3d::Zero();  // of p_r - p, m s
+  Eigen::Vector3d integral_ = Eigen::Vector3d::Zero();  // Ki * integral of p_r - p, m/s^2
   Eigen::Vector3d released_ = Eigen::Vector3d::Zero();  // decaying offset after disable
   Eigen::Vector3d tip_body_ = Eigen::Vector3d::Zero();    // probe tip, body frame
   Eigen::Vector3d tip_offset_ = Eigen::Vector3d::Zero();  // tip tracking (tip_tracking)

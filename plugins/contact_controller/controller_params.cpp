@@ -61,6 +61,14 @@ ParamBindings<C> bindings(Mode mode) {
               "estimated push along the probe where the pivot compensation "
               "starts; full 1 N above (free flight: off)",
               0.0, 20.0)
+        .real("pivot_max_accel", [](C& c) -> auto& { return c.pivot.max_accel_mps2; }, 0.0,
+              "m/s^2", "bound on the pivot compensation's vertical acceleration (0 = none): an "
+              "inner loop later than the law assumes (+30-60 ms) gets the lift a half-period "
+              "late and the unbounded term kicks the pinned vehicle off the wall at touch-down "
+              "(robustness campaign at 0.5: 10 -> 29 of 200 measured, 45 -> 31 unsafe; nominal "
+              "estimated force std 0.155 -> 0.166 N, true unchanged; off by default while the "
+              "plant survey's small pipes still see a cage contact with it)",
+              0.0, 50.0)
         .real("pivot_release_slip", [](C& c) -> auto& { return c.pivot.release_slip_m; }, 0.015,
               "m",
               "the pivot compensation lets go for the rest of a press once "
@@ -88,12 +96,25 @@ ParamBindings<C> bindings(Mode mode) {
             "PD velocity gain Kv (diagonal), Eq. (5)", 0.0, 1e3)
       .vec3("robust_kp", [](C& c) -> auto& { return c.robust_kp; }, Eigen::Vector3d(6, 6, 12),
             "1/s^2",
-            "not in the paper: Kp of the robust fallback the safety supervisor switches to "
+            "not in the paper: Kp of the robust gains the runtime flies free flight on "
+            "(Approach, Hover, ReturnHome, Land) and the safety supervisor falls back to "
             "when the vehicle oscillates (crossover ~2.5 rad/s: stable with an inner loop down "
             "to 9 rad/s and 60 ms of extra latency, the robustness envelope's corner)",
             0.0, 1e4)
       .vec3("robust_kv", [](C& c) -> auto& { return c.robust_kv; }, Eigen::Vector3d(3, 3, 5.5),
-            "1/s", "not in the paper: Kv of that fallback", 0.0, 1e3)
+            "1/s", "not in the paper: Kv of the robust gains", 0.0, 1e3)
+      .flag("transit_robust_gains", &C::transit_robust_gains, false,
+            "not in the paper (off: Table I throughout): fly the robust gains in free flight "
+            "(Approach, Hover, ReturnHome, Land) and Table I's at the surface; the runtime then "
+            "watches Table I's first free flight (PrepareContact, MoveForward 5 cm off) for the "
+            "ringing of a too-slow or late inner loop and keeps the robust gains if it rings "
+            "(robustness campaign with pivot_max_accel 0.5: 29 -> 56 of 200 measured; off by "
+            "default while the plant survey's small pipes still see a cage contact with it)")
+      .vec3("robust_ki", [](C& c) -> auto& { return c.robust_ki; }, Eigen::Vector3d(2, 2, 4),
+            "1/s^3",
+            "not in the paper: Ki of the robust gains (frozen in contact): with the lower Kp the "
+            "force estimate's bias (~0.6 N) would leave a steady offset of bias / (m Kp), 4 cm",
+            0.0, 1e3)
       .vec3("ki", [](C& c) -> auto& { return c.pd.ki; }, Eigen::Vector3d::Zero(), "1/s^3",
             "integral gain on p_r - p (not in the paper, 0 = Eq. 5 exactly); "
             "removes the tracking error an imperfect inner loop leaves in "

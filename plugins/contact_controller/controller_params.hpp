@@ -29,7 +29,9 @@ struct ControllerParams {
   bool force_feedback = true;       ///< the -f_hat/m term of Eq. (5)
   bool bias_feedforward = false;
   Eigen::Vector3d robust_kp = Eigen::Vector3d(6, 6, 12);   ///< setRobustMode gains
-  Eigen::Vector3d robust_kv = Eigen::Vector3d(3, 3, 5.5);    ///< keep compensating the Prepare Contact bias (not in the paper)
+  Eigen::Vector3d robust_kv = Eigen::Vector3d(3, 3, 5.5);
+  Eigen::Vector3d robust_ki = Eigen::Vector3d(2, 2, 4);
+  bool transit_robust_gains = false;  ///< fly the robust gains between surfaces    ///< keep compensating the Prepare Contact bias (not in the paper)
   bool admittance_accel_feedforward = false;  ///< add the filter's acceleration to a_r
   bool admittance_rate_feedforward = true;    ///< add the filter's velocity to v_r
   double admittance_release_tau_s = 1.0;      ///< offset decay after disabling

@@ -85,7 +85,8 @@ Eigen::Vector3d PivotCompensator::update(const Eigen::Matrix3d& attitude,
     if ((d - u.dot(d) * u).norm() > cfg_.release_slip_m) pinned_ = false;
   }
   engagement_ = pinned_ ? by_force : 0.0;
-  const double out = cfg_.gain * engagement_ * (a - a_lp_);
+  double out = cfg_.gain * engagement_ * (a - a_lp_);
+  if (cfg_.max_accel_mps2 > 0.0) out = std::clamp(out, -cfg_.max_accel_mps2, cfg_.max_accel_mps2);
   return std::isfinite(out) ? Eigen::Vector3d(0.0, 0.0, out) : Eigen::Vector3d::Zero();
 }
 

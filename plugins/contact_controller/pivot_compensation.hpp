@@ -49,6 +49,7 @@ struct PivotConfig {
   double engage_ramp_n = 1.0;        ///< full gain this much above it
   double release_slip_m = 0.015;     ///< off once the tip slid this far (until the push ends)
   double dt_s = 0.005;               ///< update period (the PD's)
+  double max_accel_mps2 = 0.0;       ///< bound on the output; 0 = none
 };
 
 class PivotCompensator {

@@ -51,6 +51,12 @@ class InteractionController : public Component {
   /// it on when the vehicle oscillates (and it stays on for the rest of the
   /// flight). Returns false if the controller has no such mode (the default).
   virtual bool setRobustMode(bool /*on*/) { return false; }
+  /// The runtime says when the vehicle flies free between surfaces (Approach,
+  /// Hover, ReturnHome, Land, Idle: on) and when it works at one
+  /// (PrepareContact to Detach: off). A controller may fly its robust gains in
+  /// transit; returns true if it does (then the runtime checks, on the first
+  /// free flight on the contact gains, that they do not ring). Default: no.
+  virtual bool setTransitMode(bool /*on*/) { return false; }
 
   /// Loops. Each <= 20 us, no allocation, never throws.
   virtual void updateEstimator(const Telemetry& tel) = 0;

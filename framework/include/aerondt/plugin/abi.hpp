@@ -22,7 +22,7 @@ class Registry;
 /// (or a type an interface passes). 4: outcomes are aerondt::Status / Result<T>
 /// (core/status.hpp) in every interface. 5: InteractionController::setRobustMode. 6: Telemetry::range
 /// (RangeFrame), VehicleInfo::range_zones/range_max_m,
-/// MissionContext::refineTarget.
+/// MissionContext::refineTarget, InteractionController::setTransitMode.
 #define AERONDT_PLUGIN_ABI_VERSION 6u
 #define AERONDT_PLUGIN_ENTRY_SYMBOL "aerondt_plugin_entry"
 

@@ -110,10 +110,17 @@ struct VehicleRuntime::Impl {
 
   // Safety supervisor (supervisor/response_table.hpp has the table).
   std::unique_ptr<supervisor::Supervisor> sup;
+  /// Gain check (issue 17): while Table I's gains fly free of the surface
+  /// (PrepareContact, MoveForward 5 cm off the surface; transit is on the robust
+  /// gains), the oscillation pattern is watched far below the safety threshold; a vehicle whose
+  /// position loop starts to ring on them (an inner loop slower or later
+  /// than the gains allow) keeps the robust gains for the rest of the flight.
+  std::unique_ptr<supervisor::OscillationDetector> gain_check;
   std::optional<supervisor::Fault> fault;     ///< detected, not yet acted upon
   std::optional<supervisor::Fault> in_step;   ///< aborted the running step; acted upon after its halt
   bool acting = false;                        ///< a response is being flown
-  bool robust_mode = false;                   ///< the controller flies its robust fallback
+  bool robust_mode = false;                   ///< the controller flies its robust fallback (latched by the supervisor)
+  bool transit_gains = false;                 ///< in transit (Approach, Hover, ReturnHome, Land, Idle)
   bool disarmed = false;                      ///< landed by a safe ending, motors off
   Status mission_stop;                        ///< not ok: the mission must end (no more steps)
   Status record_error;                        ///< not ok: a log could not be written
@@ -200,6 +207,8 @@ VehicleRuntime::VehicleRuntime(RuntimeConfig cfg, std::unique_ptr<Platform> plat
     ip->platform->command(ip->setpoint);
   });
   I.sup = std::make_unique<supervisor::Supervisor>(I.info);
+  I.gain_check = std::make_unique<supervisor::OscillationDetector>(
+      I.info.max_tilt_rad, supervisor::OscillationDetector::Thresholds::early());
   I.exec->add("supervisor", onGrid(base_hz, rates.control_hz), [this](double t) { superviseTick(t); });
   if (I.recorder) {
     I.exec->add("log", onGrid(base_hz, I.cfg.log_rate_hz), [this](double t) { logRow(t); });
@@ -349,7 +358,17 @@ StepResult VehicleRuntime::run(MissionStep& step, double timeout_s,
     step.halt(*this);
     event("state", "SafeStop");
     const double t0 = I.now();
-    while (I.now() - t0 < kFlyOut_s && !detail::arrived(*this, 0.1, 0.25)) advance();
+    // The back-off is the response's first rung: a fault detected on the way
+    // out (the release jolt reads as a collision) waits for it to end, it does
+    // not cut it short and land the vehicle with the probe on the wall; a
+    // fault that cannot be flown on (telemetry) still lands at once.
+    const bool was_acting = I.acting;
+    I.acting = aborted_by.has_value();
+    while (I.now() - t0 < kFlyOut_s && !detail::arrived(*this, 0.1, 0.25)) {
+      advance();
+      if (I.fault && supervisor::responseFor(I.fault->detector).first == supervisor::Rung::Land) break;
+    }
+    I.acting = was_acting;
     detail::holdHere(*this);
   }
   if (aborted_by) respond(*aborted_by);
@@ -487,6 +506,28 @@ void VehicleRuntime::superviseTick(double t) {
     s.target_normal = tg->normal;
   }
   if (auto f = I.sup->update(s); f && !I.fault) I.fault = std::move(f);
+  // Watched while Table I's gains fly free of the surface: holding at the
+  // standoff (PrepareContact) and moving in (MoveForward while the probe tip
+  // is more than 5 cm off the surface). In contact the touch-down and the press ring
+  // in ways that pass for growth (10 of 20 nominal runs tripped it there).
+  const Target* tg_now = I.supervisedTarget();
+  const bool clear_of_surface =
+      tg_now && detail::tipDistance(*tg_now, detail::tipFromPose(s.tel->pose, I.info)) > 0.05;
+  const bool free_on_table_gains =
+      I.state == InspectionState::PrepareContact ||
+      (I.state == InspectionState::MoveForward && clear_of_surface);
+  if (free_on_table_gains && !I.robust_mode && I.gain_check) {
+    if (auto f = I.gain_check->update(s)) {
+      I.robust_mode = I.controller->setRobustMode(true);
+      if (I.robust_mode) {
+        event("adaptation", "the position loop rings on Table I's gains (" + f->text() +
+                                "): the controller keeps its robust gains for the rest of the flight");
+        I.sup->reset();  // the detectors judge the new gains afresh (as after the supervisor's switch)
+      }
+    }
+  } else if (I.gain_check) {
+    I.gain_check->reset();
+  }
 }
 
 void VehicleRuntime::advance() {
@@ -633,6 +674,18 @@ void VehicleRuntime::eventUnguarded(const std::string& kind, const std::string& 
   if (kind == "state") {
     I.state = inspectionStateFromName(message);
     I.state_name = message;
+    // Transit on the robust gains (if the controller flies them: stable down
+    // to the envelope's slowest, latest inner loop), interaction on the
+    // contact gains: free flight does not need the stiff gains, and a vehicle
+    // they would shake then shakes near a wall only after the gain check.
+    const bool transit = I.state == InspectionState::Approach || I.state == InspectionState::Hover ||
+                         I.state == InspectionState::ReturnHome || I.state == InspectionState::Land ||
+                         I.state == InspectionState::Idle;
+    if (transit != I.transit_gains) {
+      I.transit_gains = transit;
+      const bool flies = I.controller->setTransitMode(transit);
+      if (!flies) I.gain_check.reset();  // Table I throughout: nothing to check
+    }
     // NDT flags in the log belong to the Measure state only.
     I.blackboard[bb::kNdtValid] = false;
     I.blackboard[bb::kNdtGoodStable] = false;

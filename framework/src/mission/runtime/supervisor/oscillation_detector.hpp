@@ -46,7 +46,28 @@ class OscillationDetector {
   static constexpr double kUnstableRateRadps = 2.5;
   static constexpr double kTiltMarginRad = 0.15;
 
+  /// What counts as a growing oscillation. The defaults are the safety
+  /// detector's; the runtime's gain check watches the same pattern much
+  /// earlier (Thresholds::early()).
+  struct Thresholds {
+    double hysteresis_radps = kHysteresisRadps;
+    double growing_rate_radps = kGrowingRateRadps;
+    int growing_half_cycles = kGrowingHalfCycles;
+    /// The early warning: half-cycles beyond 0.08 rad/s (4x the rate noise),
+    /// 3 growing in a row, the newest above 0.2 rad/s (3-4 deg of swing at
+    /// 0.7 Hz): the position loop has started to ring, long before the cage
+    /// is in danger.
+    static Thresholds early() {
+      Thresholds t;
+      t.hysteresis_radps = 0.08;
+      t.growing_rate_radps = 0.2;
+      t.growing_half_cycles = 3;
+      return t;
+    }
+  };
+
   explicit OscillationDetector(double max_tilt_rad = 0.6) : max_tilt_rad_(max_tilt_rad) {}
+  OscillationDetector(double max_tilt_rad, Thresholds th) : max_tilt_rad_(max_tilt_rad), th_(th) {}
   void reset() { axes_ = {}; }
 
   [[nodiscard]] std::optional<Fault> update(const Sample& s) {
@@ -67,7 +88,7 @@ class OscillationDetector {
                    s.t_s};
     }
     for (int a = 0; a < 2; ++a) {
-      if (auto f = axes_[static_cast<std::size_t>(a)].update(w[a], s.t_s, a == 0 ? "roll" : "pitch"))
+      if (auto f = axes_[static_cast<std::size_t>(a)].update(w[a], s.t_s, a == 0 ? "roll" : "pitch", th_))
         return f;
     }
     return std::nullopt;
@@ -81,8 +102,8 @@ class OscillationDetector {
     double last_peak = 0.0;
     int growing = 0;
 
-    std::optional<Fault> update(double r, double t, const char* name) {
-      const int side = r > kHysteresisRadps ? 1 : (r < -kHysteresisRadps ? -1 : 0);
+    std::optional<Fault> update(double r, double t, const char* name, const Thresholds& th) {
+      const int side = r > th.hysteresis_radps ? 1 : (r < -th.hysteresis_radps ? -1 : 0);
       if (sign == 0) {
         if (side != 0) {
           sign = side;
@@ -110,17 +131,18 @@ class OscillationDetector {
       sign = side;
       peak = std::abs(r);
       start_s = t;
-      if (growing >= kGrowingHalfCycles && closed > kGrowingRateRadps) {
+      if (growing >= th.growing_half_cycles && closed > th.growing_rate_radps) {
         return Fault{Detector::Oscillation,
                      fmt::format("growing oscillation: {} rate peaks grew {} half-cycles in a "
                                  "row to {:.2f} rad/s (> {:.2f} rad/s)",
-                                 name, growing, closed, kGrowingRateRadps),
+                                 name, growing, closed, th.growing_rate_radps),
                      t};
       }
       return std::nullopt;
     }
   };
   double max_tilt_rad_;
+  Thresholds th_;
   std::array<Axis, 2> axes_{};
 };
 
