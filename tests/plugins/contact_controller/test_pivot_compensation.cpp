@@ -98,6 +98,34 @@ TEST(PivotCompensation, EngagesWithThePushAlongTheProbe) {
   }
 }
 
+TEST(PivotCompensation, MaxAccelBoundsTheOutput) {
+  // A pitch-rate burst of 2 rad/s asks 0.27 * 2 * 0.8 * 14 * 2 = 12 m/s^2 of
+  // lift: bounded to max_accel_mps2 either way, untouched below it.
+  const Eigen::Vector3d cmd = thrustFor(0.0);
+  for (const double bound : {0.5, 2.0}) {
+    PivotConfig c = config();
+    c.max_accel_mps2 = bound;
+    PivotCompensator p;
+    p.configure(c);
+    (void)p.update(Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), cmd, kTip, 2.0, kAt);
+    const Eigen::Vector3d up =
+        p.update(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, -2.0, 0), cmd, kTip, 2.0, kAt);
+    EXPECT_DOUBLE_EQ(up.z(), bound);
+    const Eigen::Vector3d down =
+        p.update(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 2.0, 0), cmd, kTip, 2.0, kAt);
+    EXPECT_DOUBLE_EQ(down.z(), -bound);
+  }
+  PivotConfig c = config();
+  c.max_accel_mps2 = 2.0;
+  PivotCompensator p;
+  p.configure(c);
+  (void)p.update(Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), cmd, kTip, 2.0, kAt);
+  const Eigen::Vector3d small =
+      p.update(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0.2, 0), cmd, kTip, 2.0, kAt);
+  const double hp = std::exp(-2.0 * M_PI * 0.2 * 0.005);
+  EXPECT_NEAR(small.z(), -0.27 * 2.0 * 0.8 * 14.0 * 0.2 * hp, 1e-9);  // 1.2 m/s^2: not bounded
+}
+
 TEST(PivotCompensation, SteadyAttitudeErrorFadesWithTheHighPass) {
   // A steady error in contact is the inner loop's integral holding a steady
   // moment: the term passes its onset and forgets it with tau = 1/(2 pi f).

@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace aerondt::mission::detail {
@@ -27,7 +28,7 @@ void SurfaceSensing::add(const RangeFrame& frame, const Pose& pose, double max_r
     if (!std::isfinite(r) || r <= 0.0 || r > max_range_m) continue;
     const Eigen::Vector3d d = frame.direction_body[k];
     if (!d.allFinite() || !(d.norm() > 0.5)) continue;
-    points_.push_back(sensor_ + q * (d.normalized() * r));
+    points_.push_back({i, sensor_ + q * (d.normalized() * r)});
   }
 }
 
@@ -54,37 +55,70 @@ bool fitPlane(const std::vector<Eigen::Vector3d>& pts, double min_extent_m,
 SurfaceFit SurfaceSensing::fit(const Eigen::Vector3d& expected, double radius_m) const {
   SurfaceFit f;
   f.returns = static_cast<int>(points_.size());
+  // Zone means of the returns near the target (noise averaged over frames).
+  std::array<Eigen::Vector3d, RangeFrame::kMaxZones> sum;
+  std::array<int, RangeFrame::kMaxZones> count{};
+  sum.fill(Eigen::Vector3d::Zero());
+  for (const auto& r : points_) {
+    if ((r.p - expected).norm() > radius_m) continue;
+    sum[static_cast<std::size_t>(r.zone)] += r.p;
+    ++count[static_cast<std::size_t>(r.zone)];
+  }
+  std::vector<Eigen::Vector3d> means;
+  for (int z = 0; z < RangeFrame::kMaxZones; ++z) {
+    const auto k = static_cast<std::size_t>(z);
+    if (count[k] > 0) means.push_back(sum[k] / count[k]);
+  }
+  if (means.size() < 3) {
+    f.why = "too few zones with returns near the target (" + std::to_string(means.size()) + ")";
+    return f;
+  }
+  // Consensus: the plane through three zone means that most zone means lie on.
+  constexpr double kVoteM = 0.02, kKeepM = 0.03, kMinExtent = 0.03;
+  int best_votes = 0;
+  double best_err = 0.0;
+  Eigen::Vector3d best_n = Eigen::Vector3d::Zero(), best_c = Eigen::Vector3d::Zero();
+  const std::size_t m = means.size();
+  for (std::size_t a = 0; a < m; ++a) {
+    for (std::size_t b = a + 1; b < m; ++b) {
+      for (std::size_t c = b + 1; c < m; ++c) {
+        const Eigen::Vector3d nn = (means[b] - means[a]).cross(means[c] - means[a]);
+        if (!(nn.norm() > 1e-4)) continue;  // (nearly) collinear
+        const Eigen::Vector3d n = nn.normalized();
+        int votes = 0;
+        double err = 0.0;
+        for (const auto& p : means) {
+          const double d = std::abs((p - means[a]).dot(n));
+          if (d <= kVoteM) {
+            ++votes;
+            err += d;
+          }
+        }
+        if (votes > best_votes || (votes == best_votes && err < best_err)) {
+          best_votes = votes;
+          best_err = err;
+          best_n = n;
+          best_c = means[a];
+        }
+      }
+    }
+  }
+  if (best_votes < 3) {
+    f.why = "the returns near the target do not span a plane";
+    return f;
+  }
   std::vector<Eigen::Vector3d> in;
   in.reserve(points_.size());
-  for (const auto& p : points_) {
-    if ((p - expected).norm() <= radius_m) in.push_back(p);
+  for (const auto& r : points_) {
+    if ((r.p - expected).norm() <= radius_m && std::abs((r.p - best_c).dot(best_n)) <= kKeepM) {
+      in.push_back(r.p);
+    }
   }
   Eigen::Vector3d c, n;
   double rms = 0.0;
-  constexpr double kMinExtent = 0.03;  // the returns must span 3 cm (1 sigma) across
-  for (int pass = 0; pass < 3; ++pass) {
-    if (!fitPlane(in, kMinExtent, &c, &n, &rms)) {
-      f.why = in.size() < 3 ? "too few returns near the target (" + std::to_string(in.size()) + " of " +
-                                  std::to_string(points_.size()) + ")"
-                            : "the returns near the target do not span a plane";
-      return f;
-    }
-    if (pass == 2) break;
-    // Drop outliers beyond 3 robust sigmas (median absolute residual), but
-    // never inside 1 cm: sensor noise alone reaches that.
-    std::vector<double> res;
-    res.reserve(in.size());
-    for (const auto& p : in) res.push_back(std::abs((p - c).dot(n)));
-    std::vector<double> sorted = res;
-    std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
-    const double mad = sorted[sorted.size() / 2];
-    const double keep = std::max(0.01, 3.0 * 1.4826 * mad);
-    std::vector<Eigen::Vector3d> next;
-    next.reserve(in.size());
-    for (std::size_t i = 0; i < in.size(); ++i) {
-      if (res[i] <= keep) next.push_back(in[i]);
-    }
-    in.swap(next);
+  if (!fitPlane(in, kMinExtent, &c, &n, &rms)) {
+    f.why = "the returns near the target do not span a plane";
+    return f;
   }
   if ((sensor_ - c).dot(n) < 0.0) n = -n;  // outward: towards the sensor
   f.valid = true;

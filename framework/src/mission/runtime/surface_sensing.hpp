@@ -23,8 +23,10 @@ struct SurfaceFit {
   std::string why;  ///< why not valid
 };
 
-/// Collects range returns and fits the surface plane (least squares on the
-/// inliers, outliers beyond 3 robust sigmas (at least 1 cm) dropped twice).
+/// Collects range returns and fits the surface plane: a consensus over the
+/// zones (every three zone means propose a plane; the one most zones agree
+/// with within 2 cm wins: returns from a wall behind an edge are outvoted),
+/// then least squares on the returns within 3 cm of it.
 class SurfaceSensing {
  public:
   void reset();
@@ -39,7 +41,11 @@ class SurfaceSensing {
   [[nodiscard]] const Eigen::Vector3d& sensorPosition() const { return sensor_; }
 
  private:
-  std::vector<Eigen::Vector3d> points_;
+  struct Return {
+    int zone;
+    Eigen::Vector3d p;
+  };
+  std::vector<Return> points_;
   Eigen::Vector3d sensor_ = Eigen::Vector3d::Zero();
   double last_t_s_ = -1.0;
   int frames_ = 0;

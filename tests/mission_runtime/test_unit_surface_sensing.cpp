@@ -1,0 +1,102 @@
+// PrepareContact's surface fit (surface_sensing.hpp): a plane recovered from
+// noisy range returns within the noise's statistical bound, returns from
+// behind the target (a wall beyond a duct's edge) outvoted by the zones on
+// the face, and a fit refused when the returns do not span a plane.
+#include "surface_sensing.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace aerondt::mission::detail {
+namespace {
+
+/// A 4x4-zone frame from a sensor at `origin` (level, looking along +x) onto
+/// the plane n.(p - q) = 0, with Gaussian range noise; zones beyond `edge_y`
+/// see a wall `behind_m` farther instead.
+RangeFrame frameOnPlane(const Eigen::Vector3d& q, const Eigen::Vector3d& n, double noise_m,
+                        std::mt19937& rng, double edge_y = 1e9, double behind_m = 0.0) {
+  RangeFrame f;
+  f.t_s = 0.0;
+  f.zones = 16;
+  f.origin_body = Eigen::Vector3d::Zero();
+  std::normal_distribution<double> g(0.0, noise_m);
+  const double half = std::tan(22.5 * M_PI / 180.0);
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) {
+      const auto k = static_cast<std::size_t>(r * 4 + c);
+      const Eigen::Vector3d d =
+          Eigen::Vector3d(1.0, half * (2.0 * (c + 0.5) / 4 - 1.0), half * (2.0 * (r + 0.5) / 4 - 1.0))
+              .normalized();
+      f.direction_body[k] = d;
+      double t = n.dot(q) / n.dot(d);  // sensor at the origin
+      if ((t * d).y() > edge_y) t += behind_m / d.x();
+      f.range_m[k] = t + g(rng);
+    }
+  }
+  return f;
+}
+
+TEST(SurfaceSensing, RecoversATiltedPlaneWithinTheNoiseBound) {
+  std::mt19937 rng(5);
+  const Eigen::Vector3d n = Eigen::Vector3d(-1.0, 0.15, 0.1).normalized();  // ~10 deg off -x
+  const Eigen::Vector3d q(0.8, 0.0, 0.0);
+  SurfaceSensing s;
+  for (int k = 0; k < 60; ++k) {
+    RangeFrame f = frameOnPlane(q, n, 0.011, rng);  // VL53L5CX class at 0.8 m
+    f.t_s = k / 30.0;
+    s.add(f, Pose{}, 4.0);
+  }
+  EXPECT_EQ(s.frames(), 60);
+  const SurfaceFit fit = s.fit(q, 0.5);
+  ASSERT_TRUE(fit.valid) << fit.why;
+  // 960 returns over +-0.3 m: the normal's error ~ sigma / (sqrt(N) * spread)
+  // = 0.011 / (31 * 0.2) = 0.1 deg; the distance ~ sigma / sqrt(N) = 0.4 mm.
+  const double angle_deg = std::acos(std::clamp(fit.normal.dot(n), -1.0, 1.0)) * 180.0 / M_PI;
+  EXPECT_LT(angle_deg, 0.5);
+  EXPECT_LT(std::abs((fit.point - q).dot(n)), 0.002);
+  EXPECT_NEAR(fit.rms_m, 0.011, 0.002);
+  // Outward: towards the sensor at the origin.
+  EXPECT_GT(fit.normal.dot(-fit.point), 0.0);
+}
+
+TEST(SurfaceSensing, ReturnsFromBehindTheEdgeAreNotThePlane) {
+  std::mt19937 rng(6);
+  const Eigen::Vector3d n(-1.0, 0.0, 0.0);
+  const Eigen::Vector3d q(0.8, 0.0, 0.0);
+  SurfaceSensing s;
+  for (int k = 0; k < 30; ++k) {
+    // The duct face ends at y = 0.2: the outer zone column sees a wall 1 m behind.
+    RangeFrame f = frameOnPlane(q, n, 0.005, rng, 0.2, 1.0);
+    f.t_s = k / 30.0;
+    s.add(f, Pose{}, 4.0);
+  }
+  const SurfaceFit fit = s.fit(q, 2.0);  // radius wide enough to include the wall
+  ASSERT_TRUE(fit.valid) << fit.why;
+  EXPECT_LT(fit.inliers, fit.returns);
+  EXPECT_GT(fit.normal.dot(Eigen::Vector3d(-1, 0, 0)), std::cos(0.5 * M_PI / 180.0));
+  EXPECT_LT(std::abs(fit.point.x() - 0.8), 0.002);
+}
+
+TEST(SurfaceSensing, RefusesTooFewOrCollinearReturns) {
+  SurfaceSensing s;
+  EXPECT_FALSE(s.fit(Eigen::Vector3d(1, 0, 0), 1.0).valid);  // nothing yet
+  RangeFrame f;
+  f.t_s = 0.0;
+  f.zones = 3;
+  for (int i = 0; i < 3; ++i) {
+    f.direction_body[static_cast<std::size_t>(i)] = Eigen::Vector3d(1.0, 0.1 * (i - 1), 0.0).normalized();
+    f.range_m[static_cast<std::size_t>(i)] = 1.0;
+  }
+  s.add(f, Pose{}, 4.0);
+  const SurfaceFit fit = s.fit(Eigen::Vector3d(1, 0, 0), 1.0);
+  EXPECT_FALSE(fit.valid);  // three points on one line: no plane
+  EXPECT_FALSE(fit.why.empty());
+  // The same frame again (same time stamp) is not counted twice.
+  s.add(f, Pose{}, 4.0);
+  EXPECT_EQ(s.frames(), 1);
+}
+
+}  // namespace
+}  // namespace aerondt::mission::detail
