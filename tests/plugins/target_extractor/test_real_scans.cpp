@@ -183,7 +183,9 @@ TEST(RealScans, KinectFrameWithItsUpAxis) {
   EXPECT_GE(onWall(r, box, 0.06), box.at_least) << box.name;
   ASSERT_TRUE(r.rejected_by_reason.count("inclination"));
   for (const auto& q : r.rejected) {
-    if (q.reason == "inclination") EXPECT_GT(std::abs(q.normal.z()), 0.5);
+    if (q.reason == "inclination") {
+      EXPECT_GT(std::abs(q.normal.z()), 0.5);
+    }
   }
   // Unknown space taken as free (a user who knows the room is open around
   // the frame): every surface above gets targets; the run gives 17, 7, 1.
