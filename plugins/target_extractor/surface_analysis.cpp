@@ -3,6 +3,8 @@
 // only translation unit of the plugin that includes PCL headers.
 #include "surface_analysis.hpp"
 
+#include "aerondt/map/plane_fit.hpp"
+
 #include <octomap/OcTree.h>
 #include <pcl/console/print.h>
 #include <pcl/features/normal_3d_omp.h>
@@ -15,7 +17,6 @@
 #include <pcl/segmentation/region_growing.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
-#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <functional>
@@ -120,23 +121,15 @@ int freeSide(const octomap::OcTree& tree, const Eigen::Vector3d& p) {
 bool fitPlane(const std::vector<SurfacePoint>& pts, const std::vector<int>& idx,
               const Eigen::Vector3d& outward, Eigen::Vector3d& normal, double& offset,
               double& rms, double* spread) {
-  if (idx.size() < 3) return false;
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  for (int i : idx) c += pts[static_cast<std::size_t>(i)].position;
-  c /= static_cast<double>(idx.size());
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (int i : idx) {
-    const Eigen::Vector3d d = pts[static_cast<std::size_t>(i)].position - c;
-    cov += d * d.transpose();
-  }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov / static_cast<double>(idx.size()));
-  if (es.info() != Eigen::Success) return false;
-  if (spread) *spread = std::sqrt(std::max(0.0, es.eigenvalues()(1)));
-  if (!(es.eigenvalues()(1) > 1e-12)) return false;  // a line, not a plane
-  normal = es.eigenvectors().col(0).normalized();
+  const PlaneFit f = fitPlanePca(
+      idx.size(), [&](std::size_t k) -> const Eigen::Vector3d& { return pts[static_cast<std::size_t>(idx[k])].position; });
+  if (!f.ok) return false;
+  if (spread) *spread = f.spread_m();
+  if (!(f.eigenvalues(1) > 1e-12)) return false;  // a line, not a plane
+  normal = f.normal;
   if (normal.dot(outward) < 0) normal = -normal;
-  offset = normal.dot(c);
-  rms = std::sqrt(std::max(0.0, es.eigenvalues()(0)));
+  offset = normal.dot(f.centroid);
+  rms = f.rms_m();
   return normal.allFinite() && std::isfinite(offset);
 }
 
@@ -403,31 +396,25 @@ LocalFit SurfaceAnalysis::fitScan(const Eigen::Vector3d& p, double r, const Eige
     return f;
   }
   f.points = idx.size();
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  const auto point = [&](std::size_t k) -> Eigen::Vector3d {
+    return (*ix.raw)[static_cast<std::size_t>(idx[k])].getVector3fMap().cast<double>();
+  };
+  const PlaneFit pf = fitPlanePca(idx.size(), point);
+  if (!pf.ok || !(pf.eigenvalues(1) > 1e-12)) return f;
   double range = 0;
-  for (int i : idx) {
-    const Eigen::Vector3d q = (*ix.raw)[static_cast<std::size_t>(i)].getVector3fMap().cast<double>();
-    c += q;
-    const Eigen::Vector3f& o = ix.origins[ix.raw_origin.empty() ? 0 : ix.raw_origin[static_cast<std::size_t>(i)]];
-    range += (q - o.cast<double>()).norm();
+  for (std::size_t k = 0; k < idx.size(); ++k) {
+    const Eigen::Vector3f& o = ix.origins[ix.raw_origin.empty() ? 0 : ix.raw_origin[static_cast<std::size_t>(idx[k])]];
+    range += (point(k) - o.cast<double>()).norm();
   }
   const double n = static_cast<double>(idx.size());
-  c /= n;
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (int i : idx) {
-    const Eigen::Vector3d d = (*ix.raw)[static_cast<std::size_t>(i)].getVector3fMap().cast<double>() - c;
-    cov += d * d.transpose();
-  }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov / n);
-  if (es.info() != Eigen::Success || !(es.eigenvalues()(1) > 1e-12)) return f;
-  f.centroid = c;
-  f.normal = es.eigenvectors().col(0).normalized();
+  f.centroid = pf.centroid;
+  f.normal = pf.normal;
   if (f.normal.dot(outward) < 0) f.normal = -f.normal;
-  f.offset = f.normal.dot(c);
-  f.rms_m = std::sqrt(std::max(0.0, es.eigenvalues()(0)));
-  f.spread_m = std::sqrt(std::max(0.0, es.eigenvalues()(1)));
+  f.offset = f.normal.dot(pf.centroid);
+  f.rms_m = pf.rms_m();
+  f.spread_m = pf.spread_m();
   f.range_m = range / n;
-  f.variation = es.eigenvalues()(0) / std::max(1e-300, es.eigenvalues().sum());
+  f.variation = pf.eigenvalues(0) / std::max(1e-300, pf.eigenvalues.sum());
   f.ok = f.normal.allFinite() && std::isfinite(f.offset);
   return f;
 }

@@ -1,6 +1,6 @@
 #include "surface_sensing.hpp"
 
-#include <Eigen/Eigenvalues>
+#include "aerondt/map/plane_fit.hpp"
 
 #include <algorithm>
 #include <array>
@@ -30,26 +30,6 @@ void SurfaceSensing::add(const RangeFrame& frame, const Pose& pose, double max_r
     if (!d.allFinite() || !(d.norm() > 0.5)) continue;
     points_.push_back({i, sensor_ + q * (d.normalized() * r)});
   }
-}
-
-bool fitPlane(const std::vector<Eigen::Vector3d>& pts, double min_extent_m,
-              Eigen::Vector3d* centroid, Eigen::Vector3d* normal, double* rms_m) {
-  if (pts.size() < 3) return false;
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  for (const auto& p : pts) c += p;
-  c /= static_cast<double>(pts.size());
-  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-  for (const auto& p : pts) C += (p - c) * (p - c).transpose();
-  C /= static_cast<double>(pts.size());
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
-  if (es.info() != Eigen::Success) return false;
-  // Eigenvalues ascending: the smallest is the normal's, the middle one says
-  // whether the points span a plane at all (a line of returns does not).
-  if (!(std::sqrt(std::max(0.0, es.eigenvalues()(1))) >= min_extent_m)) return false;
-  *centroid = c;
-  *normal = es.eigenvectors().col(0).normalized();
-  *rms_m = std::sqrt(std::max(0.0, es.eigenvalues()(0)));
-  return true;
 }
 
 SurfaceFit SurfaceSensing::fit(const Eigen::Vector3d& expected, double radius_m) const {
@@ -114,17 +94,18 @@ SurfaceFit SurfaceSensing::fit(const Eigen::Vector3d& expected, double radius_m)
       in.push_back(r.p);
     }
   }
-  Eigen::Vector3d c, n;
-  double rms = 0.0;
-  if (!fitPlane(in, kMinExtent, &c, &n, &rms)) {
+  // The returns must span 3 cm (1 sigma) across: a line of them is no plane.
+  const PlaneFit pf = fitPlanePca(in.size(), [&](std::size_t k) -> const Eigen::Vector3d& { return in[k]; });
+  if (!pf.ok || !(pf.spread_m() >= kMinExtent)) {
     f.why = "the returns near the target do not span a plane";
     return f;
   }
-  if ((sensor_ - c).dot(n) < 0.0) n = -n;  // outward: towards the sensor
+  Eigen::Vector3d n = pf.normal;
+  if ((sensor_ - pf.centroid).dot(n) < 0.0) n = -n;  // outward: towards the sensor
   f.valid = true;
-  f.point = c;
+  f.point = pf.centroid;
   f.normal = n;
-  f.rms_m = rms;
+  f.rms_m = pf.rms_m();
   f.inliers = static_cast<int>(in.size());
   return f;
 }

@@ -38,7 +38,6 @@ class SurfaceSensing {
   /// planned target: returns from behind or beside the structure are not it).
   [[nodiscard]] SurfaceFit fit(const Eigen::Vector3d& expected, double radius_m) const;
   [[nodiscard]] int frames() const { return frames_; }
-  [[nodiscard]] const Eigen::Vector3d& sensorPosition() const { return sensor_; }
 
  private:
   struct Return {
@@ -50,10 +49,5 @@ class SurfaceSensing {
   double last_t_s_ = -1.0;
   int frames_ = 0;
 };
-
-/// Fits a plane to `pts` (PCA); false if fewer than 3 points or degenerate
-/// (the points span less than `min_extent_m` in the plane's second direction).
-bool fitPlane(const std::vector<Eigen::Vector3d>& pts, double min_extent_m,
-              Eigen::Vector3d* centroid, Eigen::Vector3d* normal, double* rms_m);
 
 }  // namespace aerondt::mission::detail
