@@ -12,6 +12,8 @@
 #include "aerondt/interfaces/mission_step.hpp"
 #include "aerondt/trajectory/reference.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <functional>
 #include <optional>
 #include <string>
@@ -152,5 +154,9 @@ inline constexpr const char* kBbContactForce = "contact.force_n";
 [[nodiscard]] std::optional<double> regulatedContactForceN(MissionContext& ctx);
 
 [[nodiscard]] constexpr double deg2rad(double d) { return d * 3.14159265358979323846 / 180.0; }
+/// Angle between two unit vectors, degrees.
+[[nodiscard]] inline double angleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::acos(std::clamp(a.dot(b), -1.0, 1.0)) * 180.0 / 3.14159265358979323846;
+}
 
 }  // namespace aerondt::mission::detail

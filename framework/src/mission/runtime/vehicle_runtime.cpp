@@ -433,7 +433,7 @@ bool VehicleRuntime::refineTarget(const Target& sensed) {
   const Eigen::Vector3d n0 = I.target->normal.normalized();
   const Eigen::Vector3d n1 = sensed.normal.normalized();
   const Eigen::Vector3d d = sensed.position - I.target->position;
-  const double angle_deg = std::acos(std::clamp(n0.dot(n1), -1.0, 1.0)) * 180.0 / M_PI;
+  const double angle_deg = detail::angleDeg(n0, n1);
   I.target->position = sensed.position;
   I.target->normal = n1;
   if (I.events) {
@@ -510,13 +510,13 @@ void VehicleRuntime::superviseTick(double t) {
   // standoff (PrepareContact) and moving in (MoveForward while the probe tip
   // is more than 5 cm off the surface). In contact the touch-down and the press ring
   // in ways that pass for growth (10 of 20 nominal runs tripped it there).
+  if (!I.gain_check || I.robust_mode) return;  // nothing to check (the default: Table I throughout)
   const Target* tg_now = I.supervisedTarget();
-  const bool clear_of_surface =
-      tg_now && detail::tipDistance(*tg_now, detail::tipFromPose(s.tel->pose, I.info)) > 0.05;
   const bool free_on_table_gains =
       I.state == InspectionState::PrepareContact ||
-      (I.state == InspectionState::MoveForward && clear_of_surface);
-  if (free_on_table_gains && !I.robust_mode && I.gain_check) {
+      (I.state == InspectionState::MoveForward && tg_now &&
+       detail::tipDistance(*tg_now, detail::tipFromPose(s.tel->pose, I.info)) > 0.05);
+  if (free_on_table_gains) {
     if (auto f = I.gain_check->update(s)) {
       I.robust_mode = I.controller->setRobustMode(true);
       if (I.robust_mode) {
@@ -525,7 +525,7 @@ void VehicleRuntime::superviseTick(double t) {
         I.sup->reset();  // the detectors judge the new gains afresh (as after the supervisor's switch)
       }
     }
-  } else if (I.gain_check) {
+  } else {
     I.gain_check->reset();
   }
 }

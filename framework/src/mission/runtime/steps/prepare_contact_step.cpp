@@ -109,7 +109,7 @@ class PrepareContact final : public StepBase {
     }
     const Eigen::Vector3d n0 = t.normal.normalized();
     const double along = (t.position - f.point).dot(f.normal);  // planned point above the plane
-    const double angle = std::acos(std::clamp(n0.dot(f.normal), -1.0, 1.0)) * 180.0 / M_PI;
+    const double angle = angleDeg(n0, f.normal);
     if (std::abs(along) > params().real("max_correction_m") ||
         angle > params().real("max_correction_deg")) {
       ctx.event("surface", fmt::format("the sensed surface is {:+.3f} m and {:.1f} deg off target {} (more than {} m / {} deg): not its surface, the target is kept as planned",
@@ -127,24 +127,25 @@ class PrepareContact final : public StepBase {
     // probe down: it meets a surface facing up by that much square; a surface
     // facing down is that much worse.
     const double pitch = pressPitchRad(regulatedContactForceN(ctx).value_or(2.0), ctx.vehicle()) * 180.0 / M_PI;
-    const double mis = std::abs(std::asin(std::clamp(f.normal.z(), -1.0, 1.0)) * 180.0 / M_PI - pitch);
-    const double planned_mis = std::abs(std::asin(std::clamp(n0.z(), -1.0, 1.0)) * 180.0 / M_PI - pitch);
+    const auto elevation_deg = [](const Eigen::Vector3d& n) {
+      return std::asin(std::clamp(n.z(), -1.0, 1.0)) * 180.0 / M_PI;
+    };
+    const double mis = std::abs(elevation_deg(f.normal) - pitch);
+    const double planned_mis = std::abs(elevation_deg(n0) - pitch);
     if (mis > std::max(params().real("max_misalignment_deg"), planned_mis + 1.0)) {
       return fmt::format("misaligned: the probe would meet the sensed surface {:.1f} deg off square (normal {:.1f} deg from horizontal, pressing pitch {:.1f} deg; the probe aligns within {} deg)",
-                         mis, std::asin(std::clamp(f.normal.z(), -1.0, 1.0)) * 180.0 / M_PI, pitch,
-                         params().real("max_misalignment_deg"));
+                         mis, elevation_deg(f.normal), pitch, params().real("max_misalignment_deg"));
     }
-    Target r = t;
-    r.position = t.position - along * f.normal;
-    r.normal = f.normal;
+    // A target moved along the sensed normal onto the sensed plane, facing it.
+    const auto onSurface = [&f](Target x) {
+      x.position -= (x.position - f.point).dot(f.normal) * f.normal;
+      x.normal = f.normal;
+      return x;
+    };
+    const Target r = onSurface(t);
     // The steps seat their copy of the target (StepBase); the context holds
     // the unseated one: refine that by the same correction.
-    if (const Target* plan = ctx.currentTarget()) {
-      Target c = *plan;
-      c.position = plan->position - (plan->position - f.point).dot(f.normal) * f.normal;
-      c.normal = f.normal;
-      ctx.refineTarget(c);
-    }
+    if (const Target* plan = ctx.currentTarget()) ctx.refineTarget(onSurface(*plan));
     ctx.event("surface", fmt::format("surface sensed near target {}: {} of {} returns on a plane (rms {:.4f} m), {:+.3f} m along the normal, normal {:.1f} deg off the plan",
                                      t.id, f.inliers, f.returns, f.rms_m, -along, angle));
     // Re-align: face the sensed surface at the distance the tip has now.
