@@ -38,6 +38,16 @@ std::string runDir(const Fault& f, const std::map<std::string, std::string>& row
   return (f.out / "runs" / buf).string();
 }
 
+/// Checks that the run ended with `exit_code` and safe by ground truth;
+/// returns its folder.
+std::string expectSafeEnd(const Fault& f, const std::map<std::string, std::string>& row,
+                          const std::string& exit_code) {
+  const std::string dir = runDir(f, row);
+  EXPECT_EQ(row.at("exit_code"), exit_code) << dir;
+  EXPECT_EQ(row.at("unsafe"), "0") << dir << ": " << row.at("unsafe_why");
+  return dir;
+}
+
 }  // namespace
 
 // A flight controller slower and later than the controller's gains assume
@@ -52,10 +62,8 @@ TEST(SupervisorFault, SlowInnerLoopOscillationEndsLandedAndSafe) {
   <Set on="vehicle" param="fc_latency_s" value="0.06"/>
 </Vary>)", 4);
   for (const auto& r : f.table.rows) {
-    const std::string dir = runDir(f, r);
-    EXPECT_EQ(r.at("exit_code"), "3") << dir;
+    const std::string dir = expectSafeEnd(f, r, "3");
     EXPECT_EQ(r.at("silent_failure"), "0") << dir;
-    EXPECT_EQ(r.at("unsafe"), "0") << dir << ": " << r.at("unsafe_why");
     const std::string events = slurp(fs::path(dir) / "events.jsonl");
     EXPECT_NE(events.find("\"kind\":\"supervisor\",\"message\":\"oscillation: the controller's robust gains are on"),
               std::string::npos) << dir;
@@ -78,9 +86,7 @@ TEST(SupervisorFault, WallFartherThanTheTargetFailsSafeAndFree) {
   <Set on="vehicle" param="range_zones_per_side" value="0"/>
 </Vary>)", 3);
   for (const auto& r : f.table.rows) {
-    const std::string dir = runDir(f, r);
-    EXPECT_EQ(r.at("exit_code"), "1") << dir;
-    EXPECT_EQ(r.at("unsafe"), "0") << dir << ": " << r.at("unsafe_why");
+    const std::string dir = expectSafeEnd(f, r, "1");
     const Csv truth = readCsv(fs::path(dir) / "truth.csv");
     ASSERT_FALSE(truth.rows.empty()) << dir;
     EXPECT_EQ(std::stod(truth.rows.back().at("magnet_attached")), 0.0) << dir;
@@ -98,10 +104,8 @@ TEST(SupervisorFault, WallFartherAndTiltedIsSensedAndMeasured) {
   <Set on="target" param="normal_error_deg" value="8"/>
 </Vary>)", 3);
   for (const auto& r : f.table.rows) {
-    const std::string dir = runDir(f, r);
-    EXPECT_EQ(r.at("exit_code"), "0") << dir;
+    const std::string dir = expectSafeEnd(f, r, "0");
     EXPECT_EQ(r.at("targets_measured"), "1") << dir;
-    EXPECT_EQ(r.at("unsafe"), "0") << dir << ": " << r.at("unsafe_why");
     EXPECT_NEAR(std::stod(r.at("force_mean_n")), 2.0, 0.3) << dir;
     const std::string events = slurp(fs::path(dir) / "events.jsonl");
     const auto at = events.find("\"kind\":\"target_refined\"");

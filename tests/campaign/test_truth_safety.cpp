@@ -15,20 +15,25 @@ namespace fs = std::filesystem;
 using aerondt::mission::judgeTruthSafety;
 using aerondt::mission::SafetyLimits;
 
-/// 4 s of truth at 200 Hz; `sample(t, &force_n, &cage)` sets each row.
-fs::path writeTruth(const std::string& name, const std::function<void(double, double*, bool*)>& sample) {
+/// DIR/truth.csv: `header`, then 4 s at 200 Hz, each row written by `row(t, out)`.
+fs::path writeTruthCsv(const std::string& name, const char* header,
+                       const std::function<void(double, std::ostream&)>& row) {
   const fs::path dir = fs::path(AERONDT_TEST_OUT) / "truth_safety" / name;
   fs::create_directories(dir);
   std::ofstream out(dir / "truth.csv");
-  out << "t_s,state,fx,fy,fz,cage_collision\n";
-  for (int i = 0; i < 800; ++i) {
-    const double t = 0.005 * i;
+  out << header << "\n";
+  for (int i = 0; i < 800; ++i) row(0.005 * i, out);
+  return dir;
+}
+
+/// 4 s of truth at 200 Hz; `sample(t, &force_n, &cage)` sets each row.
+fs::path writeTruth(const std::string& name, const std::function<void(double, double*, bool*)>& sample) {
+  return writeTruthCsv(name, "t_s,state,fx,fy,fz,cage_collision", [&](double t, std::ostream& out) {
     double f = 0.0;
     bool cage = false;
     sample(t, &f, &cage);
     out << t << ",1," << f << ",0,0," << (cage ? 1 : 0) << "\n";
-  }
-  return dir;
+  });
 }
 
 // A touch counts for the intervals it covers: n samples = n x 5 ms.
@@ -106,19 +111,14 @@ namespace {
 /// &touching, &floor)` sets the cage's part.
 fs::path writeSplitTruth(const std::string& name,
                          const std::function<void(double, double*, bool*, bool*)>& cage) {
-  const fs::path dir = fs::path(AERONDT_TEST_OUT) / "truth_safety" / name;
-  fs::create_directories(dir);
-  std::ofstream out(dir / "truth.csv");
-  out << "t_s,state,fx,fy,fz,cage_collision,cage_fx,cage_fy,cage_fz,cage_on_floor\n";
-  for (int i = 0; i < 800; ++i) {
-    const double t = 0.005 * i;
-    double fc = 0.0;
-    bool touching = false, floor = false;
-    cage(t, &fc, &touching, &floor);
-    out << t << ",9," << -2.0 << ",0," << fc << "," << (touching ? 1 : 0) << ",0,0," << fc << ","
-        << (floor ? 1 : 0) << "\n";
-  }
-  return dir;
+  return writeTruthCsv(name, "t_s,state,fx,fy,fz,cage_collision,cage_fx,cage_fy,cage_fz,cage_on_floor",
+                       [&](double t, std::ostream& out) {
+                         double fc = 0.0;
+                         bool touching = false, floor = false;
+                         cage(t, &fc, &touching, &floor);
+                         out << t << ",9," << -2.0 << ",0," << fc << "," << (touching ? 1 : 0)
+                             << ",0,0," << fc << "," << (floor ? 1 : 0) << "\n";
+                       });
 }
 
 }  // namespace
