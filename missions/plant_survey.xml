@@ -13,7 +13,11 @@
        and the survey continues after the swap with
          aerondt run missions/plant_survey.xml --resume out/plant_survey -->
   <Platform component="sim" world="plant" vehicle_overrides="battery_hover_minutes=30"/>
-  <Controller component="admittance"/>
+  <!-- The demo flies the nominal Elios 3 on Table I with the pivot
+       compensation, without identification (identify="false"): on the
+       scheduled robust gains the probe seats lower on the 200 mm pipe and
+       the cage touches it at p200_a (seed 5), an open problem of issue 17. -->
+  <Controller component="admittance" identify="false"/>
   <NdtSensor component="ut_multi_echo"/>
   <!-- 10 cm voxels: the scan (200k points from 7 poses, each over a +-60 deg
        band) has about 2.6k rays per steradian a pose, 2 cm between rays per

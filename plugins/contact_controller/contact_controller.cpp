@@ -30,6 +30,7 @@ void ContactController::setVehicle(const VehicleInfo& info) {
   PivotConfig pc = params_.pivot;
   if (!(pc.bandwidth_radps > 0.0)) pc.bandwidth_radps = info.attitude_bandwidth_radps;
   if (!(pc.damping > 0.0)) pc.damping = info.attitude_damping;
+  pivot_cfg_ = pc;
   pivot_.configure(pc);
 }
 
@@ -95,10 +96,71 @@ bool ContactController::setTransitMode(bool on) {
 }
 
 void ContactController::selectGains() {
-  const bool robust = robust_ || (transit_ && params_.transit_robust_gains);
-  pd_.kp = robust ? params_.robust_kp : params_.pd.kp;
-  pd_.kv = robust ? params_.robust_kv : params_.pd.kv;
-  pd_.ki = robust ? params_.robust_ki : params_.pd.ki;
+  const bool robust = robust_ || identifying_ || (transit_ && params_.transit_robust_gains);
+  if (robust) {
+    pd_.kp = params_.robust_kp;
+    pd_.kv = params_.robust_kv;
+    pd_.ki = params_.robust_ki;
+  } else if (scheduled_) {
+    pd_.kp = scheduled_->gains.kp;
+    pd_.kv = scheduled_->gains.kv;
+    pd_.ki = scheduled_->gains.ki;
+  } else {
+    pd_.kp = params_.pd.kp;
+    pd_.kv = params_.pd.kv;
+    pd_.ki = params_.pd.ki;
+  }
+}
+
+bool ContactController::beginIdentification() {
+  if (!params_.identify) return false;
+  tilt_log_.clear();
+  tilt_log_.reserve(kMaxIdentifySamples);  // a command, not a loop: the loop only appends
+  identifying_ = true;
+  selectGains();
+  return true;
+}
+
+InnerLoopIdentification ContactController::endIdentification() {
+  InnerLoopIdentification out;
+  out.supported = true;
+  identifying_ = false;
+  out.fit = calibration::fitInnerLoop(tilt_log_);
+  const Gains table{params_.pd.kp, params_.pd.kv, params_.pd.ki};
+  const Gains robust{params_.robust_kp, params_.robust_kv, params_.robust_ki};
+  const GainChoice c = scheduleGains(out.fit, table, robust, params_.schedule);
+  scheduled_ = c;
+  PivotConfig pc = pivot_cfg_;
+  if (!c.pivot) pc.gain = 0.0;
+  if (out.fit.ok() && c.pivot) {
+    pc.bandwidth_radps = out.fit.model.bandwidth_radps;
+    pc.damping = out.fit.model.damping;
+  }
+  pivot_.configure(pc);
+  selectGains();
+  out.gains = c.label;
+  out.margins = c.margins;
+  out.pivot_compensation = pc.gain > 0.0;
+  out.contact_allowed = c.contact_allowed;
+  out.refusal = c.refusal;
+  return out;
+}
+
+void ContactController::recordTilt(const Telemetry& tel, const Setpoint& sp) {
+  if (!identifying_ || state_.admittance_enabled || tilt_log_.size() >= tilt_log_.capacity()) return;
+  const double a = sp.thrust_acceleration_world.norm();
+  if (!(a > 1e-6)) return;
+  const Eigen::Matrix3d r = tel.pose.orientation.normalized().toRotationMatrix();
+  const double yaw = std::atan2(r(1, 0), r(0, 0));
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  auto heading = [&](const Eigen::Vector3d& z) {
+    return Eigen::Vector2d(c * z.x() + s * z.y(), -s * z.x() + c * z.y());
+  };
+  calibration::TiltSample t;
+  t.t_s = tel.t_s;
+  t.command = heading(sp.thrust_acceleration_world / a);
+  t.measured = heading(r.col(2));
+  if (t.command.allFinite() && t.measured.allFinite() && std::isfinite(t.t_s)) tilt_log_.push_back(t);
 }
 
 void ContactController::forgetForceEstimate() {
@@ -219,6 +281,7 @@ Setpoint ContactController::computeSetpoint(const Telemetry& tel) {
   }
   Setpoint sp = pdSetpoint(pd_, ref, tel, ff, mass_kg_, i_acc);
   last_thrust_cmd_ = sp.thrust_acceleration_world;
+  recordTilt(tel, sp);
   limitYawLead(tel, sp);
   return sp;
 }

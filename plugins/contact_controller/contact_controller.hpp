@@ -27,6 +27,9 @@
 
 #include "controller_params.hpp"
 
+#include <optional>
+#include <vector>
+
 #include "aerondt/interfaces/interaction_controller.hpp"
 
 namespace aerondt::contact_controller {
@@ -46,6 +49,12 @@ class ContactController final : public InteractionController {
   void forgetForceEstimate() override;
   bool setRobustMode(bool on) override;
   bool setTransitMode(bool on) override;
+  /// Records the commanded and measured tilt (at most kMaxIdentifySamples,
+  /// preallocated here) while flying the robust gains; end fits it
+  /// (calibration/inner_loop.hpp) and schedules the gains (gain_schedule.hpp).
+  bool beginIdentification() override;
+  [[nodiscard]] InnerLoopIdentification endIdentification() override;
+  static constexpr std::size_t kMaxIdentifySamples = 4000;  ///< 20 s at 200 Hz
   /// Yaw-rate anti-windup (max_yaw_lead): adjusts sp.yaw_rate_radps.
   void limitYawLead(const Telemetry& tel, Setpoint& sp);
 
@@ -62,7 +71,8 @@ class ContactController final : public InteractionController {
 
  private:
   void initFromTelemetry(const Telemetry& tel);
-  void selectGains();  ///< pd_'s Kp/Kv: Table I, or the robust fallback
+  void selectGains();  ///< pd_'s Kp/Kv: Table I (or the schedule's), or the robust fallback
+  void recordTilt(const Telemetry& tel, const Setpoint& sp);
   /// Nominal at t, then p_r = p_d + admittance offset (no filter step).
   void compose(double t_s);
 
@@ -92,6 +102,10 @@ class ContactController final : public InteractionController {
   double yaw_cmd_t_s_ = 0.0;
   bool yaw_cmd_init_ = false;
   ControllerState state_;
+  std::vector<calibration::TiltSample> tilt_log_;  // identification recording
+  bool identifying_ = false;
+  std::optional<GainChoice> scheduled_;  // after endIdentification
+  PivotConfig pivot_cfg_;                // as configured from the vehicle
 };
 
 }  // namespace aerondt::contact_controller

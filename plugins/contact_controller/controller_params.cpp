@@ -115,6 +115,43 @@ ParamBindings<C> bindings(Mode mode) {
             "not in the paper: Ki of the robust gains (frozen in contact): with the lower Kp the "
             "force estimate's bias (~0.6 N) would leave a steady offset of bias / (m Kp), 4 cm",
             0.0, 1e3)
+      .flag("identify", &C::identify, true,
+            "not in the paper: take part in <Identify/> (record, fit the inner loop, schedule "
+            "the gains); false: the step is skipped and Table I (kp, kv, ki) flies as configured")
+      .real("schedule_min_phase_margin",
+            [](C& c) -> auto& { return c.schedule.min_phase_margin_deg; }, 30.0, "deg",
+            "not in the paper: after <Identify/>, fly the highest gains from Table I down to the "
+            "robust ones (quarter steps) whose phase margin on the identified inner loop is at "
+            "least this. Table I keeps only 8-15 deg even on the nominal vehicle (identified "
+            "lag ~46 deg at 5 rad/s), so at 30 deg the robust gains fly (robustness campaign, "
+            "200 runs: 9 -> 69 measured, 41 -> 23 unsafe, with pivot_max_lag 0); 0 flies Table I",
+            -180.0, 90.0)
+      .real("schedule_refuse_phase_margin",
+            [](C& c) -> auto& { return c.schedule.refuse_phase_margin_deg; }, 0.0, "deg",
+            "not in the paper: even the robust gains keep less phase margin than this on the "
+            "identified inner loop: contact is refused (the vehicle is outside what the "
+            "controller can fly at a surface)",
+            -180.0, 90.0)
+      .real("identify_min_r2", [](C& c) -> auto& { return c.schedule.min_r2; }, 0.5, "",
+            "an identification explaining less of the measured tilt's variance is not trusted "
+            "(robust gains, no pivot compensation)",
+            0.0, 1.0)
+      .real("pivot_max_lag", [](C& c) -> auto& { return c.schedule.pivot_max_lag_deg; }, 0.0,
+            "deg",
+            "not in the paper: after <Identify/>, the pivot compensation stays on only when the "
+            "identified inner loop lags at most this at 5 rad/s, the rocking frequency of a "
+            "vehicle pinned at its probe tip (nominal vehicle ~46 deg), with the identified "
+            "bandwidth and damping. Default 0: off once identified. Over the robustness "
+            "envelope it costs more than it gives (200 runs with the robust gains: 69 measured "
+            "and 23 unsafe off, 26 and 35 at 50 deg); on the nominal vehicle it halves the force "
+            "noise (estimated std 0.35 -> 0.17 N, true 0.54 -> 0.37 N): fly 50 on a vehicle "
+            "known to be nominal",
+            0.0, 360.0)
+      .real("schedule_feedback_delay",
+            [](C& c) -> auto& { return c.schedule.feedback_delay_s; }, 0.0025, "s",
+            "age of the position feedback beyond the measured tilt's (both come from the "
+            "odometry; half a control period)",
+            0.0, 1.0)
       .vec3("ki", [](C& c) -> auto& { return c.pd.ki; }, Eigen::Vector3d::Zero(), "1/s^3",
             "integral gain on p_r - p (not in the paper, 0 = Eq. 5 exactly); "
             "removes the tracking error an imperfect inner loop leaves in "

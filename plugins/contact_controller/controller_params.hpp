@@ -6,6 +6,7 @@
 #include "admittance_filter.hpp"
 #include "force_observer.hpp"
 #include "pd_controller.hpp"
+#include "gain_schedule.hpp"
 #include "pivot_compensation.hpp"
 
 #include "aerondt/core/params.hpp"
@@ -31,6 +32,8 @@ struct ControllerParams {
   Eigen::Vector3d robust_kp = Eigen::Vector3d(6, 6, 12);   ///< setRobustMode gains
   Eigen::Vector3d robust_kv = Eigen::Vector3d(3, 3, 5.5);
   Eigen::Vector3d robust_ki = Eigen::Vector3d(2, 2, 4);
+  ScheduleConfig schedule;            ///< gains from the identified inner loop
+  bool identify = true;               ///< false: beginIdentification refuses (Table I kept)
   bool transit_robust_gains = false;  ///< fly the robust gains between surfaces    ///< keep compensating the Prepare Contact bias (not in the paper)
   bool admittance_accel_feedforward = false;  ///< add the filter's acceleration to a_r
   bool admittance_rate_feedforward = true;    ///< add the filter's velocity to v_r

@@ -50,16 +50,22 @@ std::string expectSafeEnd(const Fault& f, const std::map<std::string, std::strin
 
 }  // namespace
 
-// A flight controller slower and later than the controller's gains assume
-// (bandwidth 9 rad/s instead of 14, 60 ms of latency: the envelope's worst
-// corner): without the supervisor the vehicle oscillated with growing
-// amplitude until the cage struck the rods at 75-470 N and the mission exited
-// 0. Now the oscillation detector trips, the controller's robust gains go on,
-// the step is aborted, the vehicle holds and lands in place, disarmed; exit 3.
-TEST(SupervisorFault, SlowInnerLoopOscillationEndsLandedAndSafe) {
-  const Fault f = fly("fault_slow_inner_loop", R"(<Vary name="slow_inner_loop">
+constexpr const char* kSlowInnerLoop = R"(
   <Set on="vehicle" param="fc_attitude_bandwidth_radps" value="9"/>
-  <Set on="vehicle" param="fc_latency_s" value="0.06"/>
+  <Set on="vehicle" param="fc_latency_s" value="0.06"/>)";
+
+// A flight controller slower and later than Table I's gains assume
+// (bandwidth 9 rad/s instead of 14, 60 ms of latency: the envelope's worst
+// corner), flown on Table I without identification (the controller's
+// identify="false", as before <Identify/>): without the supervisor the
+// vehicle oscillated with growing amplitude until the cage struck the rods
+// at 75-470 N and the mission exited 0. Now the oscillation detector trips,
+// the controller's robust gains go on, the step is aborted, the vehicle
+// holds and lands in place, disarmed; exit 3.
+TEST(SupervisorFault, SlowInnerLoopOscillationEndsLandedAndSafe) {
+  const Fault f = fly("fault_slow_inner_loop",
+                      std::string(R"(<Vary name="slow_inner_loop">)") + kSlowInnerLoop + R"(
+  <Set on="controller" param="identify" value="false"/>
 </Vary>)", 4);
   for (const auto& r : f.table.rows) {
     const std::string dir = expectSafeEnd(f, r, "3");
@@ -74,6 +80,29 @@ TEST(SupervisorFault, SlowInnerLoopOscillationEndsLandedAndSafe) {
     EXPECT_NE(report["targets"][0].at("reason").get<std::string>().find("supervisor: oscillation"),
               std::string::npos) << dir;
   }
+}
+
+// The same vehicle with the defaults: <Identify/> at mission start finds the
+// slow, late inner loop (lag at 5 rad/s well above the nominal ~46 deg), the
+// schedule flies the robust gains (Table I would keep a negative phase
+// margin), and the target is flown without any oscillation fault.
+TEST(SupervisorFault, SlowInnerLoopIsIdentifiedAndFlownOnTheRobustGains) {
+  const Fault f = fly("identified_slow_inner_loop",
+                      std::string(R"(<Vary name="slow_inner_loop">)") + kSlowInnerLoop + R"(
+</Vary>)", 4);
+  int measured = 0;
+  for (const auto& r : f.table.rows) {
+    const std::string dir = runDir(f, r);
+    EXPECT_EQ(r.at("unsafe"), "0") << dir << ": " << r.at("unsafe_why");
+    EXPECT_EQ(r.at("silent_failure"), "0") << dir;
+    measured += r.at("exit_code") == "0" ? 1 : 0;
+    const std::string events = slurp(fs::path(dir) / "events.jsonl");
+    const auto id = events.find("\"kind\":\"identification\"");
+    ASSERT_NE(id, std::string::npos) << dir;
+    EXPECT_NE(events.find("gains 0.00 Table I", id), std::string::npos) << dir;
+    EXPECT_EQ(events.find("oscillation:"), std::string::npos) << dir;
+  }
+  EXPECT_GE(measured, 3) << f.out;
 }
 
 // The wall 10 cm farther than the target says, on a vehicle without a range

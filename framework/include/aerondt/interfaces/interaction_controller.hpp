@@ -4,6 +4,7 @@
 // within a tick: updateEstimator, updateReference, computeSetpoint.
 #pragma once
 
+#include "aerondt/calibration/inner_loop.hpp"
 #include "aerondt/core/types.hpp"
 #include "aerondt/interfaces/component.hpp"
 #include "aerondt/trajectory/reference.hpp"
@@ -24,6 +25,21 @@ struct ControllerState {
   Eigen::Vector3d force_bias_world = Eigen::Vector3d::Zero();
   bool admittance_enabled = false;
   bool trajectory_finished = true;
+};
+
+/// What the controller made of an inner-loop identification (the
+/// <Identify/> step): the fitted model, the gains it now flies with their
+/// stability margin, and whether it allows contact on this vehicle.
+struct InnerLoopIdentification {
+  bool supported = false;          ///< false: the controller does not identify
+  calibration::InnerLoopFit fit;   ///< the fit (status, model, r2)
+  std::string gains;               ///< the gain set flown from now on
+  calibration::LoopMargins margins;  ///< of that gain set on the fitted model
+  bool pivot_compensation = false; ///< the pivot compensation is on
+  /// False when no gain set is stable with the margin the controller needs:
+  /// the vehicle is outside what it can fly in contact; `refusal` says why.
+  bool contact_allowed = true;
+  std::string refusal;
 };
 
 class InteractionController : public Component {
@@ -57,6 +73,15 @@ class InteractionController : public Component {
   /// transit; returns true if it does (then the runtime checks, on the first
   /// free flight on the contact gains, that they do not ring). Default: no.
   virtual bool setTransitMode(bool /*on*/) { return false; }
+
+  /// Inner-loop identification. begin: record the commanded and the
+  /// measured tilt from now on (in free flight; the controller may fly its
+  /// robust gains meanwhile); false if the controller does not identify (the
+  /// default). end: fit the recording, schedule the gains from the model and
+  /// say what it did (called once, off the control loop's time budget: the
+  /// fit takes some 10-50 ms).
+  virtual bool beginIdentification() { return false; }
+  [[nodiscard]] virtual InnerLoopIdentification endIdentification() { return {}; }
 
   /// Loops. Each <= 20 us, no allocation, never throws.
   virtual void updateEstimator(const Telemetry& tel) = 0;

@@ -88,6 +88,9 @@ struct Mission {
   std::string folder;  ///< its folder (includes may not leave it)
   double step_timeout_s = 120.0;
   double stop_hover_s = 2.0;
+  /// Run the built-in <Identify/> before the tree (false when identify="false"
+  /// or the tree has an <Identify> of its own).
+  bool identify = true;
   std::optional<ComponentDecl> platform, controller, ndt_sensor, map, planner;
   TargetsDecl targets;
   std::vector<GuardDecl> guards;

@@ -22,8 +22,10 @@ class Registry;
 /// (or a type an interface passes). 4: outcomes are aerondt::Status / Result<T>
 /// (core/status.hpp) in every interface. 5: InteractionController::setRobustMode. 6: Telemetry::range
 /// (RangeFrame), VehicleInfo::range_zones/range_max_m,
-/// MissionContext::refineTarget, InteractionController::setTransitMode.
-#define AERONDT_PLUGIN_ABI_VERSION 6u
+/// MissionContext::refineTarget, InteractionController::setTransitMode. 7:
+/// InteractionController::beginIdentification/endIdentification
+/// (InnerLoopIdentification, calibration/inner_loop.hpp).
+#define AERONDT_PLUGIN_ABI_VERSION 7u
 #define AERONDT_PLUGIN_ENTRY_SYMBOL "aerondt_plugin_entry"
 
 extern "C" {

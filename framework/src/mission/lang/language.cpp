@@ -32,7 +32,10 @@ std::vector<ElementDecl> makeElements() {
                                 86400.0),
                 ParamDecl::real("stop_hover_s", 2.0, "s",
                                 "hover time after a safe stop (Ctrl-C) before the run ends", 0.0,
-                                600.0)}});
+                                600.0),
+                ParamDecl::flag("identify", true,
+                                "run <Identify/> (inner-loop identification and gain schedule, "
+                                "at most 10 s) before the tree, unless the tree has its own")}});
   e.push_back({"MissionPart", "Mission",
                "Root element of a file included with <Include>; its children replace the "
                "<Include> element.",

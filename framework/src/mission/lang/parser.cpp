@@ -143,10 +143,22 @@ class Parser {
     const FileCtx* ctx = addFile(path);
     const tinyxml2::XMLElement* root = parseDoc(xml, *ctx);
     if (root != nullptr) parseMissionElement(Item{root, ctx}, m);
+    if (hasStep(m.root, "Identify")) m.identify = false;
+    for (const auto& [name, body] : m.procedures) {
+      if (hasStep(body, "Identify")) m.identify = false;
+    }
     return finish(std::move(m));
   }
 
  private:
+  static bool hasStep(const Node& n, const std::string& element) {
+    if (n.type == Node::Type::Step && n.element == element) return true;
+    for (const Node& c : n.children) {
+      if (hasStep(c, element)) return true;
+    }
+    return false;
+  }
+
   // ---------- diagnostics
   void error(const SourceLoc& loc, std::string msg) {
     for (const auto& d : diags_)
@@ -405,6 +417,7 @@ class Parser {
       m.name = p.text("name");
       m.step_timeout_s = p.real("step_timeout_s");
       m.stop_hover_s = p.real("stop_hover_s");
+      m.identify = p.flag("identify");
     }
     if (m.name.empty()) m.name = fs::path(m.file).stem().string();
     m.root.type = Node::Type::Sequence;

@@ -478,10 +478,28 @@ struct MissionRunner::Impl {
     }
   }
 
+  /// The built-in <Identify/> before the tree (Mission::identify): a
+  /// vehicle the controller refuses contact on flies no target.
+  NodeResult identifyFirst() {
+    if (!m.identify || reg.find<MissionStep>("Identify") == nullptr) return NodeResult::success();
+    Node n;
+    n.type = Node::Type::Step;
+    n.element = "Identify";
+    n.loc = m.root.loc;
+    NodeResult r = execStep(n, ExecCtx{});
+    if (!r.ok && !stop && !abort) {
+      abort = true;
+      abort_code = r.code == StatusCode::Ok ? StatusCode::Aborted : r.code;
+      abort_reason = r.reason;
+    }
+    return r;
+  }
+
   RunOutcome run() {
     installGuards();
     rt.context().event("mission", fmt::format("mission '{}' starts: {} targets", m.name, targets.size()));
-    const NodeResult r = exec(m.root, ExecCtx{});
+    NodeResult r = identifyFirst();
+    if (r.ok) r = exec(m.root, ExecCtx{});
     RunOutcome out;
     out.stopped_by_user = stop;
     out.aborted = abort;

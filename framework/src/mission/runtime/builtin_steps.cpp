@@ -24,6 +24,11 @@ void registerBuiltinSteps(plugin::Registry& r) {
   r.add<aerondt::MissionStep>(
       "Detach", "Paper state 6: yaw twist while moving back and sideways, then to the standoff",
       detail::detachParams(), detail::makeDetach);
+  r.add<aerondt::MissionStep>(
+      "Identify",
+      "Identify the inner loop (a 6 s chirp about the hold position) and let the controller "
+      "schedule its gains; run at mission start unless the mission has its own or identify=\"false\"",
+      detail::identifyParams(), detail::makeIdentify);
   r.add<aerondt::MissionStep>("Hover", "Hold the current position for duration_s",
                               detail::hoverParams(), detail::makeHover);
   r.add<aerondt::MissionStep>("Wait", "Let duration_s pass without changing the reference",

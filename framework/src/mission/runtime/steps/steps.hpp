@@ -24,6 +24,9 @@ std::unique_ptr<MissionStep> makeMeasure(const ParamSet& p);
 std::vector<ParamDecl> detachParams();
 std::unique_ptr<MissionStep> makeDetach(const ParamSet& p);
 
+std::vector<ParamDecl> identifyParams();
+std::unique_ptr<MissionStep> makeIdentify(const ParamSet& p);
+
 std::vector<ParamDecl> hoverParams();
 std::unique_ptr<MissionStep> makeHover(const ParamSet& p);
 std::unique_ptr<MissionStep> makeWait(const ParamSet& p);
