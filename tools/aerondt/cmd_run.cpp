@@ -142,7 +142,8 @@ int runMission(const Options& o) {
   fs::create_directories(out);
 
   std::vector<ReportRow> previous;
-  if (!o.resume.empty()) {
+  // A folder left empty (killed before its first report commit) has nothing to resume.
+  if (!o.resume.empty() && !fs::is_empty(o.resume, ec)) {
     try {
       const SurveyReport prev = readReport(o.resume);
       // The same mission, and each target it measured where it was.
@@ -169,6 +170,17 @@ int runMission(const Options& o) {
     } catch (const ConfigError& e) {
       std::cerr << "aerondt run: --resume: " << e.what() << "\n";
       return kInvalidInput;
+    }
+  } else {
+    // The first commit, before anything flies: a folder killed at any
+    // instant from now on holds a report.json (of no target yet) to resume.
+    try {
+      SurveyReport empty;
+      empty.mission = m.name;
+      writeReport(out, empty);
+    } catch (const std::exception& e) {
+      std::cerr << "aerondt run: not flying, the report cannot be written: " << e.what() << "\n";
+      return kInternal;
     }
   }
   // A resumed run's logs go next to the first run's instead of replacing them.
@@ -240,6 +252,12 @@ int runMission(const Options& o) {
   if (outcome.stopped_by_user) return kUserStop;
   if (!report_error.empty()) {
     std::cerr << "aerondt run: the report could not be written: " << report_error << "\n";
+    return kInternal;
+  }
+  if (!flight.record.ok()) {
+    // The flight went on (logging never stops the controller); the record has a gap.
+    std::cerr << "aerondt run: a log could not be written, the record is incomplete: "
+              << flight.record.reason() << "\n";
     return kInternal;
   }
   if (outcome.aborted) {

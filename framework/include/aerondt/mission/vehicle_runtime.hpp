@@ -105,8 +105,8 @@ class VehicleRuntime : public MissionContext {
   /// on a planned path, or landed) and run() refuses every further step with
   /// this status (Aborted; Internal for a software fault).
   [[nodiscard]] Status missionStop() const;
-  /// Not ok once a log could not be written (full disk): logging stopped,
-  /// the flight went on.
+  /// Not ok once a log could not be written (full disk): the first failure.
+  /// That log stopped, the others and the flight went on.
   [[nodiscard]] Status recordError() const;
   /// The mission's MaxForce, for the supervisor's sustained-overforce detector.
   void setForceLimit(double force_n);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace aerondt::mission::detail {
 
@@ -51,7 +52,21 @@ FlightRecorder::FlightRecorder(const std::string& dir, bool with_truth)
   }
 }
 
+template <class F>
+void FlightRecorder::guarded(std::unique_ptr<FlightLog>& log, const char* name, F&& write) {
+  if (!log) return;
+  try {
+    write(*log);
+  } catch (const std::exception& e) {
+    if (error_.empty()) error_ = std::string(name) + ": " + e.what();
+    log.reset();  // closed; its destructor swallows a last failed flush
+  }
+}
+
+std::string FlightRecorder::takeError() { return std::exchange(error_, {}); }
+
 void FlightRecorder::flight(double t_s, const FlightSample& s) {
+  if (!flight_) return;
   std::size_t i = 0;
   const Telemetry& tel = *s.tel;
   const ControllerState& c = *s.ctrl;
@@ -76,7 +91,7 @@ void FlightRecorder::flight(double t_s, const FlightSample& s) {
   row_[i++] = s.ndt_good_stable ? 1.0 : 0.0;
   row_[i++] = s.ndt_thickness_mm;
   row_[i++] = tel.battery_fraction;
-  flight_->row(t_s, row_);
+  guarded(flight_, "flight.csv", [&](FlightLog& l) { l.row(t_s, row_); });
 }
 
 void FlightRecorder::truth(double t_s, int state, const GroundTruth& gt) {
@@ -94,12 +109,12 @@ void FlightRecorder::truth(double t_s, int state, const GroundTruth& gt) {
   put3(truth_row_, i, gt.probe_tip_world);
   put3(truth_row_, i, gt.cage_force_world_n);
   truth_row_[i++] = gt.cage_on_floor ? 1.0 : 0.0;
-  truth_->row(t_s, truth_row_);
+  guarded(truth_, "truth.csv", [&](FlightLog& l) { l.row(t_s, truth_row_); });
 }
 
 void FlightRecorder::flush() {
-  flight_->flush();
-  if (truth_) truth_->flush();
+  guarded(flight_, "flight.csv", [](FlightLog& l) { l.flush(); });
+  guarded(truth_, "truth.csv", [](FlightLog& l) { l.flush(); });
 }
 
 }  // namespace aerondt::mission::detail

@@ -29,6 +29,9 @@ struct FlightSample {
   double ndt_thickness_mm = 0.0;
 };
 
+/// A log that cannot be written stops on its own: the other goes on (a
+/// failed flight.csv keeps truth.csv, and the reverse). Never throws after
+/// construction; takeError() hands each failure over once.
 class FlightRecorder {
  public:
   /// Opens dir/flight.csv and, if `with_truth`, dir/truth.csv.
@@ -36,13 +39,19 @@ class FlightRecorder {
   void flight(double t_s, const FlightSample& s);
   void truth(double t_s, int state, const GroundTruth& gt);
   void flush();
+  /// The first failure not yet taken ("flight.csv: <why>"), or "".
+  [[nodiscard]] std::string takeError();
 
   [[nodiscard]] static std::vector<std::string> flightColumns();
   [[nodiscard]] static std::vector<std::string> truthColumns();
 
  private:
+  /// Runs `write` on `log` unless it failed before; a failure closes it.
+  template <class F> void guarded(std::unique_ptr<FlightLog>& log, const char* name, F&& write);
+
   std::unique_ptr<FlightLog> flight_;
   std::unique_ptr<FlightLog> truth_;
+  std::string error_;
   std::vector<double> row_;
   std::vector<double> truth_row_;
 };

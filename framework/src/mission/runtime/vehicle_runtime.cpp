@@ -54,6 +54,49 @@ constexpr double kStepRate_hz = 50.0;
 /// Bound on flying out a halted step's back-off (see step_base.cpp).
 constexpr double kFlyOut_s = 20.0;
 
+/// The back-off of a step halted (or stopped) with the probe on the wall is
+/// the detach twist: a swing of the body about the held tip. Once the probe
+/// has let go, the rest of the swing flown free carries the cage sideways
+/// about the tip (0.18 m for the paper's 36 deg: into the rods beside the
+/// duct, 9-14 N). So, as the Detach step does at the release: from rest where
+/// it is, straight out along the normal to the standoff. Let go: the tip 3 cm
+/// off where it sat and the force estimate under 1 N (Detach's
+/// release_distance_m and release_n).
+class ReleaseWatch {
+ public:
+  ReleaseWatch(MissionContext& ctx, const Target* t) : ctx_(ctx) {
+    if (t == nullptr) return;
+    const Eigen::Vector3d tip = detail::tipFromPose(ctx.telemetry().pose, ctx.vehicle());
+    if (detail::tipDistance(*t, tip) < 0.02) {  // pressed on it
+      target_ = *t;
+      sat_ = tip;
+    }
+  }
+  /// Call every tick of the back-off.
+  void update() {
+    if (!target_) return;
+    const Eigen::Vector3d n = target_->normal.normalized();
+    const Eigen::Vector3d tip = detail::tipFromPose(ctx_.telemetry().pose, ctx_.vehicle());
+    const ControllerState& c = ctx_.controller().state();
+    if (n.dot(tip - sat_) < 0.03 || c.force_estimate_world.norm() > 1.0) return;
+    const Target t = *target_;
+    target_.reset();
+    if (c.trajectory_finished) return;  // nothing left of the swing
+    ctx_.controller().forgetForceEstimate();
+    detail::holdAtOdometry(ctx_);
+    if (auto err = detail::flyBackoff(ctx_, t, 0.5, false)) {
+      ctx_.event("warning", "back-off after the release: " + *err);
+      return;
+    }
+    ctx_.event("released", "probe free during the back-off: straight out along the normal from here");
+  }
+
+ private:
+  MissionContext& ctx_;
+  std::optional<Target> target_;
+  Eigen::Vector3d sat_ = Eigen::Vector3d::Zero();
+};
+
 /// Rate on the base grid closest to `want_hz` (the executor needs exact dividers).
 double onGrid(double base_hz, double want_hz) {
   const double div = std::max(1.0, std::round(base_hz / std::max(want_hz, 1e-9)));
@@ -134,6 +177,28 @@ struct VehicleRuntime::Impl {
 
   [[nodiscard]] double now() const {
     return sim_clock ? sim_clock->now_s() : wall_clock->now_s();
+  }
+
+  /// A log that cannot be written never stops the flight: the first failure
+  /// is kept (exit code 4 at the end) and logging goes on where it can.
+  void recordFailure(const std::string& why) {
+    if (record_error.ok()) record_error = Status::ioError(why);
+  }
+  void writeEvent(const std::string& kind, const std::string& message, const std::string& extra = {}) {
+    if (!events) return;
+    try {
+      if (extra.empty()) events->write(now(), kind, message);
+      else events->writeJson(now(), kind, message, extra);
+    } catch (const std::exception& e) {
+      recordFailure(std::string("event log: ") + e.what());
+    }
+  }
+  /// Hands a failure of flight.csv or truth.csv over (the other log goes on).
+  void takeRecorderError() {
+    const std::string why = recorder->takeError();
+    if (why.empty()) return;
+    recordFailure(why);
+    writeEvent("warning", "logging stopped: " + why);
   }
 };
 
@@ -220,7 +285,7 @@ VehicleRuntime::VehicleRuntime(RuntimeConfig cfg, std::unique_ptr<Platform> plat
                        {"vehicle", I.info.name},
                        {"simulated", I.info.simulated},
                        {"order", I.exec->order()}};
-  if (I.events) I.events->writeJson(I.now(), "start", "runtime started", start.dump());
+  I.writeEvent("start", "runtime started", start.dump());
   resetHome();
 }
 
@@ -285,16 +350,8 @@ void VehicleRuntime::stepTick() {
 
 void VehicleRuntime::logRow(double t) {
   Impl& I = *impl_;
-  if (!I.record_error.ok()) return;  // logging stopped; the controller never does
-  try {
-    logRowUnguarded(t);
-  } catch (const std::exception& e) {
-    I.record_error = Status::ioError(std::string("flight log: ") + e.what());
-    try {
-      if (I.events) I.events->write(I.now(), "warning", "logging stopped: " + std::string(e.what()));
-    } catch (...) {
-    }
-  }
+  logRowUnguarded(t);  // the recorder never throws: a failed log stops alone
+  I.takeRecorderError();
 }
 
 void VehicleRuntime::logRowUnguarded(double t) {
@@ -355,6 +412,7 @@ StepResult VehicleRuntime::run(MissionStep& step, double timeout_s,
   const bool blind = aborted_by && supervisor::responseFor(aborted_by->detector).first ==
                                        supervisor::Rung::Land;
   if (I.halt_needed && !blind) {
+    ReleaseWatch release(*this, I.supervisedTarget());
     step.halt(*this);
     event("state", "SafeStop");
     const double t0 = I.now();
@@ -366,6 +424,7 @@ StepResult VehicleRuntime::run(MissionStep& step, double timeout_s,
     I.acting = aborted_by.has_value();
     while (I.now() - t0 < kFlyOut_s && !detail::arrived(*this, 0.1, 0.25)) {
       advance();
+      release.update();
       if (I.fault && supervisor::responseFor(I.fault->detector).first == supervisor::Rung::Land) break;
     }
     I.acting = was_acting;
@@ -379,12 +438,8 @@ StepResult VehicleRuntime::run(MissionStep& step, double timeout_s,
                        {"duration_s", I.now() - t_start}};
   if (!out.status.ok()) extra["code"] = toString(out.status.code());
   if (!reason.empty()) extra["reason"] = reason;
-  if (I.events) {
-    I.events->writeJson(I.now(), "step", name + (succeeded ? " succeeded" : " failed: " + reason),
-                        extra.dump());
-    if (out.state == StepState::Failure)
-      I.events->writeJson(I.now(), "failure", reason, extra.dump());
-  }
+  I.writeEvent("step", name + (succeeded ? " succeeded" : " failed: " + reason), extra.dump());
+  if (out.state == StepState::Failure) I.writeEvent("failure", reason, extra.dump());
   I.state = InspectionState::Idle;
   I.state_name = "Idle";
   flushLogs();
@@ -420,7 +475,7 @@ void VehicleRuntime::setCurrentTarget(const Target* t) {
                          {"id", I.target->id},
                          {"position", {p.x(), p.y(), p.z()}},
                          {"normal", {n.x(), n.y(), n.z()}}};
-    I.events->writeJson(I.now(), "target", "target " + I.target->id, extra.dump());
+    I.writeEvent("target", "target " + I.target->id, extra.dump());
   }
 }
 
@@ -444,10 +499,10 @@ bool VehicleRuntime::refineTarget(const Target& sensed) {
                          {"moved_along_normal_m", d.dot(n0)},
                          {"moved_m", d.norm()},
                          {"normal_change_deg", angle_deg}};
-    I.events->writeJson(I.now(), "target_refined",
-                        fmt::format("target {} refined from the range sensor: {:+.3f} m along the normal, normal {:.1f} deg off the plan",
-                                    I.target->id, d.dot(n0), angle_deg),
-                        extra.dump());
+    I.writeEvent("target_refined",
+                 fmt::format("target {} refined from the range sensor: {:+.3f} m along the normal, normal {:.1f} deg off the plan",
+                             I.target->id, d.dot(n0), angle_deg),
+                 extra.dump());
   }
   return true;
 }
@@ -462,6 +517,7 @@ TargetSummary VehicleRuntime::takeTargetSummary() {
 void VehicleRuntime::safeStop() {
   Impl& I = *impl_;
   event("state", "SafeStop");
+  ReleaseWatch release(*this, I.target ? &*I.target : nullptr);
   const ControllerState& c = I.controller->state();
   bool in_contact = c.admittance_enabled;
   if (I.target) {
@@ -479,7 +535,10 @@ void VehicleRuntime::safeStop() {
     detail::holdHere(*this);
   }
   const double t0 = I.now();
-  while (I.now() - t0 < kFlyOut_s && !detail::arrived(*this, 0.1, 0.25)) advance();
+  while (I.now() - t0 < kFlyOut_s && !detail::arrived(*this, 0.1, 0.25)) {
+    advance();
+    release.update();
+  }
   detail::holdHere(*this);
   I.state = InspectionState::Idle;
   I.state_name = "Idle";
@@ -616,12 +675,9 @@ void VehicleRuntime::setForceLimit(double force_n) {
 
 void VehicleRuntime::flushLogs() {
   Impl& I = *impl_;
-  if (!I.recorder || !I.record_error.ok()) return;
-  try {
-    I.recorder->flush();
-  } catch (const std::exception& e) {
-    I.record_error = Status::ioError(std::string("flight log: ") + e.what());
-  }
+  if (!I.recorder) return;
+  I.recorder->flush();
+  I.takeRecorderError();
 }
 
 const RuntimeConfig& VehicleRuntime::config() const { return impl_->cfg; }
@@ -653,19 +709,15 @@ void VehicleRuntime::reportMeasurement(const NdtMeasurement& m) {
                          {"quality", m.quality},
                          {"echo_count", m.echo_count},
                          {"target_index", I.target ? I.target_index : -1}};
-    I.events->writeJson(I.now(), "measurement",
-                        "thickness " + std::to_string(m.thickness_mm) + " mm", extra.dump());
+    I.writeEvent("measurement", "thickness " + std::to_string(m.thickness_mm) + " mm", extra.dump());
   }
 }
 
 void VehicleRuntime::event(const std::string& kind, const std::string& message) {
-  // A log that cannot be written never stops the flight: the first failure
-  // is kept (exit code 4 at the end) and logging goes on where it can.
   try {
     eventUnguarded(kind, message);
   } catch (const std::exception& e) {
-    if (impl_->record_error.ok())
-      impl_->record_error = Status::ioError(std::string("event log: ") + e.what());
+    impl_->recordFailure(std::string("event log: ") + e.what());
   }
 }
 
