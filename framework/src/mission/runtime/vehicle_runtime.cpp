@@ -382,11 +382,17 @@ StepResult VehicleRuntime::run(MissionStep& step, double timeout_s,
   I.result = StepResult::running();
   I.halt_needed = false;
   const double t_start = I.now();
+  bool started = true;
   try {
     step.start(*this);
   } catch (const std::exception& e) {
+    // A software fault like a throw from tick(); the step never ran, so its
+    // halt has nothing to undo: the runtime backs off itself (below).
     I.result =
         StepResult::failure(Status::internal(std::string("exception in start: ") + e.what()));
+    started = false;
+    I.in_step = supervisor::Fault{supervisor::Detector::Software,
+                                  std::string("step threw in start: ") + e.what(), I.now()};
   }
   const std::string name = I.state_name;
   const double t_end = timeout_s > 0.0 ? t_start + timeout_s : std::numeric_limits<double>::infinity();
@@ -429,6 +435,8 @@ StepResult VehicleRuntime::run(MissionStep& step, double timeout_s,
     }
     I.acting = was_acting;
     detail::holdHere(*this);
+  } else if (!started) {
+    safeStop();  // off the wall if the probe is on it (before that step had pressed: a hold)
   }
   if (aborted_by) respond(*aborted_by);
   const bool succeeded = out.state == StepState::Success;
