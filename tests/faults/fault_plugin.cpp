@@ -18,6 +18,8 @@
 //   faulty_admittance  the admittance controller; computeSetpoint throws
 //                      `throws` times once the force estimate has been above
 //                      `force_n` for `after_s` (pressed on the wall)
+//   <ThrowOnStart/>    a mission step whose start() throws (placed after
+//                      MoveForward: with the probe on the wall)
 #include "aerondt/plugin/abi.hpp"
 #include "aerondt/plugin/registry.hpp"
 
@@ -131,7 +133,15 @@ class FaultyAdmittance final : public InteractionController {
   double pressed_since_s_ = -1.0;
 };
 
+class ThrowOnStart final : public MissionStep {
+ public:
+  void start(MissionContext& /*ctx*/) override { throw std::runtime_error("ThrowOnStart: injected fault"); }
+  [[nodiscard]] StepResult tick(MissionContext& /*ctx*/) override { return StepResult::success(); }
+};
+
 void registerFaulty(plugin::Registry& r) {
+  r.add<MissionStep>("ThrowOnStart", "a step whose start() throws (tests only)", {},
+                     [](const ParamSet&) { return std::make_unique<ThrowOnStart>(); });
   plugin::Registry* reg = &r;  // outlives its components; the real ones are made at creation
   r.add<NdtSensor>(
       "faulty_ut", "ut_multi_echo with one injected fault (tests only)",
@@ -154,4 +164,4 @@ void registerFaulty(plugin::Registry& r) {
 
 }  // namespace
 
-AERONDT_PLUGIN(fault_fixture, "1.0.0", "NdtSensor,InteractionController", registerFaulty)
+AERONDT_PLUGIN(fault_fixture, "1.0.0", "NdtSensor,InteractionController,MissionStep", registerFaulty)

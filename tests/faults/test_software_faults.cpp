@@ -20,13 +20,22 @@ std::map<std::string, std::string> truthAtSafeStop(const fs::path& dir,
   return truthAt(dir, stop.at("t_s").get<double>() - 0.005);
 }
 
+/// The paper's mission with `step` (an element) right after MoveForward.
+std::string paperMissionWithStepInContact(const std::string& step) {
+  std::string xml = paperMissionWith(R"(<Controller component="admittance"/>)",
+                                     R"(<NdtSensor component="ut_multi_echo"/>)");
+  const std::string after = R"(<MoveForward force_n="2"/>)";
+  xml.insert(xml.find(after) + after.size(), step);
+  return xml;
+}
+
 /// An exception from a plugin in contact: the step is aborted, the probe
 /// backed off the wall, the vehicle lands in place (no planner for a way
 /// home) and is disarmed; the target failed with the exception's text; exit 4.
-void expectSoftwareFaultInContact(const std::string& name, const std::string& controller,
-                                  const std::string& ndt, const std::string& what) {
+void expectSoftwareFaultInContact(const std::string& name, const std::string& mission_xml,
+                                  const std::string& what) {
   const fs::path out = freshDir(name);
-  const auto o = runMission(writeMission(name + "_mission", paperMissionWith(controller, ndt)), out);
+  const auto o = runMission(writeMission(name + "_mission", mission_xml), out);
   EXPECT_EQ(o.exit_code, 4) << slurp(out.string() + ".log");
   const auto events = readEvents(out / "events.jsonl");
   const auto at_fault = truthAtSafeStop(out, events);
@@ -48,8 +57,9 @@ void expectSoftwareFaultInContact(const std::string& name, const std::string& co
 // The NDT sensor throws from process() on the 5th reading of Measure (the
 // probe pressed on the duct): the exception leaves the Measure step.
 TEST(SoftwareFault, NdtSensorThrowsInContactEndsSafeWithExit4) {
-  expectSoftwareFaultInContact("ndt_throws", R"(<Controller component="admittance"/>)",
-                               R"(<NdtSensor component="faulty_ut" fault="throw" reading="5"/>)",
+  expectSoftwareFaultInContact("ndt_throws",
+                               paperMissionWith(R"(<Controller component="admittance"/>)",
+                                                R"(<NdtSensor component="faulty_ut" fault="throw" reading="5"/>)"),
                                "faulty_ut: injected fault in contact");
 }
 
@@ -58,9 +68,16 @@ TEST(SoftwareFault, NdtSensorThrowsInContactEndsSafeWithExit4) {
 // the control tick, not a step.
 TEST(SoftwareFault, ControllerThrowsInContactEndsSafeWithExit4) {
   expectSoftwareFaultInContact("controller_throws",
-                               R"(<Controller component="faulty_admittance" force_n="1" after_s="1"/>)",
-                               R"(<NdtSensor component="ut_multi_echo"/>)",
+                               paperMissionWith(R"(<Controller component="faulty_admittance" force_n="1" after_s="1"/>)",
+                                                R"(<NdtSensor component="ut_multi_echo"/>)"),
                                "faulty_admittance: injected fault in contact");
+}
+
+// A plugin's step throws from start() right after MoveForward, the probe
+// pressed on the duct: it never ran, so the runtime backs off itself.
+TEST(SoftwareFault, StepThrowsOnStartInContactEndsSafeWithExit4) {
+  expectSoftwareFaultInContact("step_throws_on_start", paperMissionWithStepInContact("<ThrowOnStart/>"),
+                               "ThrowOnStart: injected fault");
 }
 
 // The disk fills for flight.csv and events.jsonl on the 5th reading of
