@@ -3,6 +3,9 @@
 // measured with thickness within 0.05 mm of the simulator's truth; a target
 // that cannot be inspected is reported as unreachable and does not stop the
 // survey. The report is written after every target and holds each target once.
+// A target seated where the cage would sit on the rod beside the duct is found
+// infeasible on the map before flight (mission/feasibility.hpp), reported with
+// its reason and never flown, while the others fly.
 #include "aerondt/mission/flight.hpp"
 #include "aerondt/mission/parser.hpp"
 #include "aerondt/mission/report.hpp"
@@ -39,7 +42,14 @@ TEST(DuctSurvey, MeasuresEveryReachableTargetAndReportsTheUnreachable) {
   under.id = "duct_underside";
   under.position = Eigen::Vector3d(2.3, 0.0, 1.15);
   under.normal = Eigen::Vector3d(0, 0, -1);
-  o.extra_targets = {under};
+  // 0.15 m from the left rod (y = 0.45, 0.25 m in front of the duct): the
+  // cage (0.2 m) at the contact pose is on it.
+  Target by_rod;
+  by_rod.id = "duct_by_rod";
+  by_rod.position = Eigen::Vector3d(2.0, 0.30, 1.40);
+  by_rod.normal = Eigen::Vector3d(-1, 0, 0);
+  by_rod.surface = SurfaceType::Plane;
+  o.extra_targets = {under, by_rod};
   int reports = 0;
   o.on_report = [&](const SurveyReport& r) {
     ++reports;
@@ -51,7 +61,7 @@ TEST(DuctSurvey, MeasuresEveryReachableTargetAndReportsTheUnreachable) {
   EXPECT_TRUE(f.outcome.completed) << f.outcome.status;
 
   const SurveyReport rep = readReport(out.string());
-  const std::size_t n = loaded.mission->targets.listed.size() + 1;
+  const std::size_t n = loaded.mission->targets.listed.size() + 2;
   ASSERT_EQ(rep.rows.size(), n);
   EXPECT_TRUE(rep.complete);
   EXPECT_GE(reports, static_cast<int>(n));  // after every target, and once at the end
@@ -62,6 +72,13 @@ TEST(DuctSurvey, MeasuresEveryReachableTargetAndReportsTheUnreachable) {
     if (r.target_id == "duct_underside") {
       EXPECT_EQ(r.status, TargetStatus::Unreachable);
       EXPECT_NE(r.reason.find("beyond the probe's reach"), std::string::npos);
+      EXPECT_EQ(r.attempts, 0);  // never flown
+      continue;
+    }
+    if (r.target_id == "duct_by_rod") {
+      EXPECT_EQ(r.status, TargetStatus::Unreachable);
+      EXPECT_EQ(r.reason.rfind("infeasible: cage at the contact pose", 0), 0u);
+      EXPECT_NE(r.reason.find("occupied space"), std::string::npos);
       EXPECT_EQ(r.attempts, 0);  // never flown
       continue;
     }

@@ -1,6 +1,9 @@
 // `aerondt validate mission.xml...`: checks missions against the loaded
 // plugins' declarations before flight; every error names file and line.
+#include "aerondt/core/clock.hpp"
+#include "aerondt/interfaces/map_source.hpp"
 #include "aerondt/interfaces/platform.hpp"
+#include "aerondt/mission/feasibility.hpp"
 #include "aerondt/mission/parser.hpp"
 #include "cli_common.hpp"
 #include "subcommand.hpp"
@@ -12,7 +15,43 @@ namespace {
 struct Options {
   std::vector<std::string> files;
   bool quiet = false;
+  bool map = false;
 };
+
+/// --map: loads the mission's <Map> and checks every listed target's
+/// feasibility on it (mission/feasibility.hpp) for `vehicle`. Returns the
+/// number of infeasible targets, or -1 when the map could not be loaded.
+int checkOnMap(const aerondt::mission::Mission& m, const aerondt::plugin::Registry& reg,
+               const aerondt::VehicleInfo& vehicle) {
+  if (!m.map) return 0;
+  auto source = reg.create<aerondt::MapSource>(m.map->component, m.map->params);
+  aerondt::SimClock clock;
+  aerondt::ComponentContext ctx;
+  ctx.clock = &clock;
+  source->activate(ctx);
+  auto r = source->load(m.map->file, aerondt::Deadline::in(600.0), {});
+  source->deactivate();
+  if (!r.ok() || !r.map) {
+    std::cerr << m.map->loc.file << ":" << m.map->loc.line << ": <Map> failed: " << r.status.reason()
+              << "\n";
+    return -1;
+  }
+  aerondt::mission::FeasibilityOptions o;
+  o.cage_margin_m = m.targets.cage_margin_m;
+  o.probe_compression_m = m.targets.probe_compression_m;
+  const auto mv = aerondt::mission::contactManeuver(m, reg);
+  int bad = 0;
+  for (std::size_t i = 0; i < m.targets.listed.size(); ++i) {
+    const auto& t = m.targets.listed[i];
+    const auto why = aerondt::mission::checkFeasible(*r.map, t, vehicle, mv, o);
+    if (why.ok()) continue;
+    ++bad;
+    const auto loc = i < m.targets.listed_locs.size() ? m.targets.listed_locs[i] : m.targets.loc;
+    std::cerr << loc.file << ":" << loc.line << ": warning: target '" << t.id << "' "
+              << why.reason() << "\n";
+  }
+  return bad;
+}
 
 int validate(const Options& o) {
   aerondt::plugin::Host& host = aerondt::cli::host();
@@ -37,6 +76,7 @@ int validate(const Options& o) {
     // What the mission asks of its vehicle: create the Platform (no flight)
     // and check against its geometry.
     const auto& mission = *r.mission;
+    int infeasible = 0;
     if (mission.platform) {
       try {
         auto platform = host.registry().create<aerondt::Platform>(mission.platform->component,
@@ -44,6 +84,13 @@ int validate(const Options& o) {
         for (const auto& d : aerondt::mission::checkVehicle(mission, host.registry(),
                                                             platform->info()))
           std::cerr << d.text() << "\n";
+        if (o.map) {
+          infeasible = checkOnMap(mission, host.registry(), platform->info());
+          if (infeasible < 0) {
+            rc = 1;
+            continue;
+          }
+        }
       } catch (const std::exception& e) {
         std::cerr << mission.platform->loc.file << ":" << mission.platform->loc.line
                   << ": <Platform component=\"" << mission.platform->component
@@ -60,6 +107,7 @@ int validate(const Options& o) {
       std::cout << f << ": OK (mission '" << m.name << "', " << m.targets.listed.size()
                 << " listed target(s)"
                 << (unreachable ? ", " + std::to_string(unreachable) + " not inspectable" : "")
+                << (infeasible ? ", " + std::to_string(infeasible) + " infeasible on the map" : "")
                 << (m.targets.extractor ? ", extractor '" + m.targets.extractor->component + "'"
                                         : "")
                 << ", " << m.procedures.size() << " procedure(s))\n";
@@ -78,6 +126,9 @@ const aerondt::cli::RegisterSubcommand reg("validate", [](CLI::App& app, int& rc
       ->check(CLI::ExistingFile);
   aerondt::cli::addPluginPathOption(*sub);
   sub->add_flag("-q,--quiet", opt->quiet, "print errors and warnings only");
+  sub->add_flag("--map", opt->map,
+                "also load the mission's <Map> and check every listed target's feasibility on "
+                "it (cage clearance at the contact pose, approach corridor, detach swing)");
   sub->callback([opt, &rc] { rc = validate(*opt); });
 });
 

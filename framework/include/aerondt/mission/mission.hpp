@@ -64,6 +64,10 @@ struct TargetsDecl {
   std::vector<SourceLoc> listed_locs;     ///< parallel to `listed`
   std::optional<ComponentDecl> extractor;  ///< run on the map at mission start
   double max_inclination_deg = 30.0;       ///< probe reach: |normal elevation|
+  /// Feasibility against the map before flight (mission/feasibility.hpp).
+  bool check_feasibility = true;
+  double cage_margin_m = 0.005;
+  double probe_compression_m = 0.03;
   SourceLoc loc;
 };
 

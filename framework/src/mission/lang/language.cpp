@@ -83,7 +83,21 @@ std::vector<ElementDecl> makeElements() {
                {ParamDecl::real("max_inclination_deg", 30.0, "deg",
                                 "probe reach: largest elevation of a target's normal above or "
                                 "below the horizontal plane (the probe points along body x)",
-                                0.0, 90.0)}});
+                                0.0, 90.0),
+                ParamDecl::flag("feasibility", true,
+                                "before flight, check every target against the <Map>: the cage "
+                                "sphere clears the map by cage_margin_m at the contact pose "
+                                "(probe compressed), along the approach corridor and through "
+                                "the detach swing; a target that fails is not flown (reported "
+                                "unreachable, reason 'infeasible: cage ...')"),
+                ParamDecl::real("cage_margin_m", 0.005, "m",
+                                "clearance the cage must keep off the map's blocked voxels "
+                                "(each taken as its whole cube, which already puts the structure "
+                                "in it up to a voxel nearer) and off the target's own surface "
+                                "in that check", 0.0, 1.0),
+                ParamDecl::real("probe_compression_m", 0.03, "m",
+                                "probe stroke taken up at the contact pose in that check "
+                                "(Elios-3 UT payload: 0.03 m)", 0.0, 0.5)}});
   e.push_back({"Target", "Targets", "One inline inspection target.", "none",
                {required(ParamDecl::text("id", "", "unique target id")),
                 required(ParamDecl::vec3("position", Eigen::Vector3d::Zero(), "m",

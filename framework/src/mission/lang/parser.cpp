@@ -523,7 +523,12 @@ class Parser {
     bool ok = true;
     t.loc = it.loc();
     const ParamSet p = langParams(it, ok);
-    if (ok) t.max_inclination_deg = p.real("max_inclination_deg");
+    if (ok) {
+      t.max_inclination_deg = p.real("max_inclination_deg");
+      t.check_feasibility = p.flag("feasibility");
+      t.cage_margin_m = p.real("cage_margin_m");
+      t.probe_compression_m = p.real("probe_compression_m");
+    }
     std::set<std::string> ids;
     for (const Item& c : expandChildren(it, 2)) {
       const std::string n = c.name();

@@ -4,6 +4,7 @@
 #include "aerondt/mission/runner.hpp"
 
 #include "aerondt/interfaces/interaction_controller.hpp"
+#include "aerondt/mission/feasibility.hpp"
 #include "aerondt/mission/parser.hpp"
 
 #include <fmt/format.h>
@@ -14,6 +15,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <optional>
 
 namespace aerondt::mission {
 namespace {
@@ -78,6 +80,7 @@ struct MissionRunner::Impl {
   bool foreach_complete = false;
   bool saw_foreach = false;
   RunProgress progress;
+  std::optional<ContactManeuver> maneuver;
 
   Impl(const Mission& mission, const plugin::Registry& r, StepRuntime& runtime,
        std::vector<Target> t, RunOptions o)
@@ -342,6 +345,18 @@ struct MissionRunner::Impl {
     return w;
   }
 
+  /// Why `t` is not flown: checkInspectable, then feasibility on the map.
+  Status refusal(const Target& t) {
+    if (Status why = checkInspectable(m, t); !why.ok()) return why;
+    const std::shared_ptr<const WorldMap> map = rt.context().map();
+    if (!m.targets.check_feasibility || !map) return {};
+    FeasibilityOptions o;
+    o.cage_margin_m = m.targets.cage_margin_m;
+    o.probe_compression_m = m.targets.probe_compression_m;
+    if (!maneuver) maneuver = contactManeuver(m, reg);
+    return checkFeasible(*map, t, rt.context().vehicle(), *maneuver, o);
+  }
+
   NodeResult execForEach(const Node& n, const ExecCtx& c) {
     saw_foreach = true;
     // Resume: targets measured already keep their row and are not flown again;
@@ -355,6 +370,21 @@ struct MissionRunner::Impl {
         todo.push_back(i);
       }
     }
+    // Targets that cannot be inspected or are infeasible on the map are
+    // reported before the tour is planned, and not flown.
+    std::vector<std::size_t> flyable;
+    for (std::size_t i : todo) {
+      if (const Status why = refusal(targets[i]); !why.ok()) {
+        ReportRow w = rowFor(targets[i]);
+        w.status = TargetStatus::Unreachable;
+        w.reason = why.reason();
+        rt.context().event("target_done", fmt::format("{}: unreachable ({})", w.target_id, w.reason));
+        finishRow(std::move(w));
+      } else {
+        flyable.push_back(i);
+      }
+    }
+    todo = std::move(flyable);
     std::vector<Target> todo_targets;
     for (std::size_t i : todo) todo_targets.push_back(targets[i]);
     const auto order = orderTargets(todo_targets, n.order, rt.context().telemetry().pose.position);
@@ -365,12 +395,6 @@ struct MissionRunner::Impl {
       progress.target_index = ++k;
       progress.target_id = t.id;
       ReportRow w = rowFor(t);
-      if (const Status why = checkInspectable(m, t); !why.ok()) {
-        w.status = TargetStatus::Unreachable;
-        w.reason = why.reason();
-        finishRow(std::move(w));
-        continue;
-      }
       if (stop || abort) continue;  // rows for the rest are added at the end
       rt.setCurrentTarget(&t);
       rt.context().blackboard().clear();

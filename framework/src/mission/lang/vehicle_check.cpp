@@ -2,6 +2,7 @@
 // it, judged against that vehicle's geometry (VehicleInfo). Run by
 // `aerondt validate` (which creates the mission's Platform to ask it) and at
 // the start of every flight.
+#include "aerondt/mission/feasibility.hpp"
 #include "aerondt/mission/parser.hpp"
 #include "aerondt/plugin/registry.hpp"
 
@@ -50,7 +51,46 @@ void visit(const Node& n, const plugin::Registry& reg, const VehicleInfo& v,
   for (const auto& c : n.children) visit(c, reg, v, out);
 }
 
+/// First <Approach> and <Detach> below `n`, through Calls, into `out`.
+void findManeuver(const Node& n, const Mission& m, const plugin::Registry& reg, int depth,
+                  bool& approach, bool& detach, ContactManeuver& out) {
+  if (depth > 64) return;
+  if (n.type == Node::Type::Step && n.element == "Approach" && !approach) {
+    approach = true;
+    out.standoff_m = stepParam(n, reg, "standoff_m", out.standoff_m);
+  }
+  if (n.type == Node::Type::Step && n.element == "Detach" && !detach) {
+    detach = true;
+    out.detach_yaw_deg = stepParam(n, reg, "yaw_deg", out.detach_yaw_deg);
+    out.detach_cage_clearance_m = stepParam(n, reg, "cage_clearance_m", out.detach_cage_clearance_m);
+    out.detach_pull_m = stepParam(n, reg, "pull_m", out.detach_pull_m);
+    out.detach_back_m = stepParam(n, reg, "back_m", out.detach_back_m);
+    out.detach_side_m = stepParam(n, reg, "side_m", out.detach_side_m);
+    out.detach_standoff_m = stepParam(n, reg, "standoff_m", out.detach_standoff_m);
+  }
+  if (n.type == Node::Type::Call) {
+    if (auto p = m.procedures.find(n.procedure); p != m.procedures.end())
+      findManeuver(p->second, m, reg, depth + 1, approach, detach, out);
+  }
+  for (const auto& c : n.children) findManeuver(c, m, reg, depth + 1, approach, detach, out);
+}
+
+const Node* findForEach(const Node& n) {
+  if (n.type == Node::Type::ForEachTarget) return &n;
+  for (const auto& c : n.children)
+    if (const Node* f = findForEach(c)) return f;
+  return nullptr;
+}
+
 }  // namespace
+
+ContactManeuver contactManeuver(const Mission& m, const plugin::Registry& registry) {
+  ContactManeuver out;
+  bool approach = false, detach = false;
+  if (const Node* f = findForEach(m.root)) findManeuver(*f, m, registry, 0, approach, detach, out);
+  out.detach = detach;
+  return out;
+}
 
 std::vector<Diagnostic> checkVehicle(const Mission& m, const plugin::Registry& registry,
                                      const VehicleInfo& vehicle) {
