@@ -5,11 +5,17 @@
 // reads plus CSV, a PLY with normals (CloudCompare / MeshLab), the rejected
 // candidates (CSV, and a PLY coloured by reason), a summary of rejections per
 // reason (printed and JSON) and, when --offset/--up/--transform moved the
-// cloud, the targets in the file's own frame (_source_frame.csv).
+// cloud, the targets in the file's own frame (_source_frame.csv). Every target
+// is checked for feasibility on the map (mission/feasibility.hpp) for an
+// Elios-3-class cage and the stock procedure (--cage-radius, --probe-reach,
+// --standoff, --detach-yaw): one that fails stays in the file with
+// <meta key="infeasible" value="reason"/> (and the CSV's infeasible column),
+// and a mission flying the file checks it again for its own vehicle.
 #include "aerondt/core/deadline.hpp"
 #include "aerondt/interfaces/map_source.hpp"
 #include "aerondt/interfaces/target_extractor.hpp"
 #include "aerondt/map/targets_file.hpp"
+#include "aerondt/mission/feasibility.hpp"
 #include "aerondt/plugin/registry.hpp"
 #include "cli_common.hpp"
 #include "subcommand.hpp"
@@ -49,7 +55,33 @@ struct TargetsArgs {
   std::string extractor = "surface_targets";
   std::vector<std::string> params;      ///< extractor name=value
   std::vector<std::string> map_params;  ///< map source name=value
+  bool feasibility = true;
+  double cage_radius_m = 0.20;   ///< Elios 3 (sim/vehicles/elios3.xml)
+  double probe_reach_m = 0.27;   ///< uncompressed probe tip ahead of the body centre
+  double standoff_m = 0.5;       ///< <Approach standoff_m>
+  double detach_yaw_deg = 60.0;  ///< <Detach yaw_deg>
 };
+
+/// Marks the targets that fail checkFeasible (metadata "infeasible" = the
+/// reason); returns how many.
+int markInfeasible(std::vector<aerondt::Target>& ts, const aerondt::WorldMap& map, const TargetsArgs& a) {
+  if (!a.feasibility) return 0;
+  aerondt::VehicleInfo v;
+  v.cage_radius_m = a.cage_radius_m;
+  v.probe_tip_body = Eigen::Vector3d(a.probe_reach_m, 0, 0);
+  aerondt::mission::ContactManeuver mv;
+  mv.standoff_m = a.standoff_m;
+  mv.detach_standoff_m = a.standoff_m;
+  mv.detach_yaw_deg = a.detach_yaw_deg;
+  int n = 0;
+  for (auto& t : ts) {
+    const aerondt::Status why = aerondt::mission::checkFeasible(map, t, v, mv);
+    if (why.ok()) continue;
+    t.metadata["infeasible"] = why.reason();
+    ++n;
+  }
+  return n;
+}
 
 /// Sets name=value on p, validated against the component's declarations.
 void setParam(aerondt::ParamSet& p, const aerondt::plugin::ComponentInfo& info, const std::string& name,
@@ -99,13 +131,14 @@ std::string csvField(const std::string& s) {
 }
 
 std::string targetsCsv(const std::vector<aerondt::Target>& ts) {
-  std::string s = "id,x,y,z,nx,ny,nz,surface,radius_m,ax,ay,az,source,flags\n";
+  std::string s = "id,x,y,z,nx,ny,nz,surface,radius_m,ax,ay,az,source,flags,infeasible\n";
   for (const auto& t : ts) {
     const auto flags = t.metadata.count("flags") ? t.metadata.at("flags") : std::string();
-    s += fmt::format("{},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{},{:.6f},{:.6f},{:.6f},{:.6f},{},{}\n",
+    const auto infeasible = t.metadata.count("infeasible") ? t.metadata.at("infeasible") : std::string();
+    s += fmt::format("{},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{},{:.6f},{:.6f},{:.6f},{:.6f},{},{},{}\n",
                      csvField(t.id), t.position.x(), t.position.y(), t.position.z(), t.normal.x(), t.normal.y(),
                      t.normal.z(), aerondt::toString(t.surface), t.radius_m, t.axis.x(), t.axis.y(), t.axis.z(),
-                     csvField(t.source), csvField(flags));
+                     csvField(t.source), csvField(flags), csvField(infeasible));
   }
   return s;
 }
@@ -252,6 +285,7 @@ int runTargets(const TargetsArgs& a) {
   }
 
   const aerondt::WorldMap& wm = *map.map;
+  const int infeasible = markInfeasible(r.targets, wm, a);
   const bool moved = !wm.source_offset.isZero(0.0) || !wm.T_map_source.isIdentity(0.0);
   writeTargetsFile(a.out, r.targets, a.scan, wm.source_offset, wm.T_map_source);
   writeAtomically(stem + ".csv", targetsCsv(r.targets));
@@ -277,6 +311,7 @@ int runTargets(const TargetsArgs& a) {
   j["targets"] = r.targets.size();
   j["targets_by_source"] = by_source;
   j["flagged_by_source"] = flagged;
+  j["infeasible"] = infeasible;
   j["rejected"] = r.rejected.size();
   j["rejected_by_reason"] = r.rejected_by_reason;
   j["note"] = r.note;
@@ -293,6 +328,12 @@ int runTargets(const TargetsArgs& a) {
   for (const auto& [src, n] : by_source) {
     std::cout << fmt::format("  {:>5} from {}{}\n", n, src,
                              flagged.count(src) ? fmt::format(" ({} flagged)", flagged.at(src)) : std::string());
+  }
+  if (infeasible > 0) {
+    std::cout << fmt::format("  {} infeasible on the map (kept, meta 'infeasible' gives the reason):\n",
+                             infeasible);
+    for (const auto& t : r.targets)
+      if (t.metadata.count("infeasible")) std::cout << "    " << t.id << ": " << t.metadata.at("infeasible") << "\n";
   }
   if (!r.note.empty()) std::cout << "  note: " << r.note << "\n";
   if (moved) {
@@ -335,6 +376,17 @@ const aerondt::cli::RegisterSubcommand reg("targets", [](CLI::App& app, int& rc)
   sub->add_option("--extractor", a->extractor, "TargetExtractor component")->capture_default_str();
   sub->add_option("--param", a->params, "extractor parameter name=value (repeatable; see `aerondt plugins`)");
   sub->add_option("--map-param", a->map_params, "map source parameter name=value (repeatable)");
+  auto* nf = sub->add_flag("!--no-feasibility", a->feasibility,
+                           "do not check the targets' feasibility on the map (cage at the contact "
+                           "pose, approach corridor, detach swing)");
+  sub->add_option("--cage-radius", a->cage_radius_m, "feasibility: cage sphere radius, m")
+      ->capture_default_str()->excludes(nf);
+  sub->add_option("--probe-reach", a->probe_reach_m, "feasibility: probe tip ahead of the body centre, m")
+      ->capture_default_str()->excludes(nf);
+  sub->add_option("--standoff", a->standoff_m, "feasibility: approach standoff of the probe tip, m")
+      ->capture_default_str()->excludes(nf);
+  sub->add_option("--detach-yaw", a->detach_yaw_deg, "feasibility: detach twist asked, deg")
+      ->capture_default_str()->excludes(nf);
   aerondt::cli::addPluginPathOption(*sub);
   sub->callback([a, &rc] { rc = runTargets(*a); });
 });
