@@ -256,7 +256,11 @@ Setpoint ContactController::computeSetpoint(const Telemetry& tel) {
     }
   }
   Eigen::Vector3d ff = params_.force_feedback ? observer_.estimate() : Eigen::Vector3d::Zero();
-  if (params_.force_feedback && params_.bias_feedforward) ff += observer_.bias();
+  if (params_.force_feedback && params_.bias_feedforward) {
+    ff += observer_.bias();
+  } else if (params_.force_feedback && params_.vertical_bias_feedforward) {
+    ff.z() += observer_.bias().z();
+  }
   // Integral action, kept as the acceleration it adds (Ki integrated in), so
   // switching gains (robust in transit, Table I in contact) is bumpless: in
   // free flight with a Ki it integrates; otherwise (contact, where p_r - p is

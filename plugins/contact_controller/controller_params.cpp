@@ -32,6 +32,14 @@ ParamBindings<C> bindings(Mode mode) {
               "bias taken in Prepare Contact (a thrust-model error or a steady wind the "
               "feedback compensated before), so taking the bias does not drop the vehicle; "
               "the admittance and the steps still see the estimate with the bias removed")
+        .flag("vertical_bias_feedforward", &C::vertical_bias_feedforward, true,
+              "not in the paper (false = Eq. 5): the PD keeps subtracting the vertical part of "
+              "the Prepare Contact bias (the thrust-model error: a mass or c_f the controller "
+              "does not know, which the force feedback compensated until the bias took it out "
+              "and the free-flight integral is frozen in contact), so taking the bias neither "
+              "drops nor lifts the vehicle at the wall; a 15 % lighter vehicle otherwise climbs, "
+              "pitches back on the held hood and never presses (robustness campaign, 200 runs: "
+              "68 -> 71 measured, 11 -> 7 unsafe; nominal unchanged)")
         .flag("admittance_accel_feedforward", &C::admittance_accel_feedforward, false,
               "feed the admittance filter's acceleration into a_r; off by "
               "default: with a 0.5 kg virtual mass and a 1/L = 0.13 s force "

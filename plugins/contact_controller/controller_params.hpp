@@ -29,6 +29,7 @@ struct ControllerParams {
   double max_tilt_rad = 0.0;        ///< 0: VehicleInfo::max_tilt_rad
   bool force_feedback = true;       ///< the -f_hat/m term of Eq. (5)
   bool bias_feedforward = false;
+  bool vertical_bias_feedforward = true;  ///< only the bias's z (thrust-model error)
   Eigen::Vector3d robust_kp = Eigen::Vector3d(6, 6, 12);   ///< setRobustMode gains
   Eigen::Vector3d robust_kv = Eigen::Vector3d(3, 3, 5.5);
   Eigen::Vector3d robust_ki = Eigen::Vector3d(2, 2, 4);

@@ -105,6 +105,33 @@ TEST(SupervisorFault, SlowInnerLoopIsIdentifiedAndFlownOnTheRobustGains) {
   EXPECT_GE(measured, 3) << f.out;
 }
 
+// A vehicle 15 % lighter than everyone believes, with a slow inner loop (9
+// rad/s, damped 1.0): in free flight the force feedback compensates the
+// excess thrust (3.4 N, an upward "external force"); Prepare Contact's bias
+// takes it out of the estimate, and with the free-flight integral frozen in
+// contact nothing compensated it any more: the vehicle climbed on the held
+// hood, pitched back, never pressed (no_contact with the probe on the wall),
+// and all 3 runs ended unsafe. The PD now keeps the bias's vertical part
+// (vertical_bias_feedforward): no unsafe run, and the probe sits where the
+// target is (yz contact error within the paper's 3-5 cm, where the
+// uncompensated climb alone would be 3.4 N / (m kp_z) = 13 cm).
+TEST(SupervisorFault, LighterVehicleKeepsItsThrustCompensationAtTheWall) {
+  const Fault f = fly("lighter_vehicle", R"(<Vary name="lighter_vehicle">
+  <Set on="vehicle" param="fc_attitude_bandwidth_radps" value="9"/>
+  <Set on="vehicle" param="fc_attitude_damping" value="1.0"/>
+  <Set on="platform" param="added_mass_kg" value="-0.345"/>
+</Vary>)", 3);
+  int measured = 0;
+  for (const auto& r : f.table.rows) {
+    const std::string dir = runDir(f, r);
+    EXPECT_EQ(r.at("unsafe"), "0") << dir << ": " << r.at("unsafe_why");
+    if (r.at("exit_code") != "0") continue;
+    ++measured;
+    EXPECT_LT(std::stod(r.at("contact_yz_error_m")), 0.05) << dir;
+  }
+  EXPECT_GE(measured, 2) << f.out;
+}
+
 // The wall 10 cm farther than the target says, on a vehicle without a range
 // sensor: MoveForward reaches its depth without contact and fails; before,
 // the straight back-off could pull on a held hood for 20 s. The run must end
