@@ -95,6 +95,17 @@ void Simulator::step() {
   const ContactState& cs = contact_.state();
   const Eigen::Vector3d f_ext = cs.force_world + dist_.turbulenceForce();
   dyn_.step(dt_, cmd, dist_.wind(), f_ext, cs.torque_body);
+  if (!armed_ && cs.cage_on_floor) {
+    // Motors off on the floor: the vehicle rests on its feet, level and
+    // still (the cage sphere alone would roll about on it).
+    BodyState s = dyn_.state();
+    const Eigen::Vector3d fwd = s.q * Eigen::Vector3d::UnitX();
+    s.q = Eigen::Quaterniond(Eigen::AngleAxisd(std::atan2(fwd.y(), fwd.x()), Eigen::Vector3d::UnitZ()));
+    s.w.setZero();
+    s.v.x() = 0.0;
+    s.v.y() = 0.0;
+    dyn_.setState(s);
+  }
   t_ += dt_;
   ++step_count_;
 
@@ -128,6 +139,9 @@ void Simulator::step() {
   telemetry_.battery_fraction = std::max(
       0.0, telemetry_.battery_fraction -
                dt_ * dyn_.totalThrust() / hover / (world_.vehicle.battery_hover_minutes * 60.0));
+  // Between sorties: landed, motors off, the operator swaps the battery.
+  landed_off_s_ = !armed_ && contact_.state().cage_on_floor ? landed_off_s_ + dt_ : 0.0;
+  if (landed_off_s_ >= world_.vehicle.battery_swap_s) telemetry_.battery_fraction = 1.0;
   updatePayload();
 }
 

@@ -89,6 +89,7 @@ const std::vector<VehicleParamInfo>& vehicleParamTable() {
       {"imu_gyro_noise_density", "", "rad/s/sqrt(Hz)", &VehicleParams::imu_gyro_noise_density},
       {"rotor_speed_noise_radps", "rad/s", "measured rotor speed noise", &VehicleParams::rotor_speed_noise_radps},
       {"battery_hover_minutes", "", "endurance at hover thrust", &VehicleParams::battery_hover_minutes},
+      {"battery_swap_s", "s", "landed and disarmed this long: the battery is swapped for a full one", &VehicleParams::battery_swap_s},
       {"range_zones_per_side", "", "range sensor zones per side (4: 16 zones, VL53L5CX 4x4 mode); 0 = none", &VehicleParams::range_zones_per_side},
       {"range_fov_deg", "deg", "range sensor field of view (square)", &VehicleParams::range_fov_deg},
       {"range_rate_hz", "Hz", "range sensor frame rate", &VehicleParams::range_rate_hz},

@@ -94,6 +94,7 @@
   <param name="rotor_speed_noise_radps" value="2.0" unit="rad/s" help="measured rotor speed noise"/>
   <!-- Battery (simple linear drain with thrust). -->
   <param name="battery_hover_minutes" value="9.0" unit="" help="endurance at hover thrust"/>
+  <param name="battery_swap_s" value="60.0" unit="s" help="landed and disarmed this long: the battery is swapped for a full one"/>
   <!-- Range sensor along the probe (multi-zone time of flight, VL53L5CX in 4x4 mode). -->
   <param name="range_zones_per_side" value="4" unit="" help="range sensor zones per side (4: 16 zones, VL53L5CX 4x4 mode); 0 = none"/>
   <param name="range_fov_deg" value="45.0" unit="deg" help="range sensor field of view (square)"/>

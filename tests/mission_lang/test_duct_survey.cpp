@@ -16,7 +16,11 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
 #include <set>
+#include <sstream>
 
 namespace aerondt::mission {
 namespace {
@@ -102,6 +106,168 @@ TEST(DuctSurvey, MeasuresEveryReachableTargetAndReportsTheUnreachable) {
   // Issue 7: the approaches between targets came from the planner (the
   // mission declares <Map> and <Planner>): one "plan" event per flown target.
   EXPECT_GE(test::countEvents(out, "plan"), static_cast<int>(loaded.mission->targets.listed.size()));
+}
+
+}  // namespace
+}  // namespace aerondt::mission
+
+namespace aerondt::mission {
+namespace {
+
+/// missions/duct_survey.xml with a battery of 3 minutes at hover (a third
+/// of the stock Elios 3's) and the survey in sorties: 9 targets do not fit
+/// in one battery.
+MissionLoadResult ductInSorties(const plugin::Registry& reg) {
+  std::ifstream in(AERONDT_SOURCE_DIR "/missions/duct_survey.xml");
+  std::stringstream buf;
+  buf << in.rdbuf();
+  std::string xml = buf.str();
+  auto replace = [&xml](const std::string& a, const std::string& b) {
+    const auto at = xml.find(a);
+    if (at != std::string::npos) xml.replace(at, a.size(), b);
+    return at != std::string::npos;
+  };
+  EXPECT_TRUE(replace("world=\"paper_duct\"/>",
+                      "world=\"paper_duct\" vehicle_overrides=\"battery_hover_minutes=3\"/>"));
+  EXPECT_TRUE(replace("attempts=\"2\">",
+                      "attempts=\"2\" sorties=\"true\" endurance_min=\"3\" battery_swap_s=\"120\">"));
+  EXPECT_TRUE(replace("<Battery min_fraction=\"0.2\"/>", "<Battery min_fraction=\"0.1\"/>"));
+  return parseMission(xml, AERONDT_SOURCE_DIR "/missions/duct_sorties.xml", reg);
+}
+
+struct Flown {
+  FlightResult f;
+  SurveyReport rep;
+};
+
+Flown fly(const plugin::Host& host, const Mission& m, const fs::path& out,
+          std::vector<ReportRow> previous = {}, std::function<bool()> stop = {}) {
+  FlightOptions o;
+  o.out_dir = out.string();
+  o.seed = 3;
+  o.previous_rows = std::move(previous);
+  o.stop = std::move(stop);
+  o.on_report = [&](const SurveyReport& r) { writeReport(out.string(), r); };
+  Flown r{flyMission(m, host.registry(), o), {}};
+  r.rep = readReport(out.string());
+  return r;
+}
+
+/// Battery fraction (flight.csv) at each "landed, motors off" sortie event.
+std::vector<double> batteryAtLandings(const fs::path& out) {
+  std::vector<double> times;
+  std::ifstream ev(out / "events.jsonl");
+  for (std::string line; std::getline(ev, line);) {
+    if (line.find("\"kind\":\"sortie\"") == std::string::npos ||
+        line.find("landed, motors off") == std::string::npos)
+      continue;
+    times.push_back(std::stod(line.substr(line.find("\"t_s\":") + 6)));
+  }
+  std::ifstream csv(out / "flight.csv");
+  std::string header;
+  std::getline(csv, header);
+  int col = 0, battery = -1;
+  std::stringstream hs(header);
+  for (std::string h; std::getline(hs, h, ','); ++col)
+    if (h == "battery") battery = col;
+  std::vector<double> at;
+  if (battery < 0) return at;
+  std::size_t k = 0;
+  for (std::string line; k < times.size() && std::getline(csv, line);) {
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) f.push_back(c);
+    if (static_cast<int>(f.size()) <= battery) continue;
+    if (std::stod(f[0]) >= times[k]) {
+      at.push_back(std::stod(f[battery]));
+      ++k;
+    }
+  }
+  return at;
+}
+
+// Issue 15, part 3: each sortie ends at home with at least the reserve
+// (25 %), lands, gets a fresh battery after the pause and flies on; every
+// target is measured, the report says which sortie measured what, and the
+// cage touched nothing but the floor (landings).
+TEST(DuctSurvey, FliesInSortiesThatEachLandWithTheReserve) {
+  plugin::Host host;
+  const auto loaded = ductInSorties(host.registry());
+  ASSERT_TRUE(loaded.ok());
+  const fs::path out = fs::temp_directory_path() / "aerondt_mission_lang" / "duct_sorties";
+  fs::remove_all(out);
+  fs::create_directories(out);
+  const Flown r = fly(host, *loaded.mission, out);
+  ASSERT_TRUE(r.f.ok()) << r.f.status;
+  EXPECT_TRUE(r.f.outcome.completed) << r.f.outcome.status;
+  ASSERT_EQ(r.rep.rows.size(), 9u);
+  std::set<int> sorties;
+  int last = 0;
+  for (const auto& row : r.rep.rows) {
+    SCOPED_TRACE(row.target_id + ": " + row.reason);
+    EXPECT_EQ(row.status, TargetStatus::Measured);
+    EXPECT_NEAR(row.thickness_mm, row.thickness_truth_mm, 0.05);
+    EXPECT_GE(row.sortie, last);  // rows are in flying order (nearest first)
+    last = row.sortie;
+    sorties.insert(row.sortie);
+  }
+  // 9 targets of ~50 s on a 3 min battery with a 25 % reserve: 3 or 4 sorties.
+  EXPECT_GE(sorties.size(), 3u);
+  EXPECT_EQ(*sorties.begin(), 1);
+  const std::vector<double> landed = batteryAtLandings(out);
+  EXPECT_EQ(landed.size() + 1, sorties.size());
+  for (double b : landed) EXPECT_GE(b, 0.25 - 0.01);
+  const TruthSafety truth = judgeTruthSafety(out.string());
+  ASSERT_TRUE(truth.ok) << truth.reason;
+  EXPECT_FALSE(truth.unsafe()) << truth.violations.front();
+  EXPECT_EQ(truth.peak_cage_force_n, 0.0);  // nothing but the floor
+  EXPECT_GT(truth.floor_contact_s, 120.0 * static_cast<double>(landed.size()) - 1.0);
+}
+
+// --resume across sorties: a survey stopped in its second sortie resumes
+// with the targets measured so far kept (not flown again) and its sorties
+// numbered on from the last.
+TEST(DuctSurvey, ResumeAcrossSortiesFliesOnlyTheRest) {
+  plugin::Host host;
+  const auto loaded = ductInSorties(host.registry());
+  ASSERT_TRUE(loaded.ok());
+  const fs::path out = fs::temp_directory_path() / "aerondt_mission_lang" / "duct_sorties_resume";
+  fs::remove_all(out);
+  fs::create_directories(out / "resume");
+  int measured = 0;
+  const Flown first = fly(host, *loaded.mission, out, {}, [&] {
+    measured = 0;
+    try {
+      for (const auto& row : readReport(out.string()).rows)
+        measured += row.status == TargetStatus::Measured && row.sortie == 2 ? 1 : 0;
+    } catch (const std::exception&) {
+    }
+    return measured >= 1;
+  });
+  ASSERT_TRUE(first.f.ok()) << first.f.status;
+  EXPECT_TRUE(first.f.outcome.stopped_by_user);
+  std::map<std::string, ReportRow> kept;
+  for (const auto& row : first.rep.rows)
+    if (row.status == TargetStatus::Measured) kept[row.target_id] = row;
+  ASSERT_GE(kept.size(), 4u);
+  ASSERT_LT(kept.size(), 9u);
+
+  const Flown second = fly(host, *loaded.mission, out / "resume", first.rep.rows);
+  ASSERT_TRUE(second.f.ok()) << second.f.status;
+  EXPECT_TRUE(second.f.outcome.completed) << second.f.outcome.status;
+  int flown_again = 0;
+  for (const auto& row : second.rep.rows) {
+    SCOPED_TRACE(row.target_id);
+    EXPECT_EQ(row.status, TargetStatus::Measured);
+    if (auto k = kept.find(row.target_id); k != kept.end()) {
+      EXPECT_EQ(row.sortie, k->second.sortie);
+      EXPECT_EQ(row.start_s, k->second.start_s);  // the committed row, not a new flight
+    } else {
+      ++flown_again;
+      EXPECT_GE(row.sortie, 3);  // the resumed run is a new battery: sortie 3 on
+    }
+  }
+  EXPECT_EQ(flown_again, 9 - static_cast<int>(kept.size()));
 }
 
 }  // namespace

@@ -62,9 +62,10 @@ TEST(Report, CsvHasEveryColumnAndEmptyCellsForMissingValues) {
   std::getline(in, second);
   EXPECT_EQ(header,
             "target_id,x,y,z,nx,ny,nz,status,reason,thickness_mm,quality,force_mean_n,force_std_n,"
-            "contact_yz_error_m,attempts,start_s,end_s,thickness_truth_mm");
-  EXPECT_EQ(first, "A,1,2,3,-1,0,0,measured,,3.01,0.9,2,0.1,0.01,1,0,10,3");
-  EXPECT_EQ(second, "\"B,\"\"quoted\"\"\",0,0,0,1,0,0,unreachable,\"no path, really\",,,,,,0,,,");
+            "contact_yz_error_m,attempts,start_s,end_s,thickness_truth_mm,sortie");
+  // The sortie is empty for a target that was not flown (0).
+  EXPECT_EQ(first, "A,1,2,3,-1,0,0,measured,,3.01,0.9,2,0.1,0.01,1,0,10,3,");
+  EXPECT_EQ(second, "\"B,\"\"quoted\"\"\",0,0,0,1,0,0,unreachable,\"no path, really\",,,,,,0,,,,");
 }
 
 TEST(Report, JsonRoundTripAndAtomicWrite) {

@@ -274,6 +274,51 @@ TEST_F(RunnerTest, BatteryBudgetEndsTheSurveyAndReturnsHome) {
   EXPECT_EQ(world.starts["ReturnHome"], 1);  // guards off on the way home
 }
 
+// Sorties (issue 15, part 3) on a runtime that cannot swap the battery (a
+// real vehicle): A fits in the battery (89 s of 180 s with its legs, 1.3 x
+// 1.03 m each way at 0.3 m/s), B would land below the 25 % reserve; the
+// sortie ends at home, landed, and the run stops there for the operator's
+// swap, resumable; B and C are not flown.
+TEST_F(RunnerTest, SortieEndsAtHomeAndWaitsForTheOperatorOnARealVehicle) {
+  world.battery_drain_per_s = 1.0 / 180.0;
+  world.telemetry.pose.position.z() = 0.1;  // Land leaves it on the ground
+  const auto o = run(std::string(kThreeTargets) + R"(
+  <ForEachTarget sorties="true" endurance_min="3" target_s="80">
+    <TestMeasure duration_s="80"/>
+  </ForEachTarget>)");
+  EXPECT_TRUE(o.aborted);
+  EXPECT_NE(o.status.reason().find("sortie 1 ended at home"), std::string::npos) << o.status;
+  EXPECT_NE(o.status.reason().find("resume the survey"), std::string::npos) << o.status;
+  EXPECT_EQ(row(o, "A").status, TargetStatus::Measured);
+  EXPECT_EQ(row(o, "A").sortie, 1);
+  for (const char* id : {"B", "C"}) {
+    EXPECT_EQ(row(o, id).status, TargetStatus::Skipped) << id;
+    EXPECT_EQ(row(o, id).sortie, 0) << id;
+    EXPECT_NE(row(o, id).reason.find("swap the battery"), std::string::npos) << row(o, id).reason;
+  }
+  EXPECT_EQ(world.starts["ReturnHome"], 1);
+  EXPECT_EQ(world.starts["Land"], 1);
+  EXPECT_EQ(world.flown_targets, std::vector<std::string>{"A"});
+}
+
+// A target that even a full battery does not cover with the way home and
+// the reserve is not flown, with the reason; the others are.
+TEST_F(RunnerTest, TargetBeyondOneSortieIsUnreachable) {
+  const auto o = run(R"(<Targets>
+    <Target id="near" position="1 0 1" normal="-1 0 0"/>
+    <Target id="far" position="150 0 1" normal="-1 0 0"/>
+  </Targets>
+  <ForEachTarget sorties="true" endurance_min="9" target_s="30"><TestMeasure/></ForEachTarget>)");
+  EXPECT_TRUE(o.completed);
+  EXPECT_EQ(row(o, "near").status, TargetStatus::Measured);
+  // 1.3 x 150 m each way at 0.3 m/s is 1300 s: more than a 540 s battery.
+  EXPECT_EQ(row(o, "far").status, TargetStatus::Unreachable);
+  EXPECT_NE(row(o, "far").reason.find("below the reserve of 25%"), std::string::npos)
+      << row(o, "far").reason;
+  EXPECT_EQ(row(o, "far").reason.rfind("beyond one sortie", 0), 0u) << row(o, "far").reason;
+  EXPECT_EQ(world.starts["ReturnHome"], 0);  // the sortie of 'near' goes on
+}
+
 TEST_F(RunnerTest, ClearanceGuardExemptStepsAndTimeBudget) {
   const auto o = run(std::string(kThreeTargets) + R"(
   <Guards><TimeBudget max_s="3.5"/></Guards>

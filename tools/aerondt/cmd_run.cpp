@@ -47,7 +47,7 @@ enum ExitCode : int {
   kAllMeasured = 0,     ///< every target measured
   kSomeNotMeasured = 1, ///< the mission finished, some target not measured
   kInvalidInput = 2,    ///< the mission, an option, --out or --resume is wrong; nothing flown
-  kStoppedSafe = 3,     ///< stopped by a guard; the vehicle is safe
+  kStoppedSafe = 3,     ///< stopped by a guard, or a sortie's end awaiting the battery swap; safe
   kInternal = 4,        ///< internal error (after a safe stop): a software fault, the report not written
   kUserStop = 130,      ///< stopped by the user (SIGINT, SIGTERM, SIGHUP): safe stop first
 };
@@ -285,7 +285,8 @@ const aerondt::cli::RegisterSubcommand reg("run", [](CLI::App& app, int& rc) {
   sub->footer(
       "Exit codes: 0 every target measured; 1 finished, some target not measured; 2 invalid\n"
       "input, nothing flown (a non-empty --out without --resume or --force included); 3 stopped\n"
-      "by a guard, vehicle safe; 4 internal error (after a safe stop), or the report not\n"
+      "by a guard, vehicle safe, or (a real vehicle) a sortie ended at home for the battery\n"
+      "swap: --resume flies the next; 4 internal error (after a safe stop), or the report not\n"
       "written; 130 stopped by the user (SIGINT, SIGTERM, SIGHUP), after a safe stop.");
   aerondt::cli::addPluginPathOption(*sub);
   sub->callback([opt, &rc] {

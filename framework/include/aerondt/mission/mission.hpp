@@ -71,6 +71,18 @@ struct TargetsDecl {
   SourceLoc loc;
 };
 
+/// ForEachTarget's split of the survey into sorties, one battery each
+/// (runner.cpp: before each target the battery left after it and the way
+/// home must stay above reserve_fraction, else the sortie ends at home).
+struct SortiePolicy {
+  bool enabled = false;
+  double reserve_fraction = 0.25;  ///< battery left on landing at home
+  double endurance_min = 9.0;      ///< hover endurance (Elios 3 with the UT payload)
+  double target_s = 45.0;          ///< contact work per target beyond its legs
+  double cruise_mps = 0.3;         ///< mean speed along a planned leg
+  double pause_s = 300.0;          ///< landed, motors off, battery swapped (simulation)
+};
+
 /// One node of the behaviour tree.
 struct Node {
   enum class Type { Sequence, Fallback, Retry, Timeout, ForEachTarget, Call, Step };
@@ -83,6 +95,7 @@ struct Node {
   double seconds = 0.0;      ///< Timeout
   TargetOrder order = TargetOrder::AsListed;
   FailurePolicy on_failure = FailurePolicy::Skip;
+  SortiePolicy sorties;      ///< ForEachTarget
   std::string procedure;     ///< Call
 };
 

@@ -32,6 +32,8 @@ struct ReportRow {
   double start_s = kNaN;  ///< mission time (simulated or wall) of the first attempt
   double end_s = kNaN;
   double thickness_truth_mm = kNaN;  ///< simulation only
+  /// Sortie (1-based, one battery each) the target was flown in; 0: not flown.
+  int sortie = 0;
   // Not in the CSV (kept in the JSON for metrics):
   double max_force_n = kNaN;
   double good_stable_fraction = kNaN;

@@ -34,6 +34,11 @@ class StepRuntime {
   [[nodiscard]] virtual Status recordError() const { return {}; }
   /// The mission's MaxForce, for the supervisor.
   virtual void setForceLimit(double /*force_n*/) {}
+  /// Between sorties, landed (VehicleRuntime::serviceBreak): motors off,
+  /// battery swapped, motors on. Unavailable: the operator has to.
+  virtual Status serviceBreak(double /*pause_s*/) {
+    return Status::unavailable("this runtime cannot swap the battery");
+  }
 };
 
 /// StepRuntime over a VehicleRuntime (which it does not own). Header-only, so
@@ -56,6 +61,7 @@ class VehicleRuntimeAdapter final : public StepRuntime {
   [[nodiscard]] Status missionStop() const override { return rt_.missionStop(); }
   [[nodiscard]] Status recordError() const override { return rt_.recordError(); }
   void setForceLimit(double force_n) override { rt_.setForceLimit(force_n); }
+  Status serviceBreak(double pause_s) override { return rt_.serviceBreak(pause_s); }
 
  private:
   VehicleRuntime& rt_;

@@ -90,6 +90,11 @@ class VehicleRuntime : public MissionContext {
   StepResult run(MissionStep& step, double timeout_s, const std::function<bool()>& stop = {});
   /// Lets time pass holding the current reference (hover).
   void idle(double duration_s);
+  /// Between sorties, landed: motors off for pause_s (a simulated vehicle's
+  /// battery is swapped meanwhile), then on again, holding where it sits.
+  /// Unavailable on a real vehicle (the operator swaps the battery and
+  /// resumes the survey) or a platform aerondt cannot disarm.
+  Status serviceBreak(double pause_s);
 
   void addGuard(std::string name, Guard g);
   void setCurrentTarget(const Target* t);   ///< null between targets

@@ -174,7 +174,31 @@ std::vector<ElementDecl> makeElements() {
                                 "retry it (up to `attempts`) and then go on",
                                 {"skip", "abort", "retry"}),
                 ParamDecl::integer("attempts", 2, "attempts per target with on_failure=retry", 1,
-                                   20)}});
+                                   20),
+                ParamDecl::flag("sorties", false,
+                                "split the survey into sorties, one battery each: before each "
+                                "target, the battery left after its leg (planned path), its "
+                                "work (target_s) and the planned way home must stay above "
+                                "reserve_fraction, else the vehicle returns home and lands; in "
+                                "simulation it gets a fresh battery after battery_swap_s and "
+                                "flies the next sortie, on a real vehicle the run ends (exit 3) "
+                                "and `aerondt run --resume` flies the next one after the swap. "
+                                "The Battery guard stays the net below it"),
+                ParamDecl::real("reserve_fraction", 0.25, "",
+                                "battery fraction a sortie lands at home with (at least)", 0.0, 0.9),
+                ParamDecl::real("endurance_min", 9.0, "min",
+                                "hover endurance of a full battery (Elios 3 with the UT payload: "
+                                "9); the drain measured in the sortie is used once larger",
+                                0.5, 600.0),
+                ParamDecl::real("target_s", 45.0, "s",
+                                "time per target beyond its legs (approach settle, contact, "
+                                "measurement, detach)", 0.0, 3600.0),
+                ParamDecl::real("cruise_mps", 0.3, "m/s",
+                                "mean speed along a planned leg (Table I: 0.5 m/s peak, 0.25 "
+                                "m/s^2)", 0.05, 5.0),
+                ParamDecl::real("battery_swap_s", 300.0, "s",
+                                "simulation: landed with the motors off this long between sorties "
+                                "(the battery is swapped)", 0.0, 36000.0)}});
   e.push_back({"Procedure", "Control flow",
                "A named subtree (as a Sequence), defined once at top level and run by <Call>.",
                "tree elements (at least one)",

@@ -718,6 +718,12 @@ class Parser {
           node.on_failure = f == "abort" ? FailurePolicy::Abort
                             : f == "retry" ? FailurePolicy::Retry : FailurePolicy::Skip;
           node.attempts = f == "retry" ? static_cast<int>(p.integer("attempts")) : 1;
+          node.sorties.enabled = p.flag("sorties");
+          node.sorties.reserve_fraction = p.real("reserve_fraction");
+          node.sorties.endurance_min = p.real("endurance_min");
+          node.sorties.target_s = p.real("target_s");
+          node.sorties.cruise_mps = p.real("cruise_mps");
+          node.sorties.pause_s = p.real("battery_swap_s");
           if (f != "retry" && it.e->Attribute("attempts") != nullptr) {
             warning(it.loc(), "<ForEachTarget> attempts is only used with on_failure=\"retry\"");
           }

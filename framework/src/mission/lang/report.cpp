@@ -47,7 +47,7 @@ const std::vector<std::string>& reportCsvColumns() {
   static const std::vector<std::string> cols = {
       "target_id", "x", "y", "z", "nx", "ny", "nz", "status", "reason", "thickness_mm",
       "quality", "force_mean_n", "force_std_n", "contact_yz_error_m", "attempts", "start_s",
-      "end_s", "thickness_truth_mm"};
+      "end_s", "thickness_truth_mm", "sortie"};
   return cols;
 }
 
@@ -83,13 +83,14 @@ std::string reportCsv(const SurveyReport& r) {
     out += (i ? "," : "") + reportCsvColumns()[i];
   out += "\n";
   for (const auto& w : r.rows) {
-    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
                        csvText(w.target_id), num(w.position.x()), num(w.position.y()),
                        num(w.position.z()), num(w.normal.x()), num(w.normal.y()),
                        num(w.normal.z()), toString(w.status), csvText(w.reason),
                        num(w.thickness_mm), num(w.quality), num(w.force_mean_n),
                        num(w.force_std_n), num(w.contact_yz_error_m), w.attempts, num(w.start_s),
-                       num(w.end_s), num(w.thickness_truth_mm));
+                       num(w.end_s), num(w.thickness_truth_mm),
+                       w.sortie > 0 ? std::to_string(w.sortie) : std::string());
   }
   return out;
 }
@@ -113,6 +114,7 @@ std::string reportJson(const SurveyReport& r) {
                     {"start_s", jnum(w.start_s)},
                     {"end_s", jnum(w.end_s)},
                     {"thickness_truth_mm", jnum(w.thickness_truth_mm)},
+                    {"sortie", w.sortie > 0 ? json(w.sortie) : json(nullptr)},
                     {"max_force_n", jnum(w.max_force_n)},
                     {"good_stable_fraction", jnum(w.good_stable_fraction)}});
   }
@@ -186,6 +188,7 @@ SurveyReport readReport(const std::string& dir) {
       w.start_s = fromJ(t, "start_s");
       w.end_s = fromJ(t, "end_s");
       w.thickness_truth_mm = fromJ(t, "thickness_truth_mm");
+      if (auto it = t.find("sortie"); it != t.end() && it->is_number_integer()) w.sortie = it->get<int>();
       w.max_force_n = fromJ(t, "max_force_n");
       w.good_stable_fraction = fromJ(t, "good_stable_fraction");
       r.rows.push_back(std::move(w));

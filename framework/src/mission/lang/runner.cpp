@@ -6,6 +6,7 @@
 #include "aerondt/interfaces/interaction_controller.hpp"
 #include "aerondt/mission/feasibility.hpp"
 #include "aerondt/mission/parser.hpp"
+#include "aerondt/mission/sorties.hpp"
 
 #include <fmt/format.h>
 
@@ -81,6 +82,8 @@ struct MissionRunner::Impl {
   bool saw_foreach = false;
   RunProgress progress;
   std::optional<ContactManeuver> maneuver;
+  std::unique_ptr<SortieKeeper> sorties;
+  Pose home;  ///< where the mission started
 
   Impl(const Mission& mission, const plugin::Registry& r, StepRuntime& runtime,
        std::vector<Target> t, RunOptions o)
@@ -385,6 +388,12 @@ struct MissionRunner::Impl {
       }
     }
     todo = std::move(flyable);
+    if (n.sorties.enabled) {
+      if (!maneuver) maneuver = contactManeuver(m, reg);
+      int last = 0;
+      for (const auto& [id, row] : previous) last = std::max(last, row.sortie);
+      sorties = std::make_unique<SortieKeeper>(n.sorties, rt.context(), *maneuver, home, last + 1);
+    }
     std::vector<Target> todo_targets;
     for (std::size_t i : todo) todo_targets.push_back(targets[i]);
     const auto order = orderTargets(todo_targets, n.order, rt.context().telemetry().pose.position);
@@ -396,6 +405,17 @@ struct MissionRunner::Impl {
       progress.target_id = t.id;
       ReportRow w = rowFor(t);
       if (stop || abort) continue;  // rows for the rest are added at the end
+      if (sorties) {
+        if (const Status why = sortieFor(t); !why.ok()) {
+          if (!abort) {
+            w.status = TargetStatus::Unreachable;
+            w.reason = why.reason();
+            finishRow(std::move(w));
+          }
+          continue;
+        }
+        w.sortie = sorties->sortie();
+      }
       rt.setCurrentTarget(&t);
       rt.context().blackboard().clear();
       rt.context().event("survey", fmt::format("target {} of {}: {}", k, targets.size(), t.id));
@@ -437,6 +457,7 @@ struct MissionRunner::Impl {
                                      "(on_failure=\"abort\"): {}", t.id, r.reason);
         }
       }
+      if (sorties) sorties->flown();
       rt.context().event("target_done", fmt::format("{}: {}{}", t.id, toString(w.status),
                                                     w.reason.empty() ? "" : " (" + w.reason + ")"));
       finishRow(std::move(w));
@@ -447,6 +468,46 @@ struct MissionRunner::Impl {
     if (abort) return NodeResult::failure(abort_reason, {}, abort_code);
     foreach_complete = true;
     return NodeResult::success();
+  }
+
+  /// Before a target of a survey in sorties: ends the sortie at home when
+  /// the battery would not bring the vehicle back with the reserve after
+  /// it, and starts the next (simulation) or ends the run for the operator's
+  /// swap (a real vehicle: abort, resumable). Not ok: the target is not
+  /// flown (beyond one battery), or the survey stops here (abort set).
+  Status sortieFor(const Target& t) {
+    const SortieKeeper::Need need = sorties->need(t);
+    if (need.fits) return {};
+    if (sorties->flownInSortie() == 0) return Status::invalidGoal(need.why);
+    if (const SortieKeeper::Need fresh = sorties->needFresh(t); !fresh.fits)
+      return Status::invalidGoal(fresh.why);  // no sortie would fit it: do not end this one
+    rt.context().event("sortie", fmt::format("sortie {} ends: {}", sorties->sortie(), need.why));
+    gs->enabled = false;  // the way home, the landing and the swap are not the target's
+    progress.step = "ReturnHome";
+    runSafetyStep("ReturnHome");
+    progress.step = "Land";
+    runSafetyStep("Land");
+    Status swapped = sorties->landed()
+                         ? rt.serviceBreak(sorties->policy().pause_s)
+                         : Status::aborted(fmt::format(
+                               "not landed (z = {:.2f} m)", rt.context().telemetry().pose.position.z()));
+    if (!swapped.ok()) {
+      gs->enabled = true;
+      abort = true;
+      abort_code = StatusCode::Aborted;
+      abort_reason = fmt::format(
+          "sortie {} ended at home, battery {:.0f}%: swap the battery and resume the survey "
+          "(aerondt run --resume) ({})",
+          sorties->sortie(), 100.0 * rt.context().telemetry().battery_fraction, swapped.reason());
+      return Status::aborted(abort_reason);
+    }
+    sorties->next();
+    progress.step = "ReturnHome";
+    runSafetyStep("ReturnHome");  // take off, back to the home hover
+    gs->enabled = true;
+    rt.context().event("sortie", fmt::format("sortie {} starts", sorties->sortie()));
+    const SortieKeeper::Need again = sorties->need(t);
+    return again.fits ? Status{} : Status::invalidGoal(again.why);
   }
 
   void finishRow(ReportRow w) {
@@ -520,6 +581,7 @@ struct MissionRunner::Impl {
   }
 
   RunOutcome run() {
+    home = rt.context().telemetry().pose;
     installGuards();
     rt.context().event("mission", fmt::format("mission '{}' starts: {} targets", m.name, targets.size()));
     NodeResult r = identifyFirst();

@@ -460,6 +460,38 @@ void VehicleRuntime::idle(double duration_s) {
   while (I.now() < t_end) advance();
 }
 
+Status VehicleRuntime::serviceBreak(double pause_s) {
+  Impl& I = *impl_;
+  if (!I.info.simulated) {
+    return Status::unavailable("a real vehicle: the operator swaps the battery and resumes");
+  }
+  if (Status s = I.platform->setArmed(false); !s.ok()) return s;
+  I.disarmed = true;
+  event("sortie", fmt::format("landed, motors off for {:.0f} s: battery swap", pause_s));
+  // The reference follows the resting vehicle, so nothing winds up.
+  const double t_end = I.now() + std::max(0.0, pause_s);
+  while (I.now() < t_end) {
+    detail::holdAtOdometry(*this);
+    advance();
+  }
+  if (Status s = I.platform->setArmed(true); !s.ok()) return s;
+  // Take off straight up, kTakeoffM, before the supervisor watches again:
+  // the floor's support fading as the thrust builds is no collision.
+  constexpr double kTakeoffM = 0.4;
+  ReferenceState up;
+  up.position = I.platform->telemetry().pose.position + Eigen::Vector3d(0, 0, kTakeoffM);
+  up.yaw_rad = I.platform->telemetry().pose.yaw_rad();
+  I.controller->hold(up);
+  idle(5.0);
+  I.controller->forgetForceEstimate();
+  idle(1.0);
+  I.disarmed = false;
+  event("sortie", fmt::format("motors on, took off to z = {:.2f} m, battery {:.0f}%",
+                              I.platform->telemetry().pose.position.z(),
+                              100.0 * I.platform->telemetry().battery_fraction));
+  return {};
+}
+
 void VehicleRuntime::addGuard(std::string name, Guard g) {
   impl_->guards.emplace_back(std::move(name), std::move(g));
 }

@@ -75,6 +75,7 @@ class Simulator {
 
  private:
   bool armed_ = true;
+  double landed_off_s_ = 0.0;  ///< disarmed on the floor (battery swap)
   void updatePayload();
 
   World world_;

@@ -101,6 +101,9 @@ struct VehicleParams {
   double rotor_speed_noise_radps = 2.0;
   // Battery (simple linear drain with thrust).
   double battery_hover_minutes = 9.0;
+  /// Landed with the motors off this long, the battery is swapped for a
+  /// full one (an operator's swap between sorties).
+  double battery_swap_s = 60.0;
   // Range sensor along the probe (multi-zone time of flight, ST VL53L5CX in
   // its 4x4 mode): zones_per_side^2 zones over fov_deg, radial distance per
   // zone with noise sigma = noise_m + noise_fraction * range.
