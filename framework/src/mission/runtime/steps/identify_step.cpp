@@ -1,9 +1,10 @@
 // Identify: a short excitation in free flight that identifies the inner
 // loop the controller flies through (issue 17). The reference wobbles about
 // the hold position, forward and sideways at once, along two exponential
-// chirps of constant acceleration amplitude (forward sweeping up from
-// min_freq to max_freq, sideways sweeping down, so the two are uncorrelated),
-// tapered in and out; the controller records the commanded and measured
+// chirps (forward sweeping up from min_freq to max_freq, sideways sweeping
+// down, so the two are uncorrelated) of constant acceleration amplitude up to
+// a bound on the tilt rate, tapered in and out, and cut short if the
+// vehicle answers with rates beyond abort_rate; the controller records the commanded and measured
 // tilt meanwhile, on its robust gains, and at the end fits the inner loop
 // and schedules its gains from the model (InteractionController::
 // endIdentification). The runtime runs one at mission start unless the
@@ -33,18 +34,48 @@ class Identify final : public StepBase {
   std::optional<std::string> onStart(MissionContext& ctx) override {
     InteractionController& c = ctx.controller();
     c.enableAdmittance(false);
+    cut_ = false;
+    exciting_ = false;
+    quiet_since_.reset();
     supported_ = c.beginIdentification();
     if (!supported_) {
       ctx.event("identification", "the controller does not identify its inner loop: skipped");
       return std::nullopt;
     }
-    c.setTrajectory(excitation(c.state().nominal), ctx.now_s());
+    holdHere(ctx);  // first settle: the start's own transient is no response to measure
     return std::nullopt;
   }
 
   StepResult onTick(MissionContext& ctx) override {
     if (!supported_) return StepResult::success();
     InteractionController& c = ctx.controller();
+    if (!exciting_) {
+      const Eigen::Vector3d& w0 = ctx.telemetry().twist.angular_body;
+      const bool quiet = std::hypot(w0.x(), w0.y()) < params().real("quiet_rate_radps");
+      if (!quiet) quiet_since_.reset();
+      if (quiet && !quiet_since_) quiet_since_ = ctx.now_s();
+      const bool settled = quiet_since_ && ctx.now_s() - *quiet_since_ >= 0.5;
+      if (!settled && elapsed_s(ctx) < params().real("max_settle_s")) return StepResult::running();
+      exciting_ = true;
+      (void)c.beginIdentification();  // the recording starts with the excitation
+      c.setTrajectory(excitation(c.state().nominal), ctx.now_s());
+      return StepResult::running();
+    }
+    // The vehicle answers more than a healthy inner loop would (a resonance
+    // near the chirp, a position loop with little margin): stop exciting at
+    // once, well before the supervisor's oscillation detector, and fit what
+    // was recorded.
+    const Eigen::Vector3d& w = ctx.telemetry().twist.angular_body;
+    const double rate = std::hypot(w.x(), w.y());
+    if (!cut_ && !c.state().trajectory_finished && std::isfinite(rate) &&
+        rate > params().real("abort_rate_radps")) {
+      cut_ = true;
+      holdHere(ctx);
+      ctx.event("identification", fmt::format("excitation cut short after {:.1f} s: roll/pitch "
+                                              "rate {:.2f} rad/s > {:.2f} rad/s",
+                                              elapsed_s(ctx), rate,
+                                              params().real("abort_rate_radps")));
+    }
     if (!c.state().trajectory_finished) {
       finished_at_.reset();
       return StepResult::running();
@@ -119,6 +150,9 @@ class Identify final : public StepBase {
   }
 
   bool supported_ = false;
+  bool exciting_ = false;
+  bool cut_ = false;
+  std::optional<double> quiet_since_;
   std::optional<double> finished_at_;
 };
 
@@ -131,11 +165,21 @@ std::vector<ParamDecl> identifyParams() {
                       "acceleration amplitude of the excitation (1 m/s^2: ~6 deg of tilt, at most "
                       "a / min_freq^2 of travel)",
                       0.1, 3.0),
-      ParamDecl::real("max_rate_radps", 0.2, "rad/s",
+      ParamDecl::real("max_rate_radps", 0.15, "rad/s",
                       "bound on the excitation's tilt rate (above min_freq the acceleration "
                       "amplitude falls as 1/frequency; the supervisor's oscillation detector trips "
                       "at 0.6 rad/s)",
                       0.05, 2.0),
+      ParamDecl::real("quiet_rate_radps", 0.1, "rad/s",
+                      "the excitation starts once the roll/pitch rate has stayed below this for "
+                      "0.5 s (the start's own transient is not measured) ...",
+                      0.01, 5.0),
+      ParamDecl::real("max_settle_s", 4.0, "s", "... or after this at the latest", 0.0, 30.0),
+      ParamDecl::real("abort_rate_radps", 0.4, "rad/s",
+                      "a measured roll/pitch rate above this ends the excitation at once (hold); "
+                      "the fit uses what was recorded, and a recording too short for it leaves "
+                      "the controller on its robust gains",
+                      0.05, 5.0),
       ParamDecl::real("min_freq_radps", 6.0, "rad/s", "lowest frequency of the chirps", 0.5, 50.0),
       ParamDecl::real("max_freq_radps", 25.0, "rad/s", "highest frequency of the chirps", 1.0, 100.0),
       ParamDecl::real("settle_s", 0.5, "s", "recorded after the excitation, holding", 0.0, 5.0),
