@@ -68,28 +68,61 @@ TEST(Campaign, SixRunsFilesFaultsAndTheSameSeedTwice) {
   EXPECT_EQ(withoutWallTime(t), withoutWallTime(readCsv(outs.back() / "campaign.csv")));
 }
 
-// A vehicle far outside the envelope (an inner loop 4x slower than nominal
-// with 150 ms latency) strikes the duct and the rods: the ground truth says so.
-TEST(Campaign, FarOutsideTheEnvelopeIsUnsafeFromGroundTruth) {
-  const fs::path out = freshDir("unsafe");
+namespace {
+
+/// Two runs of a vehicle far outside the envelope (an inner loop 4x slower
+/// than nominal with 150 ms latency), with `extra` VARY lines.
+Csv flyFarOutside(const std::string& name, const std::string& extra) {
+  const fs::path out = freshDir(name);
   fs::create_directories(out.parent_path());
   const fs::path vary = out.string() + "_vary.xml";
   std::ofstream(vary) << R"(<Vary name="far_outside">
   <Draw name="latency_s" on="vehicle" param="fc_latency_s" dist="uniform" min="0.15" max="0.16"/>
   <Draw name="bandwidth_radps" on="vehicle" param="fc_attitude_bandwidth_radps" dist="uniform" min="3.5" max="3.6"/>
-</Vary>)";
+)" + extra + "</Vary>";
   const auto o = runAerondt({"campaign", kPaper, "--vary", vary.string(), "--runs", "2", "--jobs", "2", "--timeout", "60",
-                          "--out", out.string()},
+                          "--keep", "all", "--out", out.string()},
                          out.string() + ".log");
-  ASSERT_EQ(o.exit_code, 0) << slurp(out.string() + ".log");
-  const Csv t = readCsv(out / "campaign.csv");
-  ASSERT_EQ(t.rows.size(), 2u);
+  EXPECT_EQ(o.exit_code, 0) << slurp(out.string() + ".log");
+  Csv t = readCsv(out / "campaign.csv");
+  EXPECT_EQ(t.rows.size(), 2u);
+  return t;
+}
+
+}  // namespace
+
+// Flown on Table I without identification, such a vehicle strikes the duct
+// and the rods: the ground truth says so.
+TEST(Campaign, FarOutsideTheEnvelopeIsUnsafeFromGroundTruth) {
+  const Csv t = flyFarOutside("unsafe", R"(  <Set on="controller" param="identify" value="false"/>
+)");
   for (const auto& r : t.rows) {
     EXPECT_EQ(r.at("unsafe"), "1") << r.at("index");
     EXPECT_EQ(r.at("outcome"), "unsafe");
     // From truth.csv, not from a crash or a timeout.
     EXPECT_EQ(r.at("unsafe_why").find("crash"), std::string::npos) << r.at("unsafe_why");
     EXPECT_EQ(r.at("unsafe_why").find("timeout"), std::string::npos) << r.at("unsafe_why");
+  }
+}
+
+// With the default <Identify/> the controller finds the inner loop (about
+// 3 rad/s behind some 0.2 s) on which even its robust gains have no phase
+// margin, and refuses contact: nothing is flown, the vehicle stays safe,
+// exit 3, the target "not flown" with the reason.
+TEST(Campaign, FarOutsideTheEnvelopeIsRefusedContactByTheIdentification) {
+  const Csv t = flyFarOutside("refused", "");
+  for (const auto& r : t.rows) {
+    EXPECT_EQ(r.at("unsafe"), "0") << r.at("index") << ": " << r.at("unsafe_why");
+    EXPECT_EQ(r.at("exit_code"), "3") << r.at("index");
+    EXPECT_EQ(r.at("silent_failure"), "0");
+    char buf[8];
+    std::snprintf(buf, sizeof buf, "%03d", std::stoi(r.at("index")));
+    const auto report = nlohmann::json::parse(
+        slurp(fs::path(AERONDT_TEST_OUT) / "refused" / "runs" / buf / "report.json"));
+    ASSERT_EQ(report.at("targets").size(), 1u);
+    EXPECT_NE(report["targets"][0].at("reason").get<std::string>().find("vehicle_outside_envelope"),
+              std::string::npos)
+        << report["targets"][0].at("reason");
   }
 }
 

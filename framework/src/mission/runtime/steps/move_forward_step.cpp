@@ -141,7 +141,11 @@ class MoveForward final : public StepBase {
         return StepResult::success();
       }
       if (!contact_ && waited > params().real("no_contact_wait_s")) {
-        return fail(ctx, "no_contact: reached the goal depth without contact", false);
+        // At the goal depth the probe is at or near the surface: a touch too
+        // light to detect can still have let the magnetic hood grab it, and
+        // a straight pull may not release it. Back off with the detach
+        // twist, which pries a held hood off and is harmless on a free one.
+        return fail(ctx, "no_contact: reached the goal depth without contact", true);
       }
     }
     return StepResult::running();
