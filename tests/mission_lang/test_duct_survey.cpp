@@ -141,13 +141,17 @@ struct Flown {
 };
 
 Flown fly(const plugin::Host& host, const Mission& m, const fs::path& out,
-          std::vector<ReportRow> previous = {}, std::function<bool()> stop = {}) {
+          std::vector<ReportRow> previous = {}, std::function<bool()> stop = {},
+          std::function<void(const SurveyReport&)> seen = {}) {
   FlightOptions o;
   o.out_dir = out.string();
   o.seed = 3;
   o.previous_rows = std::move(previous);
   o.stop = std::move(stop);
-  o.on_report = [&](const SurveyReport& r) { writeReport(out.string(), r); };
+  o.on_report = [&](const SurveyReport& r) {
+    writeReport(out.string(), r);
+    if (seen) seen(r);
+  };
   Flown r{flyMission(m, host.registry(), o), {}};
   r.rep = readReport(out.string());
   return r;
@@ -234,16 +238,14 @@ TEST(DuctSurvey, ResumeAcrossSortiesFliesOnlyTheRest) {
   const fs::path out = fs::temp_directory_path() / "aerondt_mission_lang" / "duct_sorties_resume";
   fs::remove_all(out);
   fs::create_directories(out / "resume");
-  int measured = 0;
-  const Flown first = fly(host, *loaded.mission, out, {}, [&] {
-    measured = 0;
-    try {
-      for (const auto& row : readReport(out.string()).rows)
-        measured += row.status == TargetStatus::Measured && row.sortie == 2 ? 1 : 0;
-    } catch (const std::exception&) {
-    }
-    return measured >= 1;
-  });
+  int in_second = 0;  // targets measured in sortie 2, from the reports handed over
+  const Flown first = fly(
+      host, *loaded.mission, out, {}, [&] { return in_second >= 1; },
+      [&](const SurveyReport& r) {
+        in_second = 0;
+        for (const auto& row : r.rows)
+          in_second += row.status == TargetStatus::Measured && row.sortie == 2 ? 1 : 0;
+      });
   ASSERT_TRUE(first.f.ok()) << first.f.status;
   EXPECT_TRUE(first.f.outcome.stopped_by_user);
   std::map<std::string, ReportRow> kept;

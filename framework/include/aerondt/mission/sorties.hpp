@@ -8,7 +8,9 @@
 // target's standoff and from there home, each planned by the mission's
 // ApproachPlanner (its path length; 1 s compute limit) or, without one or
 // when it finds none, 1.3 x the straight line (the planner's detours round
-// the plant's pipe rack are 1.0-1.3x). The drain is the nominal one of a
+// the plant's pipe rack are 1.0-1.3x); the leg in and the work together take
+// at least as long as the longest target flown so far (retries included).
+// The drain is the nominal one of a
 // hover (1 / endurance_min) or, once the sortie has flown a minute, the one
 // measured since it began, whichever is larger.
 #pragma once
@@ -17,6 +19,7 @@
 #include "aerondt/mission/feasibility.hpp"
 #include "aerondt/mission/mission.hpp"
 
+#include <algorithm>
 #include <string>
 
 namespace aerondt::mission {
@@ -36,7 +39,11 @@ class SortieKeeper {
   [[nodiscard]] Need need(const Target& t);
   /// The same from home on a full battery: not fits, it is beyond one sortie.
   [[nodiscard]] Need needFresh(const Target& t);
-  void flown() { ++flown_; }
+  /// A target was flown, taking `duration_s` (its leg in, retries included).
+  void flown(double duration_s) {
+    ++flown_;
+    longest_s_ = std::max(longest_s_, duration_s);
+  }
   [[nodiscard]] int flownInSortie() const { return flown_; }
   [[nodiscard]] int sortie() const { return sortie_; }
   /// A fresh battery: the next sortie begins here.
@@ -60,6 +67,7 @@ class SortieKeeper {
   int flown_ = 0;
   double t0_s_ = 0.0;
   double b0_ = 1.0;
+  double longest_s_ = 0.0;  ///< longest target flown in the survey
 };
 
 }  // namespace aerondt::mission

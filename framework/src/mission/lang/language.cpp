@@ -192,7 +192,8 @@ std::vector<ElementDecl> makeElements() {
                                 0.5, 600.0),
                 ParamDecl::real("target_s", 45.0, "s",
                                 "time per target beyond its legs (approach settle, contact, "
-                                "measurement, detach)", 0.0, 3600.0),
+                                "measurement, detach); the leg in and the work together take at "
+                                "least as long as the longest target flown so far", 0.0, 3600.0),
                 ParamDecl::real("cruise_mps", 0.3, "m/s",
                                 "mean speed along a planned leg (Table I: 0.5 m/s peak, 0.25 "
                                 "m/s^2)", 0.05, 5.0),

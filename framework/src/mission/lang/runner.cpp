@@ -457,7 +457,7 @@ struct MissionRunner::Impl {
                                      "(on_failure=\"abort\"): {}", t.id, r.reason);
         }
       }
-      if (sorties) sorties->flown();
+      if (sorties) sorties->flown(w.end_s - w.start_s);
       rt.context().event("target_done", fmt::format("{}: {}{}", t.id, toString(w.status),
                                                     w.reason.empty() ? "" : " (" + w.reason + ")"));
       finishRow(std::move(w));

@@ -67,14 +67,15 @@ SortieKeeper::Need SortieKeeper::cost(const Target& t, const Eigen::Vector3d& he
   const Eigen::Vector3d at = detail::standoffPose(t, mv_.standoff_m, ctx_.vehicle(), 0.0).position;
   const double in = legLength(here, at);
   const double out = legLength(at, home_.position);
-  const double s = (in + out) / p_.cruise_mps + p_.target_s;
+  const double s = std::max(in / p_.cruise_mps + p_.target_s, longest_s_) + out / p_.cruise_mps;
   n.cost = drainPerS() * s;
   n.fits = n.battery - n.cost >= p_.reserve_fraction;
   if (!n.fits) {
     n.why = beyond + fmt::format(
-        "target {} and the way home ({:.1f} + {:.1f} m planned, {:.0f} s of work: {:.0f} s) take "
+        "target {} and the way home ({:.1f} + {:.1f} m planned, {:.0f} s of work, the longest "
+        "target so far {:.0f} s: {:.0f} s) take "
         "{:.0f}% of a battery; {:.0f}% left would land with {:.0f}%, below the reserve of {:.0f}%",
-        t.id, in, out, p_.target_s, s, 100.0 * n.cost, 100.0 * n.battery,
+        t.id, in, out, p_.target_s, longest_s_, s, 100.0 * n.cost, 100.0 * n.battery,
         100.0 * (n.battery - n.cost), 100.0 * p_.reserve_fraction);
   }
   return n;

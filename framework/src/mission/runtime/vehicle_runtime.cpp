@@ -485,6 +485,7 @@ Status VehicleRuntime::serviceBreak(double pause_s) {
   idle(5.0);
   I.controller->forgetForceEstimate();
   idle(1.0);
+  if (I.sup) I.sup->reset();  // its history ends before the break: a new phase
   I.disarmed = false;
   event("sortie", fmt::format("motors on, took off to z = {:.2f} m, battery {:.0f}%",
                               I.platform->telemetry().pose.position.z(),
