@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace {
 
 using namespace aerondt::test;  // NOLINT(google-build-using-namespace): test helpers
@@ -101,6 +103,19 @@ TEST(SupervisorFault, SlowInnerLoopIsIdentifiedAndFlownOnTheRobustGains) {
     ASSERT_NE(id, std::string::npos) << dir;
     EXPECT_NE(events.find("gains 0.00 Table I", id), std::string::npos) << dir;
     EXPECT_EQ(events.find("oscillation:"), std::string::npos) << dir;
+    // metrics.json carries the same: a loop lagging far more at 5 rad/s than
+    // the nominal one (~46 deg: 2nd order 14 rad/s, 0.8, behind ~50 ms).
+    const auto metrics = nlohmann::json::parse(slurp(fs::path(dir) / "metrics.json"));
+    const auto& im = metrics.at("identification");
+    ASSERT_TRUE(im.is_object()) << dir;
+    const double wn = im.at("bandwidth_radps").get<double>();
+    const double z = im.at("damping").get<double>();
+    const double tau = im.at("delay_s").get<double>();
+    const double lag_deg = (std::atan2(2.0 * z * wn * 5.0, wn * wn - 25.0) + 5.0 * tau) * 180.0 / M_PI;
+    EXPECT_GT(lag_deg, 60.0) << dir;
+    EXPECT_GT(im.at("r2").get<double>(), 0.5) << dir;
+    EXPECT_DOUBLE_EQ(im.at("gain_share").get<double>(), 0.0) << dir;
+    EXPECT_FALSE(im.at("pivot_compensation").get<bool>()) << dir;
   }
   EXPECT_GE(measured, 3) << f.out;
 }

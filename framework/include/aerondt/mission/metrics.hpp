@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -68,6 +69,19 @@ struct ExperimentMetrics {
   double max_force_truth_n = 0.0;
   std::string outcome;                  ///< "success" or the first failure code
   std::vector<TargetMetrics> targets;
+  /// The <Identify/> step's result (its last `identification` event; NaN /
+  /// empty when the mission identified nothing).
+  struct Identification {
+    std::string message;
+    double bandwidth_radps = std::numeric_limits<double>::quiet_NaN();
+    double damping = std::numeric_limits<double>::quiet_NaN();
+    double delay_s = std::numeric_limits<double>::quiet_NaN();
+    double r2 = std::numeric_limits<double>::quiet_NaN();
+    double gain_share = std::numeric_limits<double>::quiet_NaN();  ///< 1 Table I, 0 robust
+    double phase_margin_deg = std::numeric_limits<double>::quiet_NaN();
+    double gain_margin_db = std::numeric_limits<double>::quiet_NaN();
+    bool pivot_compensation = false;
+  } identification;
 };
 
 [[nodiscard]] ExperimentMetrics computeMetrics(const std::string& out_dir,

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <regex>
 #include <fstream>
 #include <limits>
 
@@ -40,6 +41,29 @@ std::vector<Event> readEvents(const std::string& path) {
     out.push_back(std::move(e));
   }
   return out;
+}
+
+/// The last `identification` event's figures (the <Identify/> step writes
+/// them in this form: steps/identify_step.cpp).
+ExperimentMetrics::Identification identificationOf(const std::vector<Event>& events) {
+  ExperimentMetrics::Identification id;
+  for (const auto& e : events) {
+    if (e.kind == "identification" && e.message.rfind("excitation cut short", 0) != 0) id.message = e.message;
+  }
+  const auto num = [&](const char* pattern, double scale = 1.0) {
+    std::smatch mt;
+    return std::regex_search(id.message, mt, std::regex(pattern)) ? scale * std::stod(mt[1].str())
+                                                                   : std::numeric_limits<double>::quiet_NaN();
+  };
+  id.bandwidth_radps = num(R"(inner loop ([0-9.]+) rad/s)");
+  id.damping = num(R"(damping ([0-9.]+), delay)");
+  id.delay_s = num(R"(delay ([0-9.]+) ms)", 1e-3);
+  id.r2 = num(R"(fit r2 (-?[0-9.]+))");
+  id.gain_share = num(R"(gains ([0-9.]+) Table I)");
+  id.phase_margin_deg = num(R"(phase margin (-?[0-9.]+) deg)");
+  id.gain_margin_db = num(R"(gain margin (-?[0-9.]+) dB)");
+  id.pivot_compensation = id.message.find("pivot compensation on") != std::string::npos;
+  return id;
 }
 
 std::string codeOf(const std::string& reason) {
@@ -275,6 +299,7 @@ ExperimentMetrics computeMetrics(const std::string& dir, const MetricsOptions& o
     if (std::isfinite(t.max_force_truth_n)) m.max_force_truth_n = std::max(m.max_force_truth_n, t.max_force_truth_n);
   }
   if (!truth) m.max_force_truth_n = kNaN;
+  m.identification = identificationOf(events);
   m.outcome = ts.empty() ? "no_target" : "success";
   for (const auto& t : ts) {
     if (t.outcome != "measured") {
@@ -308,6 +333,20 @@ std::string metricsToJson(const ExperimentMetrics& m) {
   j["max_force_n"] = num(m.max_force_n);
   j["max_force_truth_n"] = num(m.max_force_truth_n);
   j["outcome"] = m.outcome;
+  if (m.identification.message.empty()) {
+    j["identification"] = nullptr;
+  } else {
+    const auto& id = m.identification;
+    j["identification"] = {{"message", id.message},
+                           {"bandwidth_radps", num(id.bandwidth_radps)},
+                           {"damping", num(id.damping)},
+                           {"delay_s", num(id.delay_s)},
+                           {"r2", num(id.r2)},
+                           {"gain_share", num(id.gain_share)},
+                           {"phase_margin_deg", num(id.phase_margin_deg)},
+                           {"gain_margin_db", num(id.gain_margin_db)},
+                           {"pivot_compensation", id.pivot_compensation}};
+  }
   json ts = json::array();
   for (const auto& t : m.targets) {
     ts.push_back({{"index", t.index},
