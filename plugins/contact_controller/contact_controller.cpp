@@ -151,7 +151,7 @@ void ContactController::recordTilt(const Telemetry& tel, const Setpoint& sp) {
   const double a = sp.thrust_acceleration_world.norm();
   if (!(a > 1e-6)) return;
   const Eigen::Matrix3d r = tel.pose.orientation.normalized().toRotationMatrix();
-  const double yaw = std::atan2(r(1, 0), r(0, 0));
+  const double yaw = tel.pose.yaw_rad();
   const double c = std::cos(yaw), s = std::sin(yaw);
   auto heading = [&](const Eigen::Vector3d& z) {
     return Eigen::Vector2d(c * z.x() + s * z.y(), -s * z.x() + c * z.y());

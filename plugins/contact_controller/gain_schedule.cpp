@@ -24,11 +24,6 @@ std::string describe(const Gains& g, double share) {
 
 }  // namespace
 
-double innerLoopLagDeg(const calibration::InnerLoopModel& m, double w) {
-  const double wn = m.bandwidth_radps;
-  return (std::atan2(2.0 * m.damping * wn * w, wn * wn - w * w) + w * m.delay_s) * 180.0 / M_PI;
-}
-
 GainChoice scheduleGains(const calibration::InnerLoopFit& fit, const Gains& table,
                          const Gains& robust, const ScheduleConfig& cfg) {
   GainChoice c;
@@ -49,7 +44,7 @@ GainChoice scheduleGains(const calibration::InnerLoopFit& fit, const Gains& tabl
     c.margins = m;
     if (m.phase_margin_deg >= cfg.min_phase_margin_deg) break;
   }
-  c.lag_deg = innerLoopLagDeg(fit.model, kPivotRockRadps);
+  c.lag_deg = calibration::innerLoopLagDeg(fit.model, kPivotRockRadps);
   c.pivot = c.lag_deg <= cfg.pivot_max_lag_deg;
   const calibration::LoopMargins robust_m = calibration::positionLoopMargins(
       robust.kp.x(), robust.kv.x(), fit.model, cfg.feedback_delay_s);

@@ -45,15 +45,12 @@ struct ScheduleConfig {
 /// ~14 / 2.8 rad/s on the Elios 3 class).
 inline constexpr double kPivotRockRadps = 5.0;
 
-/// Phase lag (deg) of the model at w: second-order lag plus w * delay.
-[[nodiscard]] double innerLoopLagDeg(const calibration::InnerLoopModel& m, double w_radps);
-
 struct GainChoice {
   Gains gains;
   double share = 0.0;  ///< 1 = Table I, 0 = robust
   calibration::LoopMargins margins;
   bool pivot = false;
-  double lag_deg = 0.0;  ///< innerLoopLagDeg at kPivotRockRadps
+  double lag_deg = 0.0;  ///< calibration::innerLoopLagDeg at kPivotRockRadps
   bool contact_allowed = true;
   std::string refusal;
   std::string label;  ///< e.g. "0.75 Table I (kp 12 12 18, kv 3.8 3.8 7.4)"

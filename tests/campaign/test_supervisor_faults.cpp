@@ -5,9 +5,9 @@
 // (truth.csv) and the events the supervisor wrote.
 #include "cli_helpers.hpp"
 
-#include <gtest/gtest.h>
+#include "aerondt/calibration/inner_loop.hpp"
 
-#include <cmath>
+#include <gtest/gtest.h>
 
 namespace {
 
@@ -108,11 +108,10 @@ TEST(SupervisorFault, SlowInnerLoopIsIdentifiedAndFlownOnTheRobustGains) {
     const auto metrics = nlohmann::json::parse(slurp(fs::path(dir) / "metrics.json"));
     const auto& im = metrics.at("identification");
     ASSERT_TRUE(im.is_object()) << dir;
-    const double wn = im.at("bandwidth_radps").get<double>();
-    const double z = im.at("damping").get<double>();
-    const double tau = im.at("delay_s").get<double>();
-    const double lag_deg = (std::atan2(2.0 * z * wn * 5.0, wn * wn - 25.0) + 5.0 * tau) * 180.0 / M_PI;
-    EXPECT_GT(lag_deg, 60.0) << dir;
+    const aerondt::calibration::InnerLoopModel model{im.at("bandwidth_radps").get<double>(),
+                                                     im.at("damping").get<double>(),
+                                                     im.at("delay_s").get<double>()};
+    EXPECT_GT(aerondt::calibration::innerLoopLagDeg(model, 5.0), 60.0) << dir;
     EXPECT_GT(im.at("r2").get<double>(), 0.5) << dir;
     EXPECT_DOUBLE_EQ(im.at("gain_share").get<double>(), 0.0) << dir;
     EXPECT_FALSE(im.at("pivot_compensation").get<bool>()) << dir;

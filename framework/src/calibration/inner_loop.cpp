@@ -187,20 +187,25 @@ InnerLoopFit fitInnerLoop(std::span<const TiltSample> samples, const InnerLoopFi
   return fit;
 }
 
+double innerLoopLagDeg(const InnerLoopModel& m, double w) {
+  const double wn = m.bandwidth_radps;
+  return (std::atan2(2.0 * m.damping * wn * w, wn * wn - w * w) + w * m.delay_s) * 180.0 / M_PI;
+}
+
 LoopMargins positionLoopMargins(double kp, double kv, const InnerLoopModel& inner,
                                 double extra_delay_s) {
   LoopMargins out;
   out.gain_margin_db = std::numeric_limits<double>::infinity();
   const double wn = inner.bandwidth_radps;
   const double z = inner.damping;
-  const double T = inner.delay_s + extra_delay_s;
   auto magnitude = [&](double w) {
     const double pd = std::hypot(kp, kv * w) / (w * w);
     const double il = wn * wn / std::hypot(wn * wn - w * w, 2.0 * z * wn * w);
     return pd * il;
   };
   auto phase = [&](double w) {  // unwrapped, rad
-    return std::atan2(kv * w, kp) - M_PI - std::atan2(2.0 * z * wn * w, wn * wn - w * w) - w * T;
+    return std::atan2(kv * w, kp) - M_PI - innerLoopLagDeg(inner, w) * M_PI / 180.0 -
+           w * extra_delay_s;
   };
   bool have_gc = false, have_pc = false;
   double w_prev = 1e-3;

@@ -56,7 +56,7 @@ TEST(InnerLoopFit, RecoversTheLagOfNominalAndSlowLoops) {
     const auto fit = calibration::fitInnerLoop(recording(truth, 0.009, 3));
     ASSERT_TRUE(fit.ok()) << fit.status.reason();
     EXPECT_GT(fit.r2, 0.5);
-    EXPECT_NEAR(innerLoopLagDeg(fit.model, 5.0), innerLoopLagDeg(truth, 5.0), 2.0)
+    EXPECT_NEAR(calibration::innerLoopLagDeg(fit.model, 5.0), calibration::innerLoopLagDeg(truth, 5.0), 2.0)
         << truth.bandwidth_radps << " rad/s: fitted " << fit.model.bandwidth_radps << ", "
         << fit.model.damping << ", " << fit.model.delay_s;
     // Noise-free, the response is found over the whole excited band. (A
@@ -68,8 +68,8 @@ TEST(InnerLoopFit, RecoversTheLagOfNominalAndSlowLoops) {
     EXPECT_GT(exact.r2, 0.999);
     EXPECT_NEAR(exact.model.delay_s, truth.delay_s, 0.015);
     // (At 20 rad/s the slow loop passes 4 % of the command: 3 deg there.)
-    for (const auto [w, tol] : {std::pair{5.0, 1.5}, {10.0, 1.5}, {20.0, 3.0}}) {
-      EXPECT_NEAR(innerLoopLagDeg(exact.model, w), innerLoopLagDeg(truth, w), tol) << w;
+    for (const auto& [w, tol] : {std::pair{5.0, 1.5}, {10.0, 1.5}, {20.0, 3.0}}) {
+      EXPECT_NEAR(calibration::innerLoopLagDeg(exact.model, w), calibration::innerLoopLagDeg(truth, w), tol) << w;
     }
   }
 }

@@ -72,6 +72,10 @@ struct InnerLoopFit {
 void simulateInnerLoop(const InnerLoopModel& model, double dt_s, std::span<const double> command,
                        std::span<double> out);
 
+/// Phase lag (deg, positive) of `model` at w_radps: the second order's lag
+/// plus w times the dead time.
+[[nodiscard]] double innerLoopLagDeg(const InnerLoopModel& model, double w_radps);
+
 /// Stability margins of the loop a PD position controller (a = kp e + kv de/dt,
 /// per horizontal axis) closes through the inner loop: acceleration = g tilt,
 /// so L(s) = (kp + kv s) / s^2 * inner(s) * exp(-s extra_delay_s).

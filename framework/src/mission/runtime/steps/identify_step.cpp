@@ -50,8 +50,7 @@ class Identify final : public StepBase {
     if (!supported_) return StepResult::success();
     InteractionController& c = ctx.controller();
     if (!exciting_) {
-      const Eigen::Vector3d& w0 = ctx.telemetry().twist.angular_body;
-      const bool quiet = std::hypot(w0.x(), w0.y()) < params().real("quiet_rate_radps");
+      const bool quiet = tiltRate(ctx) < params().real("quiet_rate_radps");
       if (!quiet) quiet_since_.reset();
       if (quiet && !quiet_since_) quiet_since_ = ctx.now_s();
       const bool settled = quiet_since_ && ctx.now_s() - *quiet_since_ >= 0.5;
@@ -65,8 +64,7 @@ class Identify final : public StepBase {
     // near the chirp, a position loop with little margin): stop exciting at
     // once, well before the supervisor's oscillation detector, and fit what
     // was recorded.
-    const Eigen::Vector3d& w = ctx.telemetry().twist.angular_body;
-    const double rate = std::hypot(w.x(), w.y());
+    const double rate = tiltRate(ctx);
     if (!cut_ && !c.state().trajectory_finished && std::isfinite(rate) &&
         rate > params().real("abort_rate_radps")) {
       cut_ = true;
@@ -101,6 +99,12 @@ class Identify final : public StepBase {
   }
 
   [[nodiscard]] std::string timeoutReason() const override { return "identify_timeout"; }
+
+  /// Measured roll/pitch rate magnitude (gyro), rad/s.
+  [[nodiscard]] static double tiltRate(const MissionContext& ctx) {
+    const Eigen::Vector3d& w = ctx.telemetry().twist.angular_body;
+    return std::hypot(w.x(), w.y());
+  }
 
   /// The excitation about `centre` (position and heading kept), sampled at
   /// 200 Hz; velocity and acceleration by central differences of the position.
