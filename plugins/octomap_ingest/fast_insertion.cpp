@@ -38,7 +38,7 @@ struct WorkerCounts {
 /// octomap's computeUpdate for one point (or discretized point) `p`.
 void castPoint(const ScanJob& job, const point3d& p, BlockMap& map, WorkerCounts& counts) {
   const OcTree& t = *job.tree;
-  auto mark_free = [&map](const OcTreeKey& k) { map.markFree(k); };
+  auto mark_free = [&map](std::uint64_t k) { map.markFreePacked(k); };
   ++counts.rays;
   if (job.max_range_m < 0.0 || (p - job.origin).norm() <= job.max_range_m) {
     forEachRayKey(t, job.origin, p, mark_free);
@@ -84,14 +84,17 @@ void castRange(const ScanJob& job, std::size_t begin, std::size_t end, BlockMap&
 
 // How many threads a scan's ray casting gets. Threads are paid for in work,
 // not in points: a second thread starts, fills its own block map and has it
-// merged (a few hundred microseconds on a dense map), so each thread must get
-// at least kMinStepsPerThread DDA steps (about 5 ms of ray casting) and
-// kChunk points. The steps are estimated from every 16th point's distance to
-// the origin in voxels (discrete mode: one ray per distinct endpoint voxel,
-// estimated from the sample). A 250k-point RGB-D frame at 0.1 m (~10M steps)
-// gets 2 threads in exact mode and one in discrete mode (~2000 endpoint
-// voxels); a 10k-point scan of a 3 m room at 0.1 m (~0.5M steps) one.
-constexpr std::size_t kMinStepsPerThread = 1'000'000;
+// merged (about 0.1-0.3 ms on a dense map), so each thread must get at least
+// kMinWorkPerThread units of work (a unit: one DDA step, about 4 ns; about
+// 1.2 ms in all) and kChunk points. The work is every point's key look-up
+// (kPointWork units: the whole cost of a dense frame in discrete mode) plus
+// the DDA steps, estimated from every 16th point's distance to the origin in
+// voxels (discrete mode: one ray per distinct endpoint voxel, estimated from
+// the sample). A 250k-point RGB-D frame at 0.1 m (~10M steps) gets 2 threads
+// in exact mode and, for its 250k key look-ups, in discrete mode too (~2000
+// endpoint voxels); a 10k-point scan of a 3 m room at 0.1 m (~0.5M steps) one.
+constexpr double kMinWorkPerThread = 300'000;
+constexpr double kPointWork = 2.5;
 
 unsigned rayThreads(const OcTree& tree, const PointCloud& cloud, const std::vector<std::uint32_t>& idx,
                     const point3d& origin, const InsertionOptions& options, unsigned n_threads,
@@ -124,7 +127,8 @@ unsigned rayThreads(const OcTree& tree, const PointCloud& cloud, const std::vect
     const double unique = static_cast<double>(voxels.size()) / static_cast<double>((sampled + 3) / 4);
     steps *= unique * unique;
   }
-  const auto by_work = static_cast<unsigned>(std::min<double>(n_threads, steps / double(kMinStepsPerThread)));
+  const double work = steps + kPointWork * static_cast<double>(idx.size());
+  const auto by_work = static_cast<unsigned>(std::min<double>(n_threads, work / kMinWorkPerThread));
   const auto by_points = static_cast<unsigned>(idx.size() / chunk);
   return std::max(1u, std::min({n_threads, by_work, by_points}));
 }
@@ -184,10 +188,17 @@ InsertionStats insertCloud(octomap::OcTree& tree, const PointCloud& cloud,
     const bool discrete = options.mode == RayMode::Discrete;
     const unsigned workers = rayThreads(tree, cloud, idx, job.origin, options, n_threads, kChunk);
     stats.threads = std::max<std::size_t>(stats.threads, workers);
-    std::vector<BlockMap> maps;
-    maps.reserve(workers);
-    for (unsigned w = 0; w < workers; ++w) maps.emplace_back(discrete);
-    std::vector<WorkerCounts> counts(workers);
+    // One cache line (at least) per worker: counters and the block map's
+    // last-block cache are written per ray, and sharing a line between the
+    // two cores made 2 threads slower than one.
+    struct alignas(64) Worker {
+      explicit Worker(bool d) : map(d) {}
+      BlockMap map;
+      WorkerCounts counts;
+    };
+    std::vector<std::unique_ptr<Worker>> ws;
+    ws.reserve(workers);
+    for (unsigned w = 0; w < workers; ++w) ws.push_back(std::make_unique<Worker>(discrete));
     std::atomic<std::size_t> next{0};
     std::atomic<bool> abort{false};
     std::atomic<std::size_t> processed{0};
@@ -197,7 +208,7 @@ InsertionStats insertCloud(octomap::OcTree& tree, const PointCloud& cloud,
         const std::size_t b = next.fetch_add(kChunk, std::memory_order_relaxed);
         if (b >= idx.size()) break;
         const std::size_t e = std::min(idx.size(), b + kChunk);
-        castRange(job, b, e, maps[w], counts[w]);
+        castRange(job, b, e, ws[w]->map, ws[w]->counts);
         processed.fetch_add(e - b, std::memory_order_relaxed);
         if (w == 0) {  // only the calling thread touches the deadline and progress
           if (deadline.expired()) abort.store(true);
@@ -212,25 +223,26 @@ InsertionStats insertCloud(octomap::OcTree& tree, const PointCloud& cloud,
       stats.completed = false;
       return stats;
     }
-    for (unsigned w = 1; w < workers; ++w) maps[0].merge(maps[w]);
-    for (const auto& c : counts) {
-      stats.rays += c.rays;
-      stats.out_of_bounds += c.out_of_bounds;
+    for (unsigned w = 1; w < workers; ++w) ws[0]->map.merge(ws[w]->map);
+    for (const auto& w : ws) {
+      stats.rays += w->counts.rays;
+      stats.out_of_bounds += w->counts.out_of_bounds;
     }
+    BlockMap& merged = ws[0]->map;
 
     if (grid) {
-      grid->apply(maps[0]);
+      grid->apply(merged);
     } else if (tree.getRoot() == nullptr) {
       // the first scan into an empty tree: new nodes only, built in parallel;
       // a new node's log-odds is 0 + update, clamped (updateNodeLogOdds)
       const float cmin = tree.getClampingThresMinLog(), cmax = tree.getClampingThresMaxLog();
       const float v_hit = std::clamp(hit, cmin, cmax), v_miss = std::clamp(miss, cmin, cmax);
       buildEmptyTree(
-          tree, maps[0], [&](bool occupied) { return occupied ? v_hit : v_miss; },
-          treeThreads(maps[0].blocks(), n_threads), stats);
+          tree, merged, [&](bool occupied) { return occupied ? v_hit : v_miss; },
+          treeThreads(merged.blocks(), n_threads), stats);
     } else {
       MortonUpdater updater(tree);
-      maps[0].forEachCube([&](const OcTreeKey& k, unsigned depth, bool occupied) {
+      merged.forEachCube([&](const OcTreeKey& k, unsigned depth, bool occupied) {
         updater.update(k, depth, occupied ? hit : miss);
         ++(occupied ? stats.occupied_updates : stats.free_updates);
       });

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include <octomap/OcTree.h>
@@ -14,9 +15,18 @@ using octomap::OcTreeKey;
 using octomap::OcTreeNode;
 using octomap::point3d;
 
+/// A key as one word: x | y << 16 | z << 32.
+inline std::uint64_t packKey(const OcTreeKey& k) {
+  return std::uint64_t(k[0]) | (std::uint64_t(k[1]) << 16) | (std::uint64_t(k[2]) << 32);
+}
+inline OcTreeKey unpackKey(std::uint64_t p) {
+  return OcTreeKey(static_cast<octomap::key_type>(p & 0xffff), static_cast<octomap::key_type>((p >> 16) & 0xffff),
+                   static_cast<octomap::key_type>((p >> 32) & 0xffff));
+}
+
 /// octomap's OcTreeBaseImpl::computeRayKeys (Amanatides & Woo DDA), verbatim
 /// in its arithmetic so the keys are the same, calling `visit` per free key
-/// instead of filling a KeyRay.
+/// (packed, packKey) instead of filling a KeyRay.
 template <class Visit>
 bool forEachRayKey(const OcTree& t, const point3d& origin, const point3d& end, Visit&& visit) {
   OcTreeKey key_origin, key_end;
@@ -24,7 +34,7 @@ bool forEachRayKey(const OcTree& t, const point3d& origin, const point3d& end, V
     return false;
   }
   if (key_origin == key_end) return true;
-  visit(key_origin);
+  visit(packKey(key_origin));
 
   point3d direction = (end - origin);
   const float length = static_cast<float>(direction.norm());
@@ -54,14 +64,18 @@ bool forEachRayKey(const OcTree& t, const point3d& origin, const point3d& end, V
     }
   }
   // The incremental phase with the three axes in registers instead of
-  // indexed arrays (the same comparisons and additions, so the same keys).
+  // indexed arrays (the same comparisons and additions, so the same keys),
+  // and the key packed in one word (packKey; a step adds +-1 to one field,
+  // which never wraps inside the tree). Indexed arrays with a branch-free
+  // axis choice ran 2.5x slower: each step then waits for the last one's
+  // store.
   double tx = t_max[0], ty = t_max[1], tz = t_max[2];
   const double dx = t_delta[0], dy = t_delta[1], dz = t_delta[2];
-  auto kx = current_key[0], ky = current_key[1], kz = current_key[2];
-  const auto ex = key_end[0], ey = key_end[1], ez = key_end[2];
-  const auto sx = static_cast<octomap::key_type>(step[0]);
-  const auto sy = static_cast<octomap::key_type>(step[1]);
-  const auto sz = static_cast<octomap::key_type>(step[2]);
+  const auto sx = static_cast<std::uint64_t>(static_cast<std::int64_t>(step[0]));
+  const auto sy = static_cast<std::uint64_t>(static_cast<std::int64_t>(step[1])) << 16;
+  const auto sz = static_cast<std::uint64_t>(static_cast<std::int64_t>(step[2])) << 32;
+  std::uint64_t cur = packKey(current_key);
+  const std::uint64_t last = packKey(key_end);
   const double len = length;
   // octomap steps the axis of the smallest t_max, then stops if the new
   // smallest t_max is beyond the length: that smallest one is the axis the
@@ -72,19 +86,19 @@ bool forEachRayKey(const OcTree& t, const point3d& origin, const point3d& end, V
   int a = axis();
   while (true) {
     if (a == 0) {
-      kx = static_cast<octomap::key_type>(kx + sx);
+      cur += sx;
       tx += dx;
     } else if (a == 1) {
-      ky = static_cast<octomap::key_type>(ky + sy);
+      cur += sy;
       ty += dy;
     } else {
-      kz = static_cast<octomap::key_type>(kz + sz);
+      cur += sz;
       tz += dz;
     }
-    if (kx == ex && ky == ey && kz == ez) break;
+    if (cur == last) break;
     a = axis();
     if ((a == 0 ? tx : a == 1 ? ty : tz) > len) break;
-    visit(OcTreeKey(kx, ky, kz));
+    visit(cur);
   }
   return true;
 }

@@ -83,6 +83,19 @@ class BlockMap {
   }
 
   void markFree(const OcTreeKey& k) { setBit(block(k).free, k); }
+  /// markFree of a packed key (x | y << 16 | z << 32): the ray walk's form.
+  void markFreePacked(std::uint64_t p) {
+    constexpr std::uint64_t kBlockBits = 0x0000fff0fff0fff0ull;
+    const std::uint64_t bk_packed = p & kBlockBits;
+    if (bk_packed != last_packed_) {
+      last_packed_ = bk_packed;
+      const std::uint64_t bk = ((p >> 4) & 0xfff) | (((p >> 20) & 0xfff) << 12) | (((p >> 36) & 0xfff) << 24);
+      last_free_ = &cell(blockOf(bk)).free;
+    }
+    const unsigned m = tables_.spread[p & kBlockMask] | (tables_.spread[(p >> 16) & kBlockMask] << 1) |
+                       (tables_.spread[(p >> 32) & kBlockMask] << 2);
+    (*last_free_)[m >> 6] |= std::uint64_t(1) << (m & 63);
+  }
   void markOccupied(const OcTreeKey& k) { setBit(block(k).occ, k); }
   /// Marks `k` seen; true if it was not seen before.
   bool markSeen(const OcTreeKey& k) {
@@ -217,6 +230,8 @@ class BlockMap {
   std::vector<std::unique_ptr<CellPage>> cells_;
   std::vector<std::unique_ptr<SeenPage>> seen_;
   std::uint64_t last_key_ = ~std::uint64_t(0);
+  std::uint64_t last_packed_ = ~std::uint64_t(0);  // markFreePacked's block (cells never move)
+  Bits* last_free_ = nullptr;
   std::uint32_t last_index_ = 0;
 };
 
