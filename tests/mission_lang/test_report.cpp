@@ -45,6 +45,9 @@ SurveyReport sample() {
   a.start_s = 0;
   a.end_s = 10;
   a.thickness_truth_mm = 3.0;
+  a.source = "extractor";
+  a.material = "carbon_steel";
+  a.nominal_thickness_mm = 3.2;
   ReportRow b;
   b.target_id = "B,\"quoted\"";
   b.status = TargetStatus::Unreachable;
@@ -62,10 +65,11 @@ TEST(Report, CsvHasEveryColumnAndEmptyCellsForMissingValues) {
   std::getline(in, second);
   EXPECT_EQ(header,
             "target_id,x,y,z,nx,ny,nz,status,reason,thickness_mm,quality,force_mean_n,force_std_n,"
-            "contact_yz_error_m,attempts,start_s,end_s,thickness_truth_mm,sortie");
+            "contact_yz_error_m,attempts,start_s,end_s,thickness_truth_mm,sortie,source,material,"
+            "nominal_thickness_mm");
   // The sortie is empty for a target that was not flown (0).
-  EXPECT_EQ(first, "A,1,2,3,-1,0,0,measured,,3.01,0.9,2,0.1,0.01,1,0,10,3,");
-  EXPECT_EQ(second, "\"B,\"\"quoted\"\"\",0,0,0,1,0,0,unreachable,\"no path, really\",,,,,,0,,,,");
+  EXPECT_EQ(first, "A,1,2,3,-1,0,0,measured,,3.01,0.9,2,0.1,0.01,1,0,10,3,,extractor,carbon_steel,3.2");
+  EXPECT_EQ(second, "\"B,\"\"quoted\"\"\",0,0,0,1,0,0,unreachable,\"no path, really\",,,,,,0,,,,,,,");
 }
 
 TEST(Report, JsonRoundTripAndAtomicWrite) {
@@ -83,6 +87,11 @@ TEST(Report, JsonRoundTripAndAtomicWrite) {
   EXPECT_EQ(back.rows[0].position, Eigen::Vector3d(1, 2, 3));
   EXPECT_TRUE(std::isnan(back.rows[1].thickness_mm));  // null in the JSON
   EXPECT_EQ(back.rows[1].reason, "no path, really");
+  EXPECT_EQ(back.rows[0].source, "extractor");  // where the target came from, and its hints
+  EXPECT_EQ(back.rows[0].material, "carbon_steel");
+  EXPECT_DOUBLE_EQ(back.rows[0].nominal_thickness_mm, 3.2);
+  EXPECT_TRUE(back.rows[1].material.empty());
+  EXPECT_TRUE(std::isnan(back.rows[1].nominal_thickness_mm));
   EXPECT_NE(slurp(dir + "/report.json").find("\"thickness_mm\": null"), std::string::npos);
 }
 

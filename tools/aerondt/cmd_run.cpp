@@ -35,6 +35,7 @@ struct Options {
   std::string mission;
   std::string out;
   std::string resume;
+  std::string map;  ///< replaces the mission's <Map file>
   std::optional<unsigned> seed;
   bool realtime = false;
   bool quiet = false;
@@ -123,7 +124,17 @@ int runMission(const Options& o) {
     std::cerr << o.mission << ": " << loaded.errorCount() << " error(s); not flying\n";
     return kInvalidInput;
   }
-  const Mission& m = *loaded.mission;
+  Mission mission = *loaded.mission;
+  if (!o.map.empty()) {
+    if (!mission.map) {
+      std::cerr << "aerondt run: --map " << o.map << ": mission '" << mission.name
+                << "' declares no <Map> to replace (expected <Map component=... file=...>)\n";
+      return kInvalidInput;
+    }
+    mission.map->file = o.map;
+    if (!o.quiet) std::cerr << "map: " << o.map << " (--map, instead of the mission's)\n";
+  }
+  const Mission& m = mission;
   const std::string out = o.out.empty() ? o.resume : o.out;
   if (out.empty()) {
     std::cerr << "aerondt run: --out DIR is required\n";
@@ -230,6 +241,7 @@ int runMission(const Options& o) {
     aerondt::report_html::Options ho;
     ho.out_dir = out;
     ho.mission_file = o.mission;
+    ho.map_file = o.map;
     ho.registry = &reg;
     html = aerondt::report_html::writeReportHtmlWarn(ho, std::cerr, "aerondt run: ");
   }
@@ -276,6 +288,11 @@ const aerondt::cli::RegisterSubcommand reg("run", [](CLI::App& app, int& rc) {
                   "continue the survey of this output folder: targets already measured are not "
                   "flown again (default --out: the same folder)")
       ->check(CLI::ExistingDirectory);
+  sub->add_option("--map", opt->map,
+                  "point cloud (or map file) replacing the mission's <Map file>, loaded by its "
+                  "<Map> component with its parameters: e.g. a fresh `aerondt sim scan`; "
+                  "<Extract> takes its targets from it")
+      ->check(CLI::ExistingFile);
   sub->add_option("--seed", opt->seed,
                   "seed of the run: every component's ComponentContext::seed and the runtime's");
   sub->add_flag("--realtime", opt->realtime, "pace with the wall clock");

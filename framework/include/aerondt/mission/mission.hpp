@@ -58,11 +58,47 @@ struct GuardDecl {
   SourceLoc loc;
 };
 
+/// One <Region> (or <Exclude>) of an <Extract>: a box, what structure in it
+/// is selected, how many of its candidates are kept and what they are made of.
+struct ExtractRegion {
+  static constexpr double kInf = 1e9;
+  std::string name;      ///< <Region name>: the ids' prefix, metadata "region"
+  bool exclude = false;  ///< <Exclude>: candidates in the box are dropped
+  Eigen::Vector3d min = Eigen::Vector3d::Constant(-kInf);
+  Eigen::Vector3d max = Eigen::Vector3d::Constant(kInf);
+  std::string surface = "any";  ///< any | plane | cylinder
+  double min_radius_m = 0.0;    ///< cylinders: radius range
+  double max_radius_m = kInf;
+  Eigen::Vector3d facing = Eigen::Vector3d::Zero();  ///< zero: any normal
+  double max_facing_deg = 90.0;
+  int count = 0;           ///< > 0: farthest-point selection of this many
+  double spacing_m = 0.0;  ///< > 0: no two kept closer than this
+  std::string material;    ///< hints copied into the targets' metadata
+  double thickness_mm = 0.0;  ///< nominal wall; 0: unknown
+  bool magnetic = true;       ///< false: not flown (the magnetic hood cannot hold)
+  SourceLoc loc;
+};
+
+/// What <Extract> adds to its extractor component: a fixed seed, and the
+/// selection of the extracted candidates (mission/extract.hpp).
+struct ExtractSelection {
+  unsigned seed = 1;  ///< the extractor's ComponentContext::seed; 0: the run's
+  std::string id_prefix;
+  /// Regions select among the candidates that pass the pre-flight checks
+  /// (checkInspectable, feasibility on the map); false: by geometry only, the
+  /// runner reports the infeasible ones unreachable.
+  bool feasible_only = true;
+  std::vector<ExtractRegion> regions;  ///< <Region>s and <Exclude>s, in the order written
+  SourceLoc loc;
+};
+
 struct TargetsDecl {
   /// Inline targets and targets files, in the order written.
   std::vector<Target> listed;
   std::vector<SourceLoc> listed_locs;     ///< parallel to `listed`
-  std::optional<ComponentDecl> extractor;  ///< run on the map at mission start
+  /// Run on the map at mission start (<Extractor>, or <Extract> with `extract`).
+  std::optional<ComponentDecl> extractor;
+  std::optional<ExtractSelection> extract;  ///< <Extract> only
   double max_inclination_deg = 30.0;       ///< probe reach: |normal elevation|
   /// Feasibility against the map before flight (mission/feasibility.hpp).
   bool check_feasibility = true;

@@ -34,6 +34,13 @@ struct ReportRow {
   double thickness_truth_mm = kNaN;  ///< simulation only
   /// Sortie (1-based, one battery each) the target was flown in; 0: not flown.
   int sortie = 0;
+  /// Where the target came from: inline, file, extractor (<Extract>/<Extractor>),
+  /// cml, aruco (Target::source).
+  std::string source;
+  /// Material hints (<Extract><Region material thickness_mm>, a targets
+  /// file's <meta>): empty / NaN when none.
+  std::string material;
+  double nominal_thickness_mm = kNaN;
   // Not in the CSV (kept in the JSON for metrics):
   double max_force_n = kNaN;
   double good_stable_fraction = kNaN;

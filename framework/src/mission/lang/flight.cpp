@@ -3,6 +3,8 @@
 #include "aerondt/mission/flight.hpp"
 
 #include "aerondt/core/clock.hpp"
+#include "aerondt/mission/extract.hpp"
+#include "aerondt/mission/feasibility.hpp"
 #include "aerondt/mission/parser.hpp"
 #include "aerondt/mission/step_runtime.hpp"
 #include "aerondt/mission/vehicle_runtime.hpp"
@@ -52,27 +54,62 @@ FlightResult flyMission(const Mission& m, const plugin::Registry& reg, const Fli
       }
       map = r.map;
     }
+    // The platform before the targets: <Extract> selects among candidates its
+    // vehicle can fly (feasible_only).
+    current = &*m.platform;
+    auto platform = reg.create<Platform>(m.platform->component, m.platform->params);
+    current = nullptr;
+    if (!platform) {
+      res.status = Status::internal("a component factory returned nothing");
+      return res;
+    }
     res.targets = m.targets.listed;
     if (m.targets.extractor) {
       const auto& ed = *m.targets.extractor;
       current = &ed;
       auto ex = reg.create<TargetExtractor>(ed.component, ed.params);
-      ex->activate(cctx);
+      ComponentContext ectx = cctx;
+      // <Extract>: the same scan gives the same targets on every run (and on --resume).
+      if (m.targets.extract && m.targets.extract->seed != 0) ectx.seed = m.targets.extract->seed;
+      ex->activate(ectx);
       auto r = ex->extract(*map, Deadline::in(600.0), o.setup_progress);
       ex->deactivate();
       if (!r.ok()) {
         res.status = Status(r.status.code(), where(ed) + " failed: " + r.status.reason());
         return res;
       }
+      std::vector<Target> found = std::move(r.targets);
+      for (auto& t : found) {
+        // The extractor's own source (cml, aruco) is kept; surface targets are "extractor".
+        if (t.source.empty() || t.source == "inline" || t.source == "file") t.source = "extractor";
+      }
+      std::string summary;
+      if (m.targets.extract) {
+        CandidateCheck check;
+        if (m.targets.extract->feasible_only) {
+          const VehicleInfo vehicle = platform->info();
+          const ContactManeuver mv = contactManeuver(m, reg);
+          FeasibilityOptions fo;
+          fo.cage_margin_m = m.targets.cage_margin_m;
+          fo.probe_compression_m = m.targets.probe_compression_m;
+          check = [&m, map, vehicle, mv, fo](const Target& t) {
+            if (Status why = checkInspectable(m, t); !why.ok()) return why;
+            if (!m.targets.check_feasibility || !map) return Status::success();
+            return checkFeasible(*map, t, vehicle, mv, fo);
+          };
+        }
+        ExtractOutcome sel = selectExtracted(*m.targets.extract, std::move(found), check);
+        summary = ": " + sel.summary();
+        found = std::move(sel.targets);
+      }
       std::set<std::string> ids;
       for (const auto& t : res.targets) ids.insert(t.id);
-      for (auto t : r.targets) {
+      for (auto t : found) {
         while (!ids.insert(t.id).second) t.id = "x_" + t.id;
-        t.source = "extractor";
         res.targets.push_back(std::move(t));
       }
-      say(fmt::format("extractor '{}': {} target(s), {} candidate(s) rejected", ed.component,
-                      r.targets.size(), r.rejected.size()));
+      say(fmt::format("extractor '{}': {} target(s), {} candidate(s) rejected{}", ed.component,
+                      found.size(), r.rejected.size(), summary));
     }
     for (const auto& t : o.extra_targets) res.targets.push_back(t);
     for (const auto& t : res.targets) {
@@ -84,8 +121,6 @@ FlightResult flyMission(const Mission& m, const plugin::Registry& reg, const Fli
     cfg.out_dir = o.out_dir;
     cfg.realtime = o.realtime;
     cfg.seed = o.seed.value_or(1);
-    current = &*m.platform;
-    auto platform = reg.create<Platform>(m.platform->component, m.platform->params);
     current = &*m.controller;
     auto controller =
         reg.create<InteractionController>(m.controller->component, m.controller->params);

@@ -2,6 +2,8 @@
 // attributes against these, and the reference is generated from them.
 #include "aerondt/mission/language.hpp"
 
+#include "aerondt/mission/mission.hpp"
+
 namespace aerondt::mission {
 namespace {
 
@@ -78,8 +80,11 @@ std::vector<ElementDecl> makeElements() {
   // --- Targets
   e.push_back({"Targets", "Targets",
                "Where the targets come from: inline <Target>s, <TargetsFile>s (written by "
-               "`aerondt targets`) and/or an <Extractor> run on the map at mission start.",
-               "Target, TargetsFile, Extractor",
+               "`aerondt targets`) and/or targets extracted from the <Map> at mission start "
+               "(<Extract>, or the plain component <Extractor>); the sources combine, in the "
+               "order written. The report's `source` says where each target came from "
+               "(inline, file, extractor, cml, aruco).",
+               "Target, TargetsFile, Extract, Extractor",
                {ParamDecl::real("max_inclination_deg", 30.0, "deg",
                                 "probe reach: largest elevation of a target's normal above or "
                                 "below the horizontal plane (the probe points along body x)",
@@ -111,9 +116,92 @@ std::vector<ElementDecl> makeElements() {
   e.push_back({"TargetsFile", "Targets", "Targets read from a targets file.", "none",
                {required(ParamDecl::text("file", "", "targets file, relative to the mission"))}});
   e.push_back({"Extractor", "Targets",
-               "A TargetExtractor component run on the <Map> at mission start. Other "
-               "attributes: the component's parameters.",
+               "A TargetExtractor component run on the <Map> at mission start, every target it "
+               "finds kept (seeded with the run's seed). Other attributes: the component's "
+               "parameters. <Extract> does the same with a fixed seed and a selection.",
                "param", {required(ParamDecl::text(kComponentAttribute, "", comp_help))}});
+  e.push_back({"Extract", "Targets",
+               "Perception-driven targets: a TargetExtractor component run on the <Map> at "
+               "mission start (`aerondt run --map` replaces the scan), its candidates selected "
+               "by the <Region>s inside (by box, structure, count or spacing, with material "
+               "hints) and dropped in the <Exclude>s; without a <Region> every candidate is "
+               "kept. The component's spacing_m/count set how dense its candidates are; a "
+               "region's count/spacing_m thin them. Other attributes: the component's "
+               "parameters (surface_targets: `aerondt plugins`, or the end of this file). The "
+               "targets are then checked like any other (geofence, inclination, feasibility), "
+               "their `source` is the extractor's (extractor; cml for a CML list).",
+               "Region, Exclude, param",
+               {ParamDecl::text(kComponentAttribute, "surface_targets", comp_help),
+                ParamDecl::integer("seed", 1,
+                                   "seed of the extraction (its candidate order), so the same "
+                                   "scan gives the same targets on every run and on --resume; "
+                                   "0: the run's --seed", 0, 4294967295.0),
+                ParamDecl::text("id_prefix", "", "prefix of every extracted target's id"),
+                ParamDecl::flag("feasible_only", true,
+                                "regions select among the candidates that pass the pre-flight "
+                                "checks (geofence, inclination, and with <Targets "
+                                "feasibility=\"true\"> the cage's clearance on the map), so a "
+                                "count is met with flyable targets; the candidates dropped are "
+                                "counted in the extraction's message. false: selection by "
+                                "geometry only, infeasible targets are reported unreachable"),
+                ParamDecl::text("cml_file", "",
+                                "CSV of condition-monitoring locations id,x,y,z[,nx,ny,nz] "
+                                "(relative to the mission): these become the targets, snapped "
+                                "to the scan, with their CSV ids (the component's cml_csv; its "
+                                "surface_targets is set false unless given)")}});
+  const auto boxDecls = [](const char* what) {
+    return std::vector<ParamDecl>{
+        ParamDecl::vec3("min", Eigen::Vector3d::Constant(-ExtractRegion::kInf), "m",
+                        std::string("box minimum corner of the ") + what + " (default: unbounded)"),
+        ParamDecl::vec3("max", Eigen::Vector3d::Constant(ExtractRegion::kInf), "m",
+                        std::string("box maximum corner of the ") + what + " (default: unbounded)")};
+  };
+  {
+    std::vector<ParamDecl> r = {
+        required(ParamDecl::text("name", "",
+                                 "region name (letters, digits, _ and -; unique): the targets "
+                                 "are named NAME_01, NAME_02, ... along the region's longest "
+                                 "extent")),
+    };
+    for (auto& d : boxDecls("region")) r.push_back(std::move(d));
+    for (auto& d : std::vector<ParamDecl>{
+             ParamDecl::text("surface", "any", "structure selected: any surface, planes or "
+                             "cylinders (pipes, tanks)", {"any", "plane", "cylinder"}),
+             ParamDecl::real("min_radius_m", 0.0, "m",
+                             "cylinders: smallest radius selected (a pipe size)", 0.0, 1e9),
+             ParamDecl::real("max_radius_m", ExtractRegion::kInf, "m",
+                             "cylinders: largest radius selected", 0.0, 1e9),
+             ParamDecl::vec3("facing", Eigen::Vector3d::Zero(), "",
+                             "keep targets whose outward normal is within max_facing_deg of "
+                             "this direction (0 0 0: any)"),
+             ParamDecl::real("max_facing_deg", 90.0, "deg", "see facing", 0.0, 180.0),
+             ParamDecl::integer("count", 0,
+                                "keep this many, spread by farthest-point selection (0: all, or "
+                                "spacing_m)", 0, 100000),
+             ParamDecl::real("spacing_m", 0.0, "m",
+                             "keep no two closer than this (0: no thinning); with count, "
+                             "applied first", 0.0, 1000.0),
+             ParamDecl::text("material", "",
+                             "material hint copied to the targets (metadata 'material', the "
+                             "report's `material`), e.g. carbon_steel"),
+             ParamDecl::real("thickness_mm", 0.0, "mm",
+                             "nominal wall thickness hint (metadata 'nominal_thickness_mm', "
+                             "the report's `nominal_thickness_mm`); 0: unknown", 0.0, 1000.0),
+             ParamDecl::flag("magnetic", true,
+                             "false: the material is not ferromagnetic, the magnetic hood cannot "
+                             "hold on it: the region's targets are reported unreachable and "
+                             "not flown")})
+      r.push_back(std::move(d));
+    e.push_back({"Region", "Targets",
+                 "Inside <Extract>: selects the extracted candidates in a box of a structure, "
+                 "thins them to a count or a spacing and gives them material hints. A "
+                 "candidate belongs to the first region it matches.",
+                 "none", std::move(r)});
+  }
+  e.push_back({"Exclude", "Targets",
+               "Inside <Extract>: extracted candidates in this box are dropped (before any "
+               "<Region> selects).",
+               "none", boxDecls("excluded box")});
   // --- Guards
   e.push_back({"Guards", "Guards",
                "Limits checked while every step runs; a breach ends the step with a reason and "

@@ -11,6 +11,8 @@
 #include <fmt/format.h>
 #include <tinyxml2.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <deque>
 #include <filesystem>
@@ -568,20 +570,183 @@ class Parser {
         } catch (const std::exception& ex) {
           error(c.loc(), fmt::format("<TargetsFile> cannot be read: {}", ex.what()));
         }
-      } else if (n == "Extractor") {
-        if (t.extractor) {
-          error(c.loc(), "<Extractor> is declared twice");
+      } else if (n == "Extractor" || n == "Extract") {
+        if (extractor_line_ > 0) {
+          error(c.loc(), fmt::format("<{}> is declared twice (an extractor is already declared "
+                                     "at line {}; give one <Extract> with several <Region>s)",
+                                     n, extractor_line_));
           continue;
         }
-        if (auto d = parseComponent(c, plugin::Kind::TargetExtractor)) t.extractor = std::move(d);
+        extractor_line_ = c.e->GetLineNum();
+        if (n == "Extract") {
+          parseExtract(c, t);
+        } else if (auto d = parseComponent(c, plugin::Kind::TargetExtractor)) {
+          t.extractor = std::move(d);
+        }
       } else {
-        const std::vector<std::string> known = {"Target", "TargetsFile", "Extractor"};
+        const std::vector<std::string> known = {"Target", "TargetsFile", "Extract", "Extractor"};
         const std::string near = closest(n, known);
         error(c.loc(), fmt::format("<{}> is not allowed in <Targets> ({}expected one of: {})", n,
                                    near.empty() ? "" : "did you mean <" + near + ">? ",
                                    joinNames(known)));
       }
     }
+  }
+
+  /// <Extract [component] [seed] [id_prefix] [cml_file] component params...>
+  ///   <Region .../> <Exclude .../> <param .../>
+  void parseExtract(const Item& it, TargetsDecl& t) {
+    const ElementDecl* ld = findLanguageElement("Extract");
+    const std::vector<std::string> reserved = declNames(ld->params);
+    // The language's own attributes first (component defaults to surface_targets).
+    ParamSet own;
+    bool ok = true;
+    for (const auto& decl : ld->params) {
+      const char* v = it.e->Attribute(decl.name.c_str());
+      if (v == nullptr) {
+        own.set(decl.name, decl.default_value);
+        continue;
+      }
+      try {
+        ParamValue pv = parseParam(decl, trim(v));
+        if (decl.type == ParamType::String && isPathParam(decl.name))
+          pv = resolvePath(decl.name, std::get<std::string>(pv), *it.file);
+        own.set(decl.name, std::move(pv));
+      } catch (const std::exception& ex) {
+        error(it.loc(), fmt::format("<Extract> attribute {}", ex.what()));
+        ok = false;
+      }
+    }
+    ExtractSelection sel;
+    sel.loc = it.loc();
+    ComponentDecl d;
+    d.kind = plugin::Kind::TargetExtractor;
+    d.element = "Extract";
+    d.loc = it.loc();
+    const char* comp = it.e->Attribute(kComponentAttribute);
+    d.component = comp != nullptr ? trim(comp) : std::string("surface_targets");
+    if (ok) {
+      sel.seed = static_cast<unsigned>(own.integer("seed"));
+      sel.id_prefix = own.text("id_prefix");
+      sel.feasible_only = own.flag("feasible_only");
+    }
+    const plugin::ComponentInfo* info = reg_.find(plugin::Kind::TargetExtractor, d.component);
+    if (info == nullptr) {
+      const auto names = reg_.names(plugin::Kind::TargetExtractor);
+      const std::string near = closest(d.component, names);
+      error(it.loc(), fmt::format("<Extract> component '{}' is not loaded ({}available "
+                                  "TargetExtractors: {}; see `aerondt plugins`)",
+                                  d.component, near.empty() ? "" : "did you mean '" + near + "'? ",
+                                  joinNames(names)));
+      return;
+    }
+    const std::string label = fmt::format("<Extract component=\"{}\">", d.component);
+    ok = readParams(it, info->params, reserved, d.params, true, true, label) && ok;
+    const std::string cml = ok ? own.text("cml_file") : std::string();
+    if (!cml.empty()) {
+      if (findDecl(info->params, "cml_csv") == nullptr) {
+        error(it.loc(), fmt::format("{} attribute cml_file=\"{}\": the component takes no CML "
+                                    "list (it has no parameter 'cml_csv')", label,
+                                    it.e->Attribute("cml_file")));
+        ok = false;
+      } else if (it.e->Attribute("cml_csv") != nullptr) {
+        error(it.loc(), fmt::format("{} gives both cml_file and cml_csv (expected one: cml_file, "
+                                    "relative to the mission)", label));
+        ok = false;
+      } else {
+        std::error_code ec;
+        if (opt_.read_targets_files && !fs::exists(cml, ec)) {
+          error(it.loc(), fmt::format("{} attribute cml_file=\"{}\": file '{}' does not exist",
+                                      label, it.e->Attribute("cml_file"), cml));
+          ok = false;
+        }
+        d.params.set("cml_csv", cml);
+        if (it.e->Attribute("surface_targets") == nullptr && findDecl(info->params, "surface_targets"))
+          d.params.set("surface_targets", false);
+      }
+    }
+    // Children: <Region>, <Exclude>, <param> (read above).
+    std::set<std::string> names;
+    for (const Item& c : expandChildren(it, 3)) {
+      const std::string n = c.name();
+      if (n == "param") continue;
+      if (n != "Region" && n != "Exclude") {
+        const std::vector<std::string> known = {"Region", "Exclude", "param"};
+        const std::string near = closest(n, known);
+        error(c.loc(), fmt::format("<{}> is not allowed in <Extract> ({}expected one of: {})", n,
+                                   near.empty() ? "" : "did you mean <" + near + ">? ",
+                                   joinNames(known)));
+        ok = false;
+        continue;
+      }
+      bool rok = true;
+      const ParamSet p = langParams(c, rok);
+      noChildren(c, false);
+      if (!rok) {
+        ok = false;
+        continue;
+      }
+      ExtractRegion r;
+      r.exclude = n == "Exclude";
+      r.loc = c.loc();
+      r.min = p.vec3("min");
+      r.max = p.vec3("max");
+      const auto attr = [&](const char* a) {
+        const char* v = c.e->Attribute(a);
+        return v == nullptr ? std::string() : std::string(v);
+      };
+      const auto bad = [&](const std::string& msg) {
+        error(c.loc(), fmt::format("<{}{}> {}", n, r.name.empty() ? "" : " name=\"" + r.name + "\"",
+                                   msg));
+        ok = false;
+      };
+      if (!r.exclude) r.name = p.text("name");
+      if ((r.min.array() >= r.max.array()).any()) {
+        bad(fmt::format("min=\"{}\" must be smaller than max=\"{}\" on every axis", attr("min"),
+                        attr("max")));
+      }
+      if (!r.exclude) {
+        const bool name_ok = !r.name.empty() &&
+                             std::all_of(r.name.begin(), r.name.end(), [](char ch) {
+                               return std::isalnum(static_cast<unsigned char>(ch)) != 0 ||
+                                      ch == '_' || ch == '-';
+                             });
+        if (!name_ok) {
+          bad(fmt::format("attribute name=\"{}\" is not a valid region name (expected letters, "
+                          "digits, '_' and '-', not empty)", r.name));
+        } else if (!names.insert(r.name).second) {
+          bad(fmt::format("attribute name=\"{}\" is used by another <Region> (expected unique "
+                          "names: they prefix the target ids)", r.name));
+        }
+        r.surface = p.text("surface");
+        r.min_radius_m = p.real("min_radius_m");
+        r.max_radius_m = p.real("max_radius_m");
+        if (r.min_radius_m > r.max_radius_m) {
+          bad(fmt::format("min_radius_m=\"{}\" is larger than max_radius_m=\"{}\"",
+                          attr("min_radius_m"), attr("max_radius_m")));
+        }
+        if (r.surface != "cylinder" && (c.e->Attribute("min_radius_m") != nullptr ||
+                                        c.e->Attribute("max_radius_m") != nullptr)) {
+          bad(fmt::format("min_radius_m/max_radius_m select cylinders only (expected "
+                          "surface=\"cylinder\", got surface=\"{}\")", r.surface));
+        }
+        r.facing = p.vec3("facing");
+        r.max_facing_deg = p.real("max_facing_deg");
+        if (c.e->Attribute("max_facing_deg") != nullptr && r.facing.norm() < 1e-9) {
+          bad(fmt::format("max_facing_deg=\"{}\" needs a facing direction (expected facing=\"x y "
+                          "z\", not zero)", attr("max_facing_deg")));
+        }
+        r.count = static_cast<int>(p.integer("count"));
+        r.spacing_m = p.real("spacing_m");
+        r.material = p.text("material");
+        r.thickness_mm = p.real("thickness_mm");
+        r.magnetic = p.flag("magnetic");
+      }
+      sel.regions.push_back(std::move(r));
+    }
+    if (!ok) return;
+    t.extractor = std::move(d);
+    t.extract = std::move(sel);
   }
 
   void addTarget(TargetsDecl& t, std::set<std::string>& ids, Target tg, const SourceLoc& loc) {
@@ -813,10 +978,12 @@ class Parser {
       error(*pending_clearance_loc_, "<MinClearance> needs a <Planner> (its clearance() is used)");
     }
     if (m.targets.extractor && !m.map) {
-      error(m.targets.extractor->loc, "<Extractor> needs a <Map> to extract targets from");
+      error(m.targets.extractor->loc, fmt::format("<{}> needs a <Map> to extract targets from",
+                                                  m.targets.extractor->element));
     }
     const bool has_targets = !m.targets.listed.empty() || m.targets.extractor.has_value();
-    if (has_foreach && !has_targets && opt_.read_targets_files) {
+    // (An <Extract> or <Extractor> with errors of its own is not "no targets".)
+    if (has_foreach && !has_targets && extractor_line_ == 0 && opt_.read_targets_files) {
       error(mloc, "<ForEachTarget> is used but the mission declares no targets (expected <Targets>)");
     }
     if (!has_foreach && has_targets) {
@@ -838,6 +1005,7 @@ class Parser {
   std::set<std::string> called_;
   std::optional<SourceLoc> pending_clearance_loc_;
   bool planner_declared_ = false;  ///< even if its component failed to load
+  int extractor_line_ = 0;         ///< line of the <Extract> or <Extractor>
 };
 
 }  // namespace
@@ -879,6 +1047,12 @@ MissionLoadResult loadMission(const std::string& path, const plugin::Registry& r
 }
 
 Status checkInspectable(const Mission& m, const Target& t) {
+  if (auto f = t.metadata.find("ferromagnetic"); f != t.metadata.end() && f->second == "false") {
+    auto mat = t.metadata.find("material");
+    return Status::invalidGoal(fmt::format(
+        "not ferromagnetic{}: the magnetic hood cannot hold on it",
+        mat == t.metadata.end() ? std::string() : " (material '" + mat->second + "')"));
+  }
   for (const auto& g : m.guards) {
     if (g.type != GuardDecl::Type::Geofence) continue;
     if ((t.position.array() < g.min.array()).any() || (t.position.array() > g.max.array()).any()) {

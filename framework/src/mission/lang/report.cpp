@@ -47,7 +47,7 @@ const std::vector<std::string>& reportCsvColumns() {
   static const std::vector<std::string> cols = {
       "target_id", "x", "y", "z", "nx", "ny", "nz", "status", "reason", "thickness_mm",
       "quality", "force_mean_n", "force_std_n", "contact_yz_error_m", "attempts", "start_s",
-      "end_s", "thickness_truth_mm", "sortie"};
+      "end_s", "thickness_truth_mm", "sortie", "source", "material", "nominal_thickness_mm"};
   return cols;
 }
 
@@ -83,14 +83,15 @@ std::string reportCsv(const SurveyReport& r) {
     out += (i ? "," : "") + reportCsvColumns()[i];
   out += "\n";
   for (const auto& w : r.rows) {
-    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
                        csvText(w.target_id), num(w.position.x()), num(w.position.y()),
                        num(w.position.z()), num(w.normal.x()), num(w.normal.y()),
                        num(w.normal.z()), toString(w.status), csvText(w.reason),
                        num(w.thickness_mm), num(w.quality), num(w.force_mean_n),
                        num(w.force_std_n), num(w.contact_yz_error_m), w.attempts, num(w.start_s),
                        num(w.end_s), num(w.thickness_truth_mm),
-                       w.sortie > 0 ? std::to_string(w.sortie) : std::string());
+                       w.sortie > 0 ? std::to_string(w.sortie) : std::string(),
+                       csvText(w.source), csvText(w.material), num(w.nominal_thickness_mm));
   }
   return out;
 }
@@ -115,6 +116,9 @@ std::string reportJson(const SurveyReport& r) {
                     {"end_s", jnum(w.end_s)},
                     {"thickness_truth_mm", jnum(w.thickness_truth_mm)},
                     {"sortie", w.sortie > 0 ? json(w.sortie) : json(nullptr)},
+                    {"source", w.source},
+                    {"material", w.material.empty() ? json(nullptr) : json(w.material)},
+                    {"nominal_thickness_mm", jnum(w.nominal_thickness_mm)},
                     {"max_force_n", jnum(w.max_force_n)},
                     {"good_stable_fraction", jnum(w.good_stable_fraction)}});
   }
@@ -189,6 +193,9 @@ SurveyReport readReport(const std::string& dir) {
       w.end_s = fromJ(t, "end_s");
       w.thickness_truth_mm = fromJ(t, "thickness_truth_mm");
       if (auto it = t.find("sortie"); it != t.end() && it->is_number_integer()) w.sortie = it->get<int>();
+      w.source = t.value("source", "");
+      if (auto it = t.find("material"); it != t.end() && it->is_string()) w.material = it->get<std::string>();
+      w.nominal_thickness_mm = fromJ(t, "nominal_thickness_mm");
       w.max_force_n = fromJ(t, "max_force_n");
       w.good_stable_fraction = fromJ(t, "good_stable_fraction");
       r.rows.push_back(std::move(w));

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <limits>
 #include <map>
 #include <memory>
@@ -345,6 +346,13 @@ struct MissionRunner::Impl {
     w.target_id = t.id;
     w.position = t.position;
     w.normal = t.normal;
+    w.source = t.source;
+    if (auto it = t.metadata.find("material"); it != t.metadata.end()) w.material = it->second;
+    if (auto it = t.metadata.find("nominal_thickness_mm"); it != t.metadata.end()) {
+      char* end = nullptr;
+      const double v = std::strtod(it->second.c_str(), &end);
+      if (end != it->second.c_str() && std::isfinite(v)) w.nominal_thickness_mm = v;
+    }
     return w;
   }
 
