@@ -1,7 +1,7 @@
 # Mission language tests (label mission_lang): parser/validator, control flow
 # on a simulated clock with fake steps, report and resume, reference.
 add_executable(test_mission_lang
-  fakes.cpp test_parser.cpp test_runner.cpp test_report.cpp test_reference.cpp)
+  fakes.cpp test_parser.cpp test_runner.cpp test_report.cpp test_reference.cpp test_extract.cpp)
 target_link_libraries(test_mission_lang PRIVATE aerondt::framework GTest::gtest_main)
 aerondt_warnings(test_mission_lang)
 gtest_discover_tests(test_mission_lang DISCOVERY_TIMEOUT 120 PROPERTIES LABELS mission_lang)
@@ -15,7 +15,7 @@ add_test(NAME mission_lang.reference_is_current
 set_tests_properties(mission_lang.reference_is_current PROPERTIES LABELS mission_lang)
 
 # The shipped missions validate against the in-tree plugins.
-foreach(_m paper_single_point paper_single_point_baseline duct_survey plant_survey)
+foreach(_m paper_single_point paper_single_point_baseline duct_survey plant_survey plant_scan_survey)
   add_test(NAME mission_lang.validate_${_m}
     COMMAND aerondt validate ${PROJECT_SOURCE_DIR}/missions/${_m}.xml)
   set_tests_properties(mission_lang.validate_${_m} PROPERTIES LABELS mission_lang)

@@ -49,7 +49,7 @@ TEST_F(ExtractParse, EveryAttributeIsRead) {
   const auto r = parse(R"(<Extract component="fake_extractor" count="3" seed="7" id_prefix="s_" feasible_only="false">
     <Exclude min="0 0 5" max="9 9 7"/>
     <Region name="pipe" min="3 -5 1" max="4 5 2" surface="cylinder" min_radius_m="0.1" max_radius_m="0.2"
-            facing="-1 0 0" max_facing_deg="15" count="4" spacing_m="0.3" material="carbon_steel" thickness_mm="6"/>
+            facing="-1 0 0" max_facing_deg="15" seat_facing="true" count="4" spacing_m="0.3" material="carbon_steel" thickness_mm="6"/>
     <Region name="ss" magnetic="false"/>
   </Extract>)");
   ASSERT_TRUE(r.ok()) << all(r);
@@ -70,6 +70,7 @@ TEST_F(ExtractParse, EveryAttributeIsRead) {
   EXPECT_EQ(p.surface, "cylinder");
   EXPECT_DOUBLE_EQ(p.max_radius_m, 0.2);
   EXPECT_DOUBLE_EQ(p.max_facing_deg, 15.0);
+  EXPECT_TRUE(p.seat_facing);
   EXPECT_EQ(p.count, 4);
   EXPECT_DOUBLE_EQ(p.spacing_m, 0.3);
   EXPECT_EQ(p.material, "carbon_steel");
@@ -115,6 +116,8 @@ TEST_F(ExtractParse, BadInputNamesFileLineAttributeAndValue) {
        "<Region> attribute 'surface' = 'pipe' is not one of any|plane|cylinder"},
       {"<Extract component=\"fake_extractor\"><Region name=\"a\" max_facing_deg=\"10\"/></Extract>",
        "max_facing_deg=\"10\" needs a facing direction"},
+      {"<Extract component=\"fake_extractor\"><Region name=\"a\" seat_facing=\"true\"/></Extract>",
+       "seat_facing=\"true\" needs surface=\"cylinder\" and a facing direction"},
       {"<Extract component=\"fake_extractor\"><Region name=\"a\" thickness_mm=\"-1\"/></Extract>",
        "<Region> attribute 'thickness_mm' = '-1'"},
       {"<Extract component=\"fake_extractor\"><Area name=\"a\"/></Extract>",
@@ -231,6 +234,26 @@ TEST(ExtractSelect, RegionsSelectByBoxStructureAndFacingWithHints) {
   }
   EXPECT_GE(out.regions[1].kept, 6);
   EXPECT_NE(out.summary().find("p200: 3 of 21"), std::string::npos) << out.summary();
+}
+
+TEST(ExtractSelect, SeatFacingMovesPipeTargetsToTheSideFacingTheVehicle) {
+  ExtractSelection sel;
+  ExtractRegion r = region("p", {3, -6, 0}, {5, 6, 3});
+  r.surface = "cylinder";
+  r.facing = {-1, 0, 0};
+  r.max_facing_deg = 45;
+  r.seat_facing = true;
+  sel.regions = {r};
+  const ExtractOutcome out = selectExtracted(sel, pipe("a", 1.2, 0.1));
+  ASSERT_EQ(out.targets.size(), 22u);  // not the back one
+  for (const auto& t : out.targets) {
+    EXPECT_NEAR(t.position.x(), 3.9, 1e-9) << t.id;
+    EXPECT_NEAR(t.position.z(), 1.2, 1e-9) << t.id;  // at the axis' height
+    EXPECT_NEAR(t.normal.x(), -1.0, 1e-9) << t.id;
+  }
+  bool moved = false;
+  for (const auto& t : out.targets) moved = moved || std::stod(t.metadata.at("seat_moved_m")) > 0.03;
+  EXPECT_TRUE(moved);  // the one 20 deg below
 }
 
 TEST(ExtractSelect, ExcludeAndNoRegionKeepsTheRestWithThePrefix) {

@@ -6,7 +6,8 @@
 //
 // Per <Region>, in the order written: the candidates inside its box, of its
 // structure, not inside any <Exclude> and not taken by an earlier region;
-// with feasible_only, only those that pass the pre-flight check (the
+// with seat_facing each is moved round its cylinder to where its normal is
+// nearest the region's facing; with feasible_only, only those that pass the pre-flight check (the
 // runner's: geofence, inclination, cage clearance on the map); then
 // with count > 0 the farthest-point selection of that many (from the one
 // nearest their centroid), with spacing_m > 0 a greedy thinning (in the

@@ -71,6 +71,9 @@ struct ExtractRegion {
   double max_radius_m = kInf;
   Eigen::Vector3d facing = Eigen::Vector3d::Zero();  ///< zero: any normal
   double max_facing_deg = 90.0;
+  /// Cylinders: each target moved round its cylinder to where the normal is
+  /// nearest `facing` (a pipe's side facing the vehicle).
+  bool seat_facing = false;
   int count = 0;           ///< > 0: farthest-point selection of this many
   double spacing_m = 0.0;  ///< > 0: no two kept closer than this
   std::string material;    ///< hints copied into the targets' metadata

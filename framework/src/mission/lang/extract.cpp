@@ -78,6 +78,22 @@ std::vector<Target> thinBySpacing(std::vector<Target> ts, double spacing_m) {
   return out;
 }
 
+/// Moves a cylinder target round its axis to where its normal is nearest
+/// `facing` (unchanged when the axis is along `facing` or unknown).
+void seatFacing(Target& t, const Eigen::Vector3d& facing) {
+  if (t.surface != SurfaceType::Cylinder || t.axis.norm() < 1e-9 || !(t.radius_m > 0.0)) return;
+  const Eigen::Vector3d a = t.axis.normalized();
+  const Eigen::Vector3d f = facing.normalized();
+  Eigen::Vector3d n = f - f.dot(a) * a;
+  if (n.norm() < 1e-6) return;
+  n.normalize();
+  const Eigen::Vector3d centre = t.position - t.radius_m * t.normal.normalized();
+  const Eigen::Vector3d p = centre + t.radius_m * n;
+  t.metadata["seat_moved_m"] = fmt::format("{:.3f}", (p - t.position).norm());
+  t.position = p;
+  t.normal = n;
+}
+
 }  // namespace
 
 bool matchesRegion(const ExtractRegion& r, const Target& t) {
@@ -128,6 +144,9 @@ ExtractOutcome selectExtracted(const ExtractSelection& sel, std::vector<Target> 
       in.push_back(pool[i]);
     }
     ExtractOutcome::RegionCount rc{r.name, static_cast<int>(in.size()), 0, 0};
+    if (r.seat_facing) {
+      for (auto& t : in) seatFacing(t, r.facing);
+    }
     if (sel.feasible_only && check) {
       std::vector<Target> ok;
       for (auto& t : in) {

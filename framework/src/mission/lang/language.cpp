@@ -175,6 +175,12 @@ std::vector<ElementDecl> makeElements() {
                              "keep targets whose outward normal is within max_facing_deg of "
                              "this direction (0 0 0: any)"),
              ParamDecl::real("max_facing_deg", 90.0, "deg", "see facing", 0.0, 180.0),
+             ParamDecl::flag("seat_facing", false,
+                             "cylinders: move each selected target round its fitted cylinder "
+                             "(axis and radius from the scan) to the line where its normal is "
+                             "nearest `facing`, e.g. a horizontal pipe's side at the height of "
+                             "its axis, where the probe (along body x) meets it square; then "
+                             "checked and thinned (metadata 'seat_moved_m')"),
              ParamDecl::integer("count", 0,
                                 "keep this many, spread by farthest-point selection (0: all, or "
                                 "spacing_m)", 0, 100000),

@@ -736,6 +736,12 @@ class Parser {
           bad(fmt::format("max_facing_deg=\"{}\" needs a facing direction (expected facing=\"x y "
                           "z\", not zero)", attr("max_facing_deg")));
         }
+        r.seat_facing = p.flag("seat_facing");
+        if (r.seat_facing && (r.surface != "cylinder" || r.facing.norm() < 1e-9)) {
+          bad(fmt::format("seat_facing=\"{}\" needs surface=\"cylinder\" and a facing "
+                          "direction (got surface=\"{}\", facing=\"{}\")", attr("seat_facing"),
+                          r.surface, attr("facing")));
+        }
         r.count = static_cast<int>(p.integer("count"));
         r.spacing_m = p.real("spacing_m");
         r.material = p.text("material");
