@@ -46,4 +46,16 @@ if(TARGET aerondt_plugin_sim AND TARGET aerondt_plugin_contact_controller)
   endforeach()
   gtest_discover_tests(test_mission_plant_survey DISCOVERY_TIMEOUT 120
     PROPERTIES LABELS mission_lang TIMEOUT 300)
+  # Targets extracted from the plant's scan at mission start, flown in sorties.
+  add_executable(test_mission_plant_scan_survey test_plant_scan_survey.cpp)
+  target_link_libraries(test_mission_plant_scan_survey PRIVATE aerondt::framework GTest::gtest_main)
+  target_compile_definitions(test_mission_plant_scan_survey PRIVATE AERONDT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  aerondt_warnings(test_mission_plant_scan_survey)
+  foreach(_p sim contact_controller ut_thickness octomap_ingest target_extractor ompl_planner)
+    if(TARGET aerondt_plugin_${_p})
+      add_dependencies(test_mission_plant_scan_survey aerondt_plugin_${_p})
+    endif()
+  endforeach()
+  gtest_discover_tests(test_mission_plant_scan_survey DISCOVERY_TIMEOUT 120
+    PROPERTIES LABELS mission_lang TIMEOUT 300)
 endif()
