@@ -4,7 +4,8 @@ cmake_minimum_required(VERSION 3.22)
 # Extracts every fenced ```xml block of each document and validates it with
 # `aerondt validate`. A block whose root is <Mission> is validated as it is;
 # any other block (a <Targets>, <Guards> or <Procedure> fragment, a step) is
-# placed into a minimal mission around it. Blocks are written into a copy of
+# placed into a minimal mission around it (with the plant's map when it
+# extracts targets, <Extract>). Blocks are written into a copy of
 # missions/ (WORK_DIR/missions), so relative paths resolve as they would for
 # a mission file there. Fails naming the document, the block's first line and
 # aerondt's diagnostics.
@@ -57,9 +58,14 @@ foreach(doc ${DOCS})
       elseif(root STREQUAL "ForEachTarget")
         set(body "${block}")
       endif()
+      # Targets extracted at mission start need a map to extract them from.
+      set(map "")
+      if(block MATCHES "<Extract[ >/]")
+        set(map "  <Map component=\"octomap_ingest\" file=\"${SOURCE_DIR}/maps/plant.pcd\" resolution_m=\"0.1\"/>\n")
+      endif()
       set(xml "<Mission name=\"snippet\">\n  <Platform component=\"sim\" world=\"paper_duct\"/>\n"
               "  <Controller component=\"admittance\"/>\n  <NdtSensor component=\"ut_multi_echo\"/>\n"
-              "${targets}${body}</Mission>\n")
+              "${map}${targets}${body}</Mission>\n")
       string(REPLACE ";" "" xml "${xml}")
     endif()
     string(REPLACE "/" "_" tag "${doc}")
