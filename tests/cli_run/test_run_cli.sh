@@ -50,6 +50,24 @@ case $case_name in
     grep -q "stopped by the user" stdout.txt || fail "SIG$sig: not a user stop: $(cat stdout.txt)"
     [ -f out/report.json ] && [ -f out/flight.csv ] || fail "SIG$sig: the record is incomplete"
     ;;
+  map_override)
+    # --map replaces the mission's <Map file> (a fresh scan): the run loads it.
+    # MISSION has no <Map>: --map is refused; a mission with one is built here.
+    "$aerondt" run "$mission" --map "$mission" --out nomap -q --no-plots 2> err.txt; rc=$?
+    [ "$rc" -eq 2 ] || fail "--map on a mission without <Map>: exit code $rc, expected 2"
+    grep -q "declares no <Map>" err.txt || fail "no reason given: $(cat err.txt)"
+    "$aerondt" run "$mission" --map missing.pcd --out nofile -q --no-plots 2> err.txt; rc=$?
+    [ "$rc" -ne 0 ] || fail "--map of a missing file: exit code 0"
+    [ ! -e nofile/flight.csv ] || fail "--map of a missing file: something was flown"
+    "$aerondt" sim scan paper_duct --out fresh.pcd > /dev/null || fail "sim scan failed"
+    src=$(dirname "$mission")
+    sed "s|<NdtSensor|<Map component=\"octomap_ingest\" file=\"$src/../maps/paper_duct.pcd\" resolution_m=\"0.05\"/>\n  <NdtSensor|" \
+      "$mission" > with_map.xml
+    grep -q '<Map ' with_map.xml || fail "could not add a <Map> to the mission"
+    "$aerondt" run with_map.xml --map fresh.pcd --out run --no-plots 2> err.txt; rc=$?
+    [ "$rc" -eq 0 ] || fail "--map fresh.pcd: exit code $rc, expected 0: $(tail -5 err.txt)"
+    grep -q "loading map fresh.pcd" err.txt || fail "the mission's map was loaded, not --map's: $(grep -i map err.txt)"
+    ;;
   *) fail "unknown case" ;;
 esac
 echo "ok ($case_name)"
