@@ -123,5 +123,31 @@ TEST(PlantScanSurvey, ExtractedTargetsFlownInSortiesWithoutCageContact) {
   EXPECT_GE(test::countEvents(out, "plan"), static_cast<int>(rep.rows.size()));
 }
 
+// --resume with a report whose target of the same id is elsewhere (a survey
+// of another scan): refused before anything flies.
+TEST(PlantScanSurvey, ResumeOfAnotherScansSurveyIsRefused) {
+  plugin::Host host;
+  const auto loaded =
+      parseMission(smallSurvey(), AERONDT_SOURCE_DIR "/missions/plant_scan_small.xml", host.registry());
+  ASSERT_TRUE(loaded.ok());
+  const fs::path out = fs::temp_directory_path() / "aerondt_mission_lang" / "plant_scan_resume";
+  fs::remove_all(out);
+  fs::create_directories(out);
+  FlightOptions o;
+  o.out_dir = out.string();
+  ReportRow row;
+  row.target_id = "p600_01";
+  row.position = {3.7, 0.0, 3.4};  // p600_01 is at the rack's end, y < -4
+  row.normal = {-1, 0, 0};
+  row.status = TargetStatus::Measured;
+  o.previous_rows = {row};
+  const FlightResult f = flyMission(*loaded.mission, host.registry(), o);
+  EXPECT_EQ(f.status.code(), StatusCode::InvalidInput) << f.status;
+  EXPECT_NE(f.status.reason().find("target 'p600_01' (extractor) is not where the report has it"),
+            std::string::npos)
+      << f.status;
+  EXPECT_FALSE(fs::exists(out / "flight.csv"));
+}
+
 }  // namespace
 }  // namespace aerondt::mission

@@ -4,9 +4,12 @@
 #include "aerondt/interfaces/map_source.hpp"
 #include "aerondt/interfaces/platform.hpp"
 #include "aerondt/mission/feasibility.hpp"
+#include "aerondt/mission/flight.hpp"
 #include "aerondt/mission/parser.hpp"
 #include "cli_common.hpp"
 #include "subcommand.hpp"
+
+#include <fmt/format.h>
 
 #include <iostream>
 
@@ -19,8 +22,10 @@ struct Options {
 };
 
 /// --map: loads the mission's <Map> and checks every listed target's
-/// feasibility on it (mission/feasibility.hpp) for `vehicle`. Returns the
-/// number of infeasible targets, or -1 when the map could not be loaded.
+/// feasibility on it (mission/feasibility.hpp) for `vehicle`, and lists the
+/// targets its <Extract> would select there. Returns the number of
+/// infeasible targets, or -1 when the map could not be loaded or the
+/// extraction failed.
 int checkOnMap(const aerondt::mission::Mission& m, const aerondt::plugin::Registry& reg,
                const aerondt::VehicleInfo& vehicle) {
   if (!m.map) return 0;
@@ -49,6 +54,37 @@ int checkOnMap(const aerondt::mission::Mission& m, const aerondt::plugin::Regist
     const auto loc = i < m.targets.listed_locs.size() ? m.targets.listed_locs[i] : m.targets.loc;
     std::cerr << loc.file << ":" << loc.line << ": warning: target '" << t.id << "' "
               << why.reason() << "\n";
+  }
+  // <Extract>/<Extractor>: the targets the mission would fly from this map,
+  // selected as at mission start (a dry run of the extraction).
+  if (m.targets.extractor) {
+    const auto& ed = *m.targets.extractor;
+    const auto ex = aerondt::mission::extractMissionTargets(m, reg, r.map, vehicle, ctx, {});
+    if (!ex.status.ok()) {
+      std::cerr << ex.status.reason() << "\n";
+      return -1;
+    }
+    std::cout << ed.loc.file << ":" << ed.loc.line << ": " << ex.message << "\n";
+    for (const auto& t : ex.targets) {
+      const auto why = m.targets.check_feasibility
+                           ? aerondt::mission::checkFeasible(*r.map, t, vehicle, mv, o)
+                           : aerondt::Status::success();
+      const auto ins = aerondt::mission::checkInspectable(m, t);
+      const auto mat = t.metadata.find("material");
+      const auto nom = t.metadata.find("nominal_thickness_mm");
+      std::cout << fmt::format("  {:<12} ({:7.3f} {:7.3f} {:6.3f}) normal ({:6.3f} {:6.3f} {:6.3f}) {}{}{}{}{}\n",
+                               t.id, t.position.x(), t.position.y(), t.position.z(), t.normal.x(),
+                               t.normal.y(), t.normal.z(), aerondt::toString(t.surface),
+                               t.surface == aerondt::SurfaceType::Cylinder
+                                   ? fmt::format(" r {:.3f} m", t.radius_m)
+                                   : std::string(),
+                               mat != t.metadata.end() ? ", " + mat->second : std::string(),
+                               nom != t.metadata.end() ? ", " + nom->second + " mm" : std::string(),
+                               !ins.ok()   ? ": not flown, " + ins.reason()
+                               : !why.ok() ? ": not flown, " + why.reason()
+                                           : std::string());
+      bad += why.ok() ? 0 : 1;
+    }
   }
   return bad;
 }
@@ -128,7 +164,8 @@ const aerondt::cli::RegisterSubcommand reg("validate", [](CLI::App& app, int& rc
   sub->add_flag("-q,--quiet", opt->quiet, "print errors and warnings only");
   sub->add_flag("--map", opt->map,
                 "also load the mission's <Map> and check every listed target's feasibility on "
-                "it (cage clearance at the contact pose, approach corridor, detach swing)");
+                "it (cage clearance at the contact pose, approach corridor, detach swing); "
+                "with <Extract>, list the targets it selects from the map (no flight)");
   sub->callback([opt, &rc] { rc = validate(*opt); });
 });
 

@@ -11,11 +11,15 @@
 
 #include "aerondt/core/deadline.hpp"
 #include "aerondt/core/status.hpp"
+#include "aerondt/core/types.hpp"
+#include "aerondt/interfaces/component.hpp"
+#include "aerondt/map/world_map.hpp"
 #include "aerondt/mission/mission.hpp"
 #include "aerondt/mission/runner.hpp"
 #include "aerondt/plugin/registry.hpp"
 
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -26,7 +30,10 @@ struct FlightOptions {
   std::string out_dir;              ///< logs of the VehicleRuntime (flight.csv, events.jsonl, ...)
   std::optional<unsigned> seed;     ///< ComponentContext::seed of every component (unset: 1)
   bool realtime = false;
-  std::vector<ReportRow> previous_rows;  ///< resume
+  /// Resume: rows of the survey so far (a target measured there is not flown
+  /// again; flyMission refuses, InvalidInput, when one is no longer where its
+  /// row has it, e.g. extracted from another scan).
+  std::vector<ReportRow> previous_rows;
   std::function<bool()> stop;
   std::function<void(const RunProgress&)> progress;
   std::function<void(const SurveyReport&)> on_report;
@@ -53,6 +60,23 @@ struct FlightResult {
   Status record = Status::success();
   [[nodiscard]] bool ok() const { return status.ok(); }
 };
+
+/// The targets of the mission's <Extract> (or <Extractor>) on `map`: the
+/// component run with ctx (its seed replaced by <Extract seed>), the
+/// candidates selected by its regions (feasible_only: checked for `vehicle`).
+/// What flyMission and `aerondt validate --map` call.
+struct ExtractedTargets {
+  Status status = Status::success();  ///< not ok: the extractor's code, naming the element
+  std::vector<Target> targets;
+  std::string message;  ///< one line: counts, and per region what was selected
+};
+/// Throws what the component's factory throws.
+[[nodiscard]] ExtractedTargets extractMissionTargets(const Mission& mission,
+                                                     const plugin::Registry& registry,
+                                                     const std::shared_ptr<const WorldMap>& map,
+                                                     const VehicleInfo& vehicle,
+                                                     const ComponentContext& ctx,
+                                                     const ProgressFn& progress);
 
 /// Never throws for run-time problems; component factories' exceptions are
 /// caught and returned as `status`.

@@ -24,6 +24,58 @@ std::string where(const ComponentDecl& d) {
 
 }  // namespace
 
+ExtractedTargets extractMissionTargets(const Mission& m, const plugin::Registry& reg,
+                                       const std::shared_ptr<const WorldMap>& map,
+                                       const VehicleInfo& vehicle, const ComponentContext& ctx,
+                                       const ProgressFn& progress) {
+  ExtractedTargets res;
+  if (!m.targets.extractor) return res;
+  const auto& ed = *m.targets.extractor;
+  if (!map) {
+    res.status = Status::invalidInput(where(ed) + ": no map to extract targets from");
+    return res;
+  }
+  auto ex = reg.create<TargetExtractor>(ed.component, ed.params);
+  ComponentContext ectx = ctx;
+  // <Extract>: the same scan gives the same targets on every run (and on --resume).
+  if (m.targets.extract && m.targets.extract->seed != 0) ectx.seed = m.targets.extract->seed;
+  ex->activate(ectx);
+  auto r = ex->extract(*map, Deadline::in(600.0), progress);
+  ex->deactivate();
+  if (!r.ok()) {
+    res.status = Status(r.status.code(), where(ed) + " failed: " + r.status.reason());
+    return res;
+  }
+  std::vector<Target> found = std::move(r.targets);
+  for (auto& t : found) {
+    // The extractor's own source (cml, aruco) is kept; surface targets are "extractor".
+    if (t.source.empty() || t.source == "inline" || t.source == "file") t.source = "extractor";
+  }
+  std::string summary;
+  if (m.targets.extract) {
+    CandidateCheck check;
+    if (m.targets.extract->feasible_only) {
+      const ContactManeuver mv = contactManeuver(m, reg);
+      FeasibilityOptions fo;
+      fo.cage_margin_m = m.targets.cage_margin_m;
+      fo.probe_compression_m = m.targets.probe_compression_m;
+      check = [&m, map, vehicle, mv, fo](const Target& t) {
+        if (Status why = checkInspectable(m, t); !why.ok()) return why;
+        if (!m.targets.check_feasibility) return Status::success();
+        return checkFeasible(*map, t, vehicle, mv, fo);
+      };
+    }
+    ExtractOutcome sel = selectExtracted(*m.targets.extract, std::move(found), check);
+    summary = ": " + sel.summary();
+    found = std::move(sel.targets);
+  }
+  res.message = fmt::format("extractor '{}': {} target(s), {} candidate(s) rejected{}",
+                            ed.component, found.size(), r.rejected.size(), summary);
+  res.targets = std::move(found);
+  res.status = Status::success();
+  return res;
+}
+
 FlightResult flyMission(const Mission& m, const plugin::Registry& reg, const FlightOptions& o) {
   FlightResult res;
   const auto say = [&](const std::string& s) {
@@ -65,53 +117,39 @@ FlightResult flyMission(const Mission& m, const plugin::Registry& reg, const Fli
     }
     res.targets = m.targets.listed;
     if (m.targets.extractor) {
-      const auto& ed = *m.targets.extractor;
-      current = &ed;
-      auto ex = reg.create<TargetExtractor>(ed.component, ed.params);
-      ComponentContext ectx = cctx;
-      // <Extract>: the same scan gives the same targets on every run (and on --resume).
-      if (m.targets.extract && m.targets.extract->seed != 0) ectx.seed = m.targets.extract->seed;
-      ex->activate(ectx);
-      auto r = ex->extract(*map, Deadline::in(600.0), o.setup_progress);
-      ex->deactivate();
-      if (!r.ok()) {
-        res.status = Status(r.status.code(), where(ed) + " failed: " + r.status.reason());
+      current = &*m.targets.extractor;
+      ExtractedTargets ex = extractMissionTargets(m, reg, map, platform->info(), cctx,
+                                                  o.setup_progress);
+      if (!ex.status.ok()) {
+        res.status = ex.status;
         return res;
-      }
-      std::vector<Target> found = std::move(r.targets);
-      for (auto& t : found) {
-        // The extractor's own source (cml, aruco) is kept; surface targets are "extractor".
-        if (t.source.empty() || t.source == "inline" || t.source == "file") t.source = "extractor";
-      }
-      std::string summary;
-      if (m.targets.extract) {
-        CandidateCheck check;
-        if (m.targets.extract->feasible_only) {
-          const VehicleInfo vehicle = platform->info();
-          const ContactManeuver mv = contactManeuver(m, reg);
-          FeasibilityOptions fo;
-          fo.cage_margin_m = m.targets.cage_margin_m;
-          fo.probe_compression_m = m.targets.probe_compression_m;
-          check = [&m, map, vehicle, mv, fo](const Target& t) {
-            if (Status why = checkInspectable(m, t); !why.ok()) return why;
-            if (!m.targets.check_feasibility || !map) return Status::success();
-            return checkFeasible(*map, t, vehicle, mv, fo);
-          };
-        }
-        ExtractOutcome sel = selectExtracted(*m.targets.extract, std::move(found), check);
-        summary = ": " + sel.summary();
-        found = std::move(sel.targets);
       }
       std::set<std::string> ids;
       for (const auto& t : res.targets) ids.insert(t.id);
-      for (auto t : found) {
+      for (auto t : ex.targets) {
         while (!ids.insert(t.id).second) t.id = "x_" + t.id;
         res.targets.push_back(std::move(t));
       }
-      say(fmt::format("extractor '{}': {} target(s), {} candidate(s) rejected{}", ed.component,
-                      found.size(), r.rejected.size(), summary));
+      say(ex.message);
+      current = nullptr;
     }
     for (const auto& t : o.extra_targets) res.targets.push_back(t);
+    // A resume keeps the rows of targets measured before: only if each is
+    // still where it was (an extracted target from another scan is not).
+    for (const auto& row : o.previous_rows) {
+      for (const auto& t : res.targets) {
+        if (t.id != row.target_id) continue;
+        const double dp = (t.position - row.position).norm();
+        const double dn = (t.normal.normalized() - row.normal.normalized()).norm();
+        if (dp > 1e-3 || dn > 1e-3) {
+          res.status = Status::invalidInput(fmt::format(
+              "resume: target '{}' ({}) is not where the report has it (position {:.3f} m, "
+              "normal {:.3f} off; another scan or map?); refusing to resume a different survey",
+              t.id, t.source, dp, dn));
+          return res;
+        }
+      }
+    }
     for (const auto& t : res.targets) {
       if (const Status why = checkInspectable(m, t); !why.ok())
         say(fmt::format("warning: target '{}' cannot be inspected: {}", t.id, why.reason()));
