@@ -143,7 +143,7 @@ std::string missionReferenceMarkdown(const plugin::Registry& registry) {
   o << "## Component parameters\n\n"
        "Parameters of every loaded component, given as attributes (or `<param>`) of the "
        "element that declares it: `<Platform>`, `<Controller>`, `<NdtSensor>`, `<Map>`, "
-       "`<Planner>`, `<Extractor>`.\n\n";
+       "`<Planner>`, `<Extract>` or `<Extractor>`.\n\n";
   const std::pair<plugin::Kind, const char*> kinds[] = {
       {plugin::Kind::Platform, "Platform"},
       {plugin::Kind::InteractionController, "Controller"},
@@ -152,7 +152,9 @@ std::string missionReferenceMarkdown(const plugin::Registry& registry) {
       {plugin::Kind::ApproachPlanner, "Planner"},
       {plugin::Kind::TargetExtractor, "Extractor"}};
   for (const auto& [kind, element] : kinds) {
-    o << "### " << plugin::toString(kind) << " (`<" << element << " component=\"...\">`)\n\n";
+    o << "### " << plugin::toString(kind) << " (`<" << element << " component=\"...\">`"
+      << (kind == plugin::Kind::TargetExtractor ? ", `<Extract component=\"...\">`" : "")
+      << ")\n\n";
     bool any = false;
     for (const auto& i : infos) {
       if (i.kind != kind) continue;
