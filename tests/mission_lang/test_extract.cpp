@@ -256,6 +256,21 @@ TEST(ExtractSelect, SeatFacingMovesPipeTargetsToTheSideFacingTheVehicle) {
   EXPECT_TRUE(moved);  // the one 20 deg below
 }
 
+TEST(ExtractSelect, CmlLocationsKeepTheirIds) {
+  ExtractSelection sel;
+  ExtractRegion r = region("rack", {3, -6, 0}, {5, 6, 3});
+  r.material = "carbon_steel";
+  sel.regions = {r};
+  std::vector<Target> c = {cyl("CML-7", {3.9, 0, 1.2}, {-1, 0, 0}, 0.1),
+                           cyl("S001", {3.9, 2, 1.2}, {-1, 0, 0}, 0.1)};
+  c[0].source = "cml";
+  const ExtractOutcome out = selectExtracted(sel, c);
+  ASSERT_EQ(out.targets.size(), 2u);
+  EXPECT_EQ(out.targets[0].id, "CML-7");
+  EXPECT_EQ(out.targets[0].metadata.at("material"), "carbon_steel");
+  EXPECT_EQ(out.targets[1].id, "rack_01");  // a surface target: named after its region
+}
+
 TEST(ExtractSelect, ExcludeAndNoRegionKeepsTheRestWithThePrefix) {
   ExtractSelection sel;
   sel.id_prefix = "x_";

@@ -10,6 +10,9 @@
 #include "aerondt/mission/flight.hpp"
 #include "aerondt/mission/parser.hpp"
 #include "aerondt/mission/report.hpp"
+#include "aerondt/core/clock.hpp"
+#include "aerondt/interfaces/map_source.hpp"
+#include "aerondt/interfaces/platform.hpp"
 #include "aerondt/plugin/host.hpp"
 #include "survey_truth.hpp"
 
@@ -121,6 +124,67 @@ TEST(PlantScanSurvey, ExtractedTargetsFlownInSortiesWithoutCageContact) {
   EXPECT_GT(truth.rows, 10000);
   EXPECT_EQ(truth.collisions, 0);
   EXPECT_GE(test::countEvents(out, "plan"), static_cast<int>(rep.rows.size()));
+}
+
+// Selection by CML list: <Extract cml_file> turns the plant's condition-
+// monitoring locations into the targets (snapped to the scan, their CSV ids
+// kept, source "cml"), a <Region> adds its hints; no flight
+// (extractMissionTargets, what `aerondt validate --map` lists).
+TEST(PlantScanSurvey, CmlListBecomesTheTargets) {
+  const fs::path dir = fs::temp_directory_path() / "aerondt_mission_lang" / "plant_cml";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  {
+    std::ofstream csv(dir / "cmls.csv");
+    csv << "id,x,y,z,nx,ny,nz\n"
+           "CML-800-1,3.62,-1.0,4.80,-1,0,0\n"  // 2 cm off the 800 mm pipe
+           "CML-800-2,3.60,1.0,4.82,-1,0,0\n"
+           "CML-T-1,10.02,0.5,2.0,-1,0,0\n";  // the tank
+  }
+  std::string xml = slurp(AERONDT_SOURCE_DIR "/missions/plant_scan_survey.xml");
+  const auto from = xml.find("<Extract ");
+  const auto to = xml.find("</Extract>") + std::string("</Extract>").size();
+  ASSERT_NE(from, std::string::npos);
+  xml.replace(from, to - from,
+              "<Extract component=\"surface_targets\" cml_file=\"" + (dir / "cmls.csv").string() +
+                  "\"><Region name=\"tank\" min=\"9.5 -3 0\" max=\"11 3 7\" material=\"carbon_steel\" "
+                  "thickness_mm=\"10\"/><Region name=\"rack\" max=\"5 6 7\"/></Extract>");
+  plugin::Host host;
+  const auto loaded =
+      parseMission(xml, AERONDT_SOURCE_DIR "/missions/plant_cml.xml", host.registry());
+  std::string diags;
+  for (const auto& d : loaded.diagnostics) diags += d.text() + "\n";
+  ASSERT_TRUE(loaded.ok()) << diags;
+  const Mission& m = *loaded.mission;
+  EXPECT_FALSE(m.targets.extractor->params.flag("surface_targets"));  // only the CML list
+  auto source = host.registry().create<MapSource>(m.map->component, m.map->params);
+  SimClock clock;
+  ComponentContext ctx;
+  ctx.clock = &clock;
+  source->activate(ctx);
+  const auto map = source->load(m.map->file, Deadline::in(600.0), {});
+  ASSERT_TRUE(map.ok()) << map.status;
+  auto platform = host.registry().create<Platform>(m.platform->component, m.platform->params);
+  const ExtractedTargets ex =
+      extractMissionTargets(m, host.registry(), map.map, platform->info(), ctx, {});
+  ASSERT_TRUE(ex.status.ok()) << ex.status;
+  ASSERT_EQ(ex.targets.size(), 3u) << ex.message;
+  std::set<std::string> ids;
+  for (const auto& t : ex.targets) {
+    SCOPED_TRACE(t.id);
+    ids.insert(t.id);
+    EXPECT_EQ(t.source, "cml");
+    EXPECT_LT(t.normal.x(), -0.9);
+    if (t.id == "CML-T-1") {
+      EXPECT_EQ(t.metadata.at("material"), "carbon_steel");
+      EXPECT_EQ(t.metadata.at("region"), "tank");
+      EXPECT_NEAR(t.position.x(), 14.0 - std::sqrt(16.0 - 0.25), 0.02);  // on the tank wall
+    } else {
+      EXPECT_EQ(t.metadata.at("region"), "rack");
+      EXPECT_NEAR(t.position.x(), 3.6, 0.02);  // snapped onto the pipe
+    }
+  }
+  EXPECT_EQ(ids, (std::set<std::string>{"CML-800-1", "CML-800-2", "CML-T-1"}));
 }
 
 // --resume with a report whose target of the same id is elsewhere (a survey

@@ -12,7 +12,8 @@
 // with count > 0 the farthest-point selection of that many (from the one
 // nearest their centroid), with spacing_m > 0 a greedy thinning (in the
 // order along the region's longest extent) so no two are closer. The kept
-// ones are renamed NAME_01, NAME_02, ... along that extent and get metadata
+// surface targets are renamed NAME_01, NAME_02, ... along that extent (CML
+// locations and markers keep their ids) and get metadata
 // region, material, nominal_thickness_mm and ferromagnetic="false" (not
 // flown: checkInspectable) as the region says. Without <Region>s every
 // candidate outside the <Exclude>s is kept, with the extractor's ids.

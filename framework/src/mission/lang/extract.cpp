@@ -165,8 +165,13 @@ ExtractOutcome selectExtracted(const ExtractSelection& sel, std::vector<Target> 
     int k = 0;
     const int width = in.size() >= 100 ? 3 : 2;
     for (auto& t : in) {
-      t.metadata["extracted_id"] = t.id;
-      t.id = fmt::format("{}{}_{:0{}d}", sel.id_prefix, r.name, ++k, width);
+      // A CML location or a marker keeps its own id (the plant's name for it).
+      if (t.source == "cml" || t.source == "aruco") {
+        t.id = sel.id_prefix + t.id;
+      } else {
+        t.metadata["extracted_id"] = t.id;
+        t.id = fmt::format("{}{}_{:0{}d}", sel.id_prefix, r.name, ++k, width);
+      }
       t.metadata["region"] = r.name;
       if (!r.material.empty()) t.metadata["material"] = r.material;
       if (r.thickness_mm > 0.0) t.metadata["nominal_thickness_mm"] = fmt::format("{:g}", r.thickness_mm);

@@ -161,7 +161,7 @@ std::vector<ElementDecl> makeElements() {
         required(ParamDecl::text("name", "",
                                  "region name (letters, digits, _ and -; unique): the targets "
                                  "are named NAME_01, NAME_02, ... along the region's longest "
-                                 "extent")),
+                                 "extent (CML locations and markers keep their own ids)")),
     };
     for (auto& d : boxDecls("region")) r.push_back(std::move(d));
     for (auto& d : std::vector<ParamDecl>{
