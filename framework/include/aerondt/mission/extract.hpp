@@ -42,7 +42,8 @@ struct ExtractOutcome {
     int kept = 0;
   };
   std::vector<RegionCount> regions;
-  /// One line for the terminal, e.g. "rack_200: 7 of 41, tank: 8 of 120".
+  /// One line for the terminal, e.g. "15 target(s) of 2209 candidate(s); p200: 7 of 41;
+  /// tank: 8 of 120 (2 refused before flight)".
   [[nodiscard]] std::string summary() const;
 };
 

@@ -184,13 +184,13 @@ ExtractOutcome selectExtracted(const ExtractSelection& sel, std::vector<Target> 
 }
 
 std::string ExtractOutcome::summary() const {
-  std::string s = fmt::format("{} candidate(s)", candidates);
+  std::string s = fmt::format("{} target(s) of {} candidate(s)", targets.size(), candidates);
   if (excluded > 0) s += fmt::format(", {} excluded", excluded);
   for (const auto& r : regions) {
     s += fmt::format("; {}: {} of {}", r.name, r.kept, r.matched);
     if (r.infeasible > 0) s += fmt::format(" ({} refused before flight)", r.infeasible);
   }
-  return s + fmt::format("; {} target(s)", targets.size());
+  return s;
 }
 
 }  // namespace aerondt::mission

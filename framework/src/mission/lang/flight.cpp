@@ -51,7 +51,7 @@ ExtractedTargets extractMissionTargets(const Mission& m, const plugin::Registry&
     // The extractor's own source (cml, aruco) is kept; surface targets are "extractor".
     if (t.source.empty() || t.source == "inline" || t.source == "file") t.source = "extractor";
   }
-  std::string summary;
+  std::string summary = fmt::format("{} target(s)", found.size());
   if (m.targets.extract) {
     CandidateCheck check;
     if (m.targets.extract->feasible_only) {
@@ -66,11 +66,11 @@ ExtractedTargets extractMissionTargets(const Mission& m, const plugin::Registry&
       };
     }
     ExtractOutcome sel = selectExtracted(*m.targets.extract, std::move(found), check);
-    summary = ": " + sel.summary();
+    summary = sel.summary();
     found = std::move(sel.targets);
   }
-  res.message = fmt::format("extractor '{}': {} target(s), {} candidate(s) rejected{}",
-                            ed.component, found.size(), r.rejected.size(), summary);
+  res.message = fmt::format("extractor '{}': {} ({} rejected by the extractor)", ed.component,
+                            summary, r.rejected.size());
   res.targets = std::move(found);
   res.status = Status::success();
   return res;
