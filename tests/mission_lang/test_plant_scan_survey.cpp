@@ -124,6 +124,7 @@ TEST(PlantScanSurvey, ExtractedTargetsFlownInSortiesWithoutCageContact) {
   EXPECT_GT(truth.rows, 10000);
   EXPECT_EQ(truth.collisions, 0);
   EXPECT_GE(test::countEvents(out, "plan"), static_cast<int>(rep.rows.size()));
+  EXPECT_EQ(test::countEvents(out, "extract"), 1);  // the extraction's summary, in events.jsonl
 }
 
 // Selection by CML list: <Extract cml_file> turns the plant's condition-

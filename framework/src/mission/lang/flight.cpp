@@ -116,6 +116,7 @@ FlightResult flyMission(const Mission& m, const plugin::Registry& reg, const Fli
       return res;
     }
     res.targets = m.targets.listed;
+    std::string extraction;  // for the event log, once it is open
     if (m.targets.extractor) {
       current = &*m.targets.extractor;
       ExtractedTargets ex = extractMissionTargets(m, reg, map, platform->info(), cctx,
@@ -131,6 +132,7 @@ FlightResult flyMission(const Mission& m, const plugin::Registry& reg, const Fli
         res.targets.push_back(std::move(t));
       }
       say(ex.message);
+      extraction = ex.message;
       current = nullptr;
     }
     for (const auto& t : o.extra_targets) res.targets.push_back(t);
@@ -180,6 +182,7 @@ FlightResult flyMission(const Mission& m, const plugin::Registry& reg, const Fli
     for (const auto& d : checkVehicle(m, reg, platform->info())) say(d.text());
     VehicleRuntime runtime(cfg, std::move(platform), std::move(controller), std::move(ndt),
                            std::move(planner), map);
+    if (!extraction.empty()) runtime.event("extract", extraction);
     VehicleRuntimeAdapter adapter(runtime);
     res.simulated = runtime.vehicle().simulated;
     say(fmt::format("mission '{}': {} target(s), {}, logs in {}", m.name, res.targets.size(),
