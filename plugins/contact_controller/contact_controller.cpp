@@ -77,8 +77,20 @@ void ContactController::endBiasEstimation() {
   observer_.endBias();
   // The bias now takes out of the force feedback what the integral was
   // compensating (the observer's offset under force feedback): keeping both
-  // would count it twice. Bumpless: -(f - b)/m replaces -f/m + b/m.
-  integral_.setZero();
+  // would count it twice. Bumpless: -(f - b)/m replaces -f/m + b/m. Where
+  // the PD keeps the bias (bias_feedforward; vertical_bias_feedforward: its
+  // z) the feedback does not change, so the integral stays: zeroing its z
+  // there stepped the thrust by what it held (a vehicle of another mass then
+  // sat up to 12 cm off the target's height all through the contact, with
+  // the integral frozen; on a 200 mm pipe the probe seated off the crest and
+  // the cage met the pipe).
+  if (params_.force_feedback && params_.bias_feedforward) {
+    // the whole bias stays in the feedback: nothing counted twice
+  } else if (params_.force_feedback && params_.vertical_bias_feedforward) {
+    integral_.head<2>().setZero();
+  } else {
+    integral_.setZero();
+  }
   state_.force_bias_world = observer_.bias();
   state_.force_estimate_world = observer_.estimate();
 }

@@ -136,6 +136,40 @@ TEST(ContactController, ForceFeedForwardOnlyInAdmittanceMode) {
   }
 }
 
+// Prepare Contact's bias with vertical_bias_feedforward (default): the PD
+// keeps the bias's z in the feed-forward, so the free-flight integral's z
+// (what it found of a mass or thrust-model error) stays too: the thrust does
+// not step. Zeroing it stepped a vehicle of another mass up to 12 cm off the
+// target's height for the whole contact.
+TEST(ContactController, BiasKeepsTheVerticalIntegralWhereTheVerticalBiasStays) {
+  for (const bool vertical : {true, false}) {
+    ParamSet p;
+    p.set("ki", Eigen::Vector3d(2, 2, 4));
+    p.set("vertical_bias_feedforward", vertical);
+    auto c = make("admittance", p);
+    const Eigen::Vector3d p0(0, 0, 1);
+    c->hold(refAt(p0));
+    const Telemetry tel = at(p0 + Eigen::Vector3d(-0.05, -0.05, -0.05));
+    for (int k = 0; k < 400; ++k) {  // 2 s at 200 Hz: the integral builds
+      c->updateEstimator(tel);
+      (void)c->computeSetpoint(tel);
+    }
+    const Eigen::Vector3d before = c->computeSetpoint(tel).thrust_acceleration_world;
+    c->beginBiasEstimation();
+    c->updateEstimator(tel);
+    c->endBiasEstimation();
+    const Eigen::Vector3d after = c->computeSetpoint(tel).thrust_acceleration_world;
+    // what the integral held: Ki * 0.05 m per second over ~2 s
+    const Eigen::Vector3d held = before - after;
+    if (vertical) {
+      EXPECT_NEAR(held.z(), 0.0, 1e-3);
+    } else {
+      EXPECT_GT(held.z(), 0.3);  // 4 * 0.05 * 2 = 0.4 m/s^2 dropped
+    }
+    EXPECT_GT(held.x(), 0.15);  // 2 * 0.05 * 2 = 0.2: the horizontal part is reset either way
+  }
+}
+
 TEST(ContactController, IntegralRemovesSteadyTrackingError) {
   // The inner loop delivers only 60% of the commanded horizontal acceleration
   // (an attitude loop without integral under a contact torque): Eq. (5) alone
