@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <tinyxml2.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -90,10 +91,13 @@ sim::World baseWorld(const mission::Mission& m) {
   return world;
 }
 
-/// One inspected surface: the primitive under a target, with that target's point and normal.
+/// One inspected surface: the primitive under one or more targets. `point`
+/// is their centroid (the pivot of a tilt), `normal` the first one's normal,
+/// `targets` every target point on it.
 struct Inspected {
   int primitive = -1;
   Eigen::Vector3d point, normal;
+  std::vector<Eigen::Vector3d> targets;
 };
 
 std::vector<Inspected> inspectedSurfaces(const sim::World& w, const mission::Mission& m) {
@@ -101,11 +105,40 @@ std::vector<Inspected> inspectedSurfaces(const sim::World& w, const mission::Mis
   for (const auto& t : m.targets.listed) {
     const sim::Closest c = w.closest(t.position, 0.5);
     if (c.primitive < 0) continue;
-    bool seen = false;
-    for (const auto& s : out) seen = seen || s.primitive == c.primitive;
-    if (!seen) out.push_back({c.primitive, t.position, t.normal.normalized()});
+    auto it = std::find_if(out.begin(), out.end(), [&](const Inspected& s) { return s.primitive == c.primitive; });
+    if (it == out.end()) {
+      out.push_back({c.primitive, t.position, t.normal.normalized(), {t.position}});
+    } else {
+      it->targets.push_back(t.position);
+    }
+  }
+  for (Inspected& s : out) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (const auto& q : s.targets) sum += q;
+    s.point = sum / static_cast<double>(s.targets.size());
   }
   return out;
+}
+
+/// The tilt applied to a surface about `axis` through its targets' centroid:
+/// the drawn angle, but no more than moves any of its targets by
+/// kMaxTiltDisplacementM. A tilt stands for the surface under a target being
+/// at another angle than believed; on a surface with one target (the paper's
+/// wall) that is all it does. A 10 m pipe carrying four targets tilted by 20
+/// deg about one of them instead moved the others by up to 1.4 m: off the
+/// map the mission flies on and off every other target, a different plant,
+/// not a map error (the envelope's own bound on those: 0.15 m, 10 deg).
+constexpr double kMaxTiltDisplacementM = 0.15;
+double tiltAppliedRad(const Inspected& s, const Eigen::Vector3d& axis, double drawn_rad) {
+  double lever = 0.0;
+  for (const auto& q : s.targets) {
+    const Eigen::Vector3d r = q - s.point;
+    lever = std::max(lever, (r - r.dot(axis) * axis).norm());
+  }
+  if (!(lever > 1e-9)) return drawn_rad;
+  // a point at `lever` from the axis moves 2 lever sin(theta/2)
+  const double limit = 2.0 * std::asin(std::min(1.0, kMaxTiltDisplacementM / (2.0 * lever)));
+  return std::copysign(std::min(std::abs(drawn_rad), limit), drawn_rad);
 }
 
 XMLElement* child(tinyxml2::XMLDocument& doc, XMLElement* parent, const char* name) {
@@ -197,7 +230,10 @@ void writeWorldAndVehicle(const CampaignInputs& in, const Draw& d, const std::st
           Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
           if (p == "surface_normal_offset_m") shift = x * s.normal;
           else if (p == "surface_lateral_offset_m") shift = x * tangent(s.normal, drawnAzimuthRad(v, d));
-          else if (p == "surface_tilt_deg") R = Eigen::AngleAxisd(x * M_PI / 180.0, tangent(s.normal, drawnAzimuthRad(v, d))).toRotationMatrix();
+          else if (p == "surface_tilt_deg") {
+            const Eigen::Vector3d axis = tangent(s.normal, drawnAzimuthRad(v, d));
+            R = Eigen::AngleAxisd(tiltAppliedRad(s, axis, x * M_PI / 180.0), axis).toRotationMatrix();
+          }
           const Eigen::Vector3d pivot = s.point;
           pr.center = pivot + R * (pr.center + shift - pivot);
           pr.normal = R * pr.normal;
