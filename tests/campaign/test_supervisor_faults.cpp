@@ -190,3 +190,28 @@ TEST(SupervisorFault, WallFartherAndTiltedIsSensedAndMeasured) {
     EXPECT_NEAR(line.at("normal_change_deg").get<double>(), 8.0, 1.0) << dir;
   }
 }
+
+// A wall 8 cm nearer than its target on a vehicle without the range sensor
+// (a pipe, or a platform that has none: nothing refines the target before
+// contact). MoveForward's depth was from the expected surface, so the probe
+// was driven 8 cm deeper than planned: about 3 N, more where the trim's 4 cm
+// ran out (on the plant's pipes 5-7 N, the vehicle pitching until the probe
+// slid over the crest and the cage met the pipe). The goal is re-based on
+// the surface where the probe touched, and the target refined to it for
+// Measure and Detach: the regulated 2 N, judged on the true force.
+TEST(SupervisorFault, WallNearerThanItsTargetIsPressedAtTheDesiredForce) {
+  const Fault f = fly("fault_wall_nearer_unsensed", R"(<Vary name="wall_nearer_unsensed">
+  <Set on="vehicle" param="range_zones_per_side" value="0"/>
+  <Set on="target" param="normal_offset_m" value="-0.08"/>
+</Vary>)", 2);
+  for (const auto& r : f.table.rows) {
+    const std::string dir = expectSafeEnd(f, r, "0");
+    EXPECT_EQ(r.at("targets_measured"), "1") << dir;
+    EXPECT_NEAR(std::stod(r.at("force_mean_n")), 2.0, 0.3) << dir;
+    const auto metrics = nlohmann::json::parse(slurp(fs::path(dir) / "metrics.json"));
+    EXPECT_NEAR(metrics.at("targets").at(0).at("measure_force_truth_mean_n").get<double>(), 2.0, 0.4) << dir;
+    const std::string events = slurp(fs::path(dir) / "events.jsonl");
+    EXPECT_NE(events.find("re-based on the contact: the surface is +0.0"), std::string::npos) << dir;
+    EXPECT_NE(events.find("\"kind\":\"target_refined\""), std::string::npos) << dir;
+  }
+}

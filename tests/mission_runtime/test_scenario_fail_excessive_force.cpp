@@ -4,7 +4,10 @@
 // the step reports force_limit and backs off with the detach twist (the
 // magnet may hold), never pushing on. The vehicle has no range sensor here
 // (with one, PrepareContact finds the real face and the target is corrected:
-// SupervisorFault.WallFartherAndTiltedIsSensedAndMeasured).
+// SupervisorFault.WallFartherAndTiltedIsSensedAndMeasured), and the goal
+// depth is the paper's, from the target (rebase_on_contact="false"; re-based
+// on the touched face, the same wall is pressed at 2 N:
+// SupervisorFault.WallNearerThanItsTargetIsPressedAtTheDesiredForce).
 #include "scenario.hpp"
 
 #include "aerondt/sim/world.hpp"
@@ -20,6 +23,7 @@ TEST(ScenarioExcessiveForce, ReportsForceLimitAndBacksOff) {
   opt.target_offset = Eigen::Vector3d(0.10, 0.0, 0.0);  // behind the face (normal -x)
   opt.edit_world = [](sim::World& w) { w.vehicle.range_zones_per_side = 0; };
   opt.step_params["MoveForward"]["max_force_n"] = 4.0;
+  opt.step_params["MoveForward"]["rebase_on_contact"] = false;
   opt.step_params["Measure"]["max_force_n"] = 4.0;
   const ScenarioResult r = runInspection(opt);
   std::printf("%s", describe(r).c_str());

@@ -201,6 +201,11 @@ TEST(BuiltinSteps, FullInspectionOnAKinematicVehicle) {
   // The kinematic vehicle's probe is rigid (no mount spring in series).
   ParamSet rigid;
   rigid.set("mount_stiffness_npm", 0.0);
+  // Its wall is a 30 N/m spring, as soft as the admittance: the tip is
+  // already f / 30 m into it when the contact is detected, which a re-based
+  // goal (made for walls far stiffer than the admittance) would add to the
+  // depth. The depth from the target, as the paper's.
+  rigid.set("rebase_on_contact", false);
   const StepResult mf = rig.run("MoveForward", rigid);
   ASSERT_EQ(mf.state, StepState::Success) << mf.status.reason();
   // Goal depth force_n / K = 2 / 30 m beyond the surface: the wall spring

@@ -541,7 +541,7 @@ bool VehicleRuntime::refineTarget(const Target& sensed) {
                          {"moved_m", d.norm()},
                          {"normal_change_deg", angle_deg}};
     I.writeEvent("target_refined",
-                 fmt::format("target {} refined from the range sensor: {:+.3f} m along the normal, normal {:.1f} deg off the plan",
+                 fmt::format("target {} refined (the surface as sensed or touched): {:+.3f} m along the normal, normal {:.1f} deg off the plan",
                              I.target->id, d.dot(n0), angle_deg),
                  extra.dump());
   }

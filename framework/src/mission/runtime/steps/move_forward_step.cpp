@@ -17,6 +17,11 @@
 
 #include "aerondt/mission/builtin_steps.hpp"
 
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
 namespace aerondt::mission::detail {
 
 namespace {
@@ -33,6 +38,7 @@ class MoveForward final : public StepBase {
     finished_since_.reset();
     low_since_.reset();
     contact_ = false;
+    rebased_ = false;
     const Eigen::Vector3d n = t->normal.normalized();
     const double k = ctx.controller().stiffnessAlong(n);
     const double force = params().real("force_n");
@@ -44,6 +50,7 @@ class MoveForward final : public StepBase {
     const double km = params().real("mount_stiffness_npm");
     const double depth = k > 1e-6 ? force * (1.0 / k + (km > 0.0 ? 1.0 / km : 0.0))
                                   : params().real("rigid_depth_m");
+    depth_ = depth;
     trim_ = ForceTrim{};
     yaw_ = ctx.controller().state().nominal.yaw_rad;
     goal_ = bodyForTip(t->position - depth * n, yaw_, ctx.vehicle());
@@ -115,6 +122,8 @@ class MoveForward final : public StepBase {
           slip_.start(tip, t.normal, ctx.now_s());
           ctx.event("contact", "contact at " + std::to_string(f) + " N, tip " +
                                    std::to_string(tipDistance(t, tip)) + " m from the target plane");
+          if (auto err = rebaseGoal(ctx, t, f)) return fail(ctx, *err, true);
+          if (rebased_) return StepResult::running();  // a new move: this tick's `finished` was the old one's
         }
       } else {
         above_since_.reset();
@@ -153,12 +162,63 @@ class MoveForward final : public StepBase {
 
   [[nodiscard]] std::string timeoutReason() const override { return "no_contact: timeout"; }
 
+  /// The surface is where the probe touched, not where the target put it:
+  /// the goal depth is re-based on it (not in the paper, whose depth is from
+  /// the expected position; rebase_on_contact). The odometry tip is the
+  /// uncompressed one, so the surface lies the mount's compression f / k_m in
+  /// front of it. Without this, a pipe 9 cm nearer than its target (map and
+  /// target errors of the robustness envelope) was pressed 9 cm deeper than
+  /// planned: 5-7 N instead of 2, the vehicle pitching ever further until the
+  /// probe slid over the crest and the cage met the pipe.
+  std::optional<std::string> rebaseGoal(MissionContext& ctx, const Target& t, double f) {
+    if (!params().flag("rebase_on_contact")) return std::nullopt;
+    const double km = params().real("mount_stiffness_npm");
+    const double surface = contact_dist_ + (km > 0.0 ? std::max(0.0, f) / km : 0.0);
+    if (!(std::abs(surface) > params().real("rebase_tolerance_m"))) return std::nullopt;
+    const Eigen::Vector3d n = t.normal.normalized();
+    goal_ = bodyForTip(t.position + (surface - depth_) * n, yaw_, ctx.vehicle());
+    // Measure, Detach and the supervisor work from the surface as touched
+    // (Detach's unload and pull are measured from it: from the planned
+    // target 16 cm behind the real pipe, its "gentle pull" still pressed
+    // and the twist swung the cage into the pipe).
+    // (The step's target is the seated one; the runtime's is the plan's,
+    // seated again by every step: it moves by the same vector.)
+    if (const Target* plan = ctx.currentTarget()) {
+      Target touched = *plan;
+      touched.position = plan->position + surface * n;
+      ctx.refineTarget(touched);
+    }
+    phase_ = Phase::Slow;
+    finished_since_.reset();
+    rebased_ = true;
+    ctx.event("contact_goal", fmt::format("re-based on the contact: the surface is {:+.3f} m off the target along "
+                                          "its normal; depth {:.4f} m beyond it",
+                                          surface, depth_));
+    // Touched during the brisk move (the surface nearer than slow_distance_m
+    // before the target): the move starts at that speed and must stop within
+    // the depth, so the limits make room for it; if even that is no
+    // trajectory, the nominal holds where it is and the force trim does the rest.
+    const ReferenceState& nom = ctx.controller().state().nominal;
+    const double v0 = nom.velocity.norm();
+    const double dist = std::max(1e-3, (goal_ - nom.position).norm());
+    MoveLimits lim{std::max(params().real("speed_mps"), 1.05 * v0),
+                   std::max(params().real("max_acc_mps2"), 1.2 * v0 * v0 / (2.0 * dist))};
+    if (auto err = flyTo(ctx, goal_, yaw_, lim)) {
+      ctx.event("contact_goal", "re-based move not flyable (" + *err + "): holding the nominal where it is");
+      goal_ = nom.position;
+      holdHere(ctx);
+    }
+    return std::nullopt;
+  }
+
   enum class Phase { Brisk, Slow };
   Phase phase_ = Phase::Brisk;
   ForceTrim trim_;
   bool contact_ = false;
   Eigen::Vector3d goal_ = Eigen::Vector3d::Zero();
   double yaw_ = 0.0;
+  double depth_ = 0.0;
+  bool rebased_ = false;
   double start_tip_dist_ = 0.0;
   SlipWatch slip_;
   double contact_dist_ = 0.0;
@@ -189,6 +249,8 @@ std::vector<ParamDecl> moveForwardParams() {
       ParamDecl::real("mount_stiffness_npm", 250.0, "N/m", "probe mount spring in series with the admittance (Elios-3 UT payload: ~250 N/m); 0: rigid", 0.0, 1e6),
       ParamDecl::real("force_trim_mpns", 0.03, "m/(N s)", "outer force loop: nominal depth trim rate per N of force error once in contact at the goal (0: off)", 0.0, 1.0),
       ParamDecl::real("max_trim_m", 0.04, "m", "bound of that depth trim", 0.0, 0.2),
+      ParamDecl::flag("rebase_on_contact", true, "not in the paper (false: the goal depth stays beyond the expected surface): on contact the goal depth is re-based on the surface where the probe touched"),
+      ParamDecl::real("rebase_tolerance_m", 0.005, "m", "the goal is re-based only when the touched surface is farther than this off the target", 0.0, 0.5),
       ParamDecl::real("rigid_depth_m", 0.02, "m", "goal depth when the controller has no admittance", 0.0, 0.2),
       ParamDecl::real("standoff_m", 0.5, "m", "back-off distance on failure", 0.1, 5.0),
       ParamDecl::real("timeout_s", 40.0, "s", "fails with no_contact after this", 1.0, 600.0),
