@@ -100,3 +100,81 @@ TEST(SurfaceSensing, RefusesTooFewOrCollinearReturns) {
 
 }  // namespace
 }  // namespace aerondt::mission::detail
+
+namespace aerondt::mission::detail {
+namespace {
+
+/// A 4x4-zone frame from a sensor at the origin (looking along +x) onto a
+/// horizontal pipe along y of `radius` with its axis through `center`; zones
+/// that miss it return nothing.
+RangeFrame frameOnPipe(const Eigen::Vector3d& center, double radius, double noise_m, std::mt19937& rng) {
+  RangeFrame f;
+  f.t_s = 0.0;
+  f.zones = 16;
+  f.origin_body = Eigen::Vector3d::Zero();
+  std::normal_distribution<double> g(0.0, noise_m);
+  const double half = std::tan(22.5 * M_PI / 180.0);
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) {
+      const auto k = static_cast<std::size_t>(r * 4 + c);
+      const Eigen::Vector3d d =
+          Eigen::Vector3d(1.0, half * (2.0 * (c + 0.5) / 4 - 1.0), half * (2.0 * (r + 0.5) / 4 - 1.0))
+              .normalized();
+      f.direction_body[k] = d;
+      // |(t d - center) x e_y| = radius in the x-z plane: a quadratic in t
+      const Eigen::Vector2d dd(d.x(), d.z()), cc(center.x(), center.z());
+      const double a = dd.squaredNorm(), b = -2.0 * dd.dot(cc), cq = cc.squaredNorm() - radius * radius;
+      const double disc = b * b - 4 * a * cq;
+      f.range_m[k] = disc < 0 ? std::nan("") : (-b - std::sqrt(disc)) / (2 * a) + g(rng);
+    }
+  }
+  return f;
+}
+
+// A pipe of 0.2 m radius whose axis is 0.12 m nearer and 0.04 m higher than
+// believed (the envelope's map error along the normal and across): the
+// zone means on it (two rows of the 4x4 grid at 0.55 m) give the axis back
+// within a few mm; the mirror solution (the axis in front of the returns)
+// is not taken.
+TEST(SurfaceSensing, FitsAPipesAxisAlongTheNormalAndAcross) {
+  std::mt19937 rng(3);
+  const Eigen::Vector3d truth(0.75, 0.0, 0.04);           // axis point, radius 0.2: front at x 0.55
+  const Eigen::Vector3d believed(0.87, 0.0, 0.0);          // axis as the target says
+  const Eigen::Vector3d target = believed - Eigen::Vector3d(0.2, 0, 0);  // its front, normal -x
+  SurfaceSensing s;
+  for (int k = 0; k < 60; ++k) {
+    RangeFrame f = frameOnPipe(truth, 0.2, 0.008, rng);
+    f.t_s = k / 30.0;
+    s.add(f, Pose{}, 4.0);
+  }
+  const CylinderFit fit = s.fitCylinder(target, believed, Eigen::Vector3d::UnitY(), 0.2, 0.35);
+  ASSERT_TRUE(fit.valid) << fit.why;
+  EXPECT_TRUE(fit.across_observed);
+  // 60 frames average the 8 mm noise to ~1 mm per zone mean
+  EXPECT_NEAR(fit.shift.x(), -0.12, 0.005);
+  EXPECT_NEAR(fit.shift.z(), 0.04, 0.01);
+  EXPECT_NEAR(fit.shift.y(), 0.0, 1e-9);  // along the axis: nothing to fit
+  EXPECT_LT(fit.rms_m, 0.005);
+}
+
+// A small pipe (0.1 m radius) seen by one row of zones only: the depth is
+// fitted for the believed height, the height is left as believed.
+TEST(SurfaceSensing, OneRowOnAPipeFixesItsDepthOnly) {
+  std::mt19937 rng(4);
+  const Eigen::Vector3d truth(0.6, 0.0, 0.05);  // a 0.1 m pipe: only the upper middle row hits it
+  const Eigen::Vector3d believed(0.7, 0.0, 0.05);
+  SurfaceSensing s;
+  for (int k = 0; k < 60; ++k) {
+    RangeFrame f = frameOnPipe(truth, 0.1, 0.005, rng);
+    f.t_s = k / 30.0;
+    s.add(f, Pose{}, 4.0);
+  }
+  const CylinderFit fit = s.fitCylinder(believed - Eigen::Vector3d(0.1, 0, 0), believed, Eigen::Vector3d::UnitY(), 0.1, 0.35);
+  ASSERT_TRUE(fit.valid) << fit.why;
+  EXPECT_FALSE(fit.across_observed);
+  EXPECT_NEAR(fit.shift.x(), -0.10, 0.005);
+  EXPECT_NEAR(fit.shift.z(), 0.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace aerondt::mission::detail

@@ -23,6 +23,18 @@ struct SurfaceFit {
   std::string why;  ///< why not valid
 };
 
+/// A cylinder of known radius and axis direction fitted to the returns: where
+/// its axis really is.
+struct CylinderFit {
+  bool valid = false;
+  Eigen::Vector3d shift = Eigen::Vector3d::Zero();  ///< fitted axis - expected axis, across it
+  double rms_m = 0.0;                               ///< inlier residual about the fitted surface
+  int returns = 0;
+  int inliers = 0;  ///< zone means on the fitted surface
+  bool across_observed = true;  ///< false: the returns fixed the depth only (one row across the pipe)
+  std::string why;
+};
+
 /// Collects range returns and fits the surface plane: a consensus over the
 /// zones (every three zone means propose a plane; the one most zones agree
 /// with within 2 cm wins: returns from a wall behind an edge are outvoted),
@@ -37,6 +49,13 @@ class SurfaceSensing {
   /// The plane through the returns within `radius_m` of `expected` (the
   /// planned target: returns from behind or beside the structure are not it).
   [[nodiscard]] SurfaceFit fit(const Eigen::Vector3d& expected, double radius_m) const;
+  /// The cylinder of `radius_m` along `axis` through the zone means of the
+  /// returns within `search_m` of `expected` (a target on it), starting from
+  /// the axis through `expected_center`: Gauss-Newton on the distance of
+  /// each zone mean from the axis, with the zone means more than 2 cm off
+  /// dropped; a direction the returns do not fix stays where it was believed.
+  [[nodiscard]] CylinderFit fitCylinder(const Eigen::Vector3d& expected, const Eigen::Vector3d& expected_center,
+                                        const Eigen::Vector3d& axis, double radius_m, double search_m) const;
   [[nodiscard]] int frames() const { return frames_; }
 
  private:
@@ -44,6 +63,8 @@ class SurfaceSensing {
     int zone;
     Eigen::Vector3d p;
   };
+  /// Zone means of the returns within `radius_m` of `expected`.
+  [[nodiscard]] std::vector<Eigen::Vector3d> zoneMeans(const Eigen::Vector3d& expected, double radius_m) const;
   std::vector<Return> points_;
   Eigen::Vector3d sensor_ = Eigen::Vector3d::Zero();
   double last_t_s_ = -1.0;

@@ -46,8 +46,10 @@ class PrepareContact final : public StepBase {
 
   [[nodiscard]] bool canSense(MissionContext& ctx) const {
     const Target* t = target();
-    return params().flag("sense_surface") && t && t->surface == SurfaceType::Plane &&
-           ctx.vehicle().range_zones > 0 && !sensed_;
+    const bool shape = t && (t->surface == SurfaceType::Plane ||
+                             (t->surface == SurfaceType::Cylinder && params().flag("sense_pipes") &&
+                              t->radius_m > 0.0 && t->axis.norm() > 0.5));
+    return params().flag("sense_surface") && shape && ctx.vehicle().range_zones > 0 && !sensed_;
   }
 
   void enter(MissionContext& ctx, Phase p) {
@@ -100,6 +102,7 @@ class PrepareContact final : public StepBase {
   /// the probe cannot meet it.
   std::optional<std::string> refine(MissionContext& ctx) {
     const Target& t = *target();
+    if (t.surface == SurfaceType::Cylinder) return refineCylinder(ctx);
     const SurfaceFit f = sensing_.fit(t.position, params().real("sense_radius_m"));
     if (!f.valid || f.rms_m > params().real("max_surface_rms_m")) {
       ctx.event("surface", fmt::format("no surface fit near target {} ({}; {} returns in {} frames, rms {:.4f} m): the target is kept as planned",
@@ -164,6 +167,60 @@ class PrepareContact final : public StepBase {
     return std::nullopt;
   }
 
+  /// A pipe: its radius and axis direction are the target's; where its axis
+  /// is, across it, is fitted to the returns (fitCylinder), and the target
+  /// moves with it. On the plant's 200 mm pipe a target 5 cm off across the
+  /// pipe (the envelope's lateral map error) seats the probe 30 deg round
+  /// from the crest, where it slides off and the cage meets the pipe.
+  std::optional<std::string> refineCylinder(MissionContext& ctx) {
+    const Target& t = *target();
+    const Eigen::Vector3d a = t.axis.normalized();
+    Eigen::Vector3d n = t.normal - t.normal.dot(a) * a;
+    if (!(n.norm() > 1e-6)) return std::nullopt;
+    n.normalize();
+    const Eigen::Vector3d center = t.position - t.radius_m * n;
+    const CylinderFit f = sensing_.fitCylinder(t.position, center, a, t.radius_m, params().real("sense_radius_m"));
+    if (!f.valid || f.rms_m > params().real("max_surface_rms_m")) {
+      ctx.event("surface", fmt::format("no cylinder fit near target {} ({}; {} returns in {} frames, rms {:.4f} m): the target is kept as planned",
+                                       t.id, f.valid ? "too rough" : f.why, f.returns, sensing_.frames(), f.rms_m));
+      return std::nullopt;
+    }
+    const double along = f.shift.dot(n);        // toward the vehicle: the pipe is nearer
+    const double across = (f.shift - along * n).norm();
+    if (f.shift.norm() > params().real("max_correction_m")) {
+      ctx.event("surface", fmt::format("the sensed pipe is {:.3f} m off target {} (more than {} m): not its pipe, the target is kept as planned",
+                                       f.shift.norm(), t.id, params().real("max_correction_m")));
+      return std::nullopt;
+    }
+    if (f.shift.norm() < params().real("min_correction_m")) {
+      ctx.event("surface", fmt::format("pipe sensed near target {}: {:+.3f} m along the normal, {:.3f} m across (within the sensing accuracy: the target is kept)",
+                                       t.id, along, across));
+      return std::nullopt;
+    }
+    // Not seen across: only the depth is known (fitCylinder kept the rest).
+    const auto moved = [&f](Target x) {
+      x.position += f.shift;
+      return x;
+    };
+    const Target r = moved(t);
+    if (const Target* plan = ctx.currentTarget()) ctx.refineTarget(moved(*plan));
+    ctx.event("surface", fmt::format("pipe sensed near target {}: {} zones on a {:.3f} m radius (rms {:.4f} m), the axis {:+.3f} m along the normal and {:.3f} m across{}",
+                                     t.id, f.inliers, t.radius_m, f.rms_m, along, across,
+                                     f.across_observed ? "" : " (across: not seen, kept)"));
+    const Pose pose = ctx.telemetry().pose;
+    const double d = std::clamp(tipDistance(r, tipFromPose(pose, ctx.vehicle())), 0.25, 1.0);
+    const double yaw0 = ctx.controller().state().nominal.yaw_rad;
+    const Pose goal = standoffPose(r, d, ctx.vehicle(), yaw0);
+    const double dist = (goal.position - ctx.controller().state().nominal.position).norm();
+    realign_ = dist > params().real("realign_tol_m");
+    if (realign_) {
+      if (auto err = flyTo(ctx, goal.position, goal.yaw_rad(), {params().real("realign_speed_mps"), 0.25})) {
+        return "realign: " + *err;
+      }
+    }
+    return std::nullopt;
+  }
+
   Phase phase_ = Phase::Settle;
   double phase_t0_ = 0.0;
   SurfaceSensing sensing_;
@@ -178,6 +235,7 @@ std::vector<ParamDecl> prepareContactParams() {
       ParamDecl::real("settle_s", 1.0, "s", "hover before the bias window (approach transient)", 0.0, 30.0),
       ParamDecl::real("duration_s", 2.0, "s", "bias averaging window", 0.1, 60.0),
       ParamDecl::flag("sense_surface", true, "not in the paper: measure the surface with the platform's range sensor along the probe (if it has one) and move a plane target onto it (distance and normal) during the bias window; false = the map's target as given"),
+      ParamDecl::flag("sense_pipes", true, "not in the paper: with sense_surface, a cylinder target (its radius and axis known) is sensed too: the pipe's axis is fitted to the returns, across it and along the normal, and the target moves with it (false: pipes are flown as planned)"),
       ParamDecl::real("sense_radius_m", 0.35, "m", "returns farther than this from the planned target are not its surface", 0.05, 2.0),
       ParamDecl::real("max_surface_rms_m", 0.025, "m", "a plane fit rougher than this (residual rms, sensor noise included: ~1 cm at 0.8 m for a VL53L5CX) is no plane: the target is kept", 0.001, 0.2),
       ParamDecl::real("min_correction_m", 0.01, "m", "a sensed surface within this of the target along the normal (and min_correction_deg) confirms it: the target is kept (the fit's own accuracy is a few mm and tenths of a degree)", 0.0, 0.5),
