@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace aerondt::mission::supervisor {
@@ -43,11 +44,21 @@ std::string landInPlace(MissionContext& ctx, const std::function<void()>& advanc
     double z = 0.0;      ///< where it stopped
     double ref_z = 0.0;  ///< where its reference was then
   } stop;
+  // The odometry low-passed over kTouchdownFilterS: its noise (1 cm per
+  // sample on a noisy vehicle of the envelope) otherwise reset the stop
+  // over and over while the vehicle sat on the floor, thrusting, until it
+  // tipped over.
+  double z = ctx.telemetry().pose.position.z();
+  double vz = ctx.telemetry().twist.linear_world.z();
+  double t_prev = ctx.now_s();
   while (ctx.now_s() - t0 < kLandS && !give_up()) {
     advance();
-    const double z = ctx.telemetry().pose.position.z();
+    const double dt = std::max(0.0, ctx.now_s() - t_prev);
+    t_prev = ctx.now_s();
+    const double a = std::min(1.0, dt / kTouchdownFilterS);
+    if (std::isfinite(ctx.telemetry().pose.position.z())) z += a * (ctx.telemetry().pose.position.z() - z);
+    if (std::isfinite(ctx.telemetry().twist.linear_world.z())) vz += a * (ctx.telemetry().twist.linear_world.z() - vz);
     const double ref_z = ctx.controller().state().nominal.position.z();
-    const double vz = ctx.telemetry().twist.linear_world.z();
     if (std::abs(vz) >= kTouchdownMps || (stop.on && std::abs(z - stop.z) > kTouchdownStillM)) {
       stop.on = false;
       continue;

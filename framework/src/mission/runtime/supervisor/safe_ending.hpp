@@ -28,6 +28,8 @@ inline constexpr double kDisarmedWatchS = 2.0;
 inline constexpr double kTouchdownGapM = 0.08;
 inline constexpr double kTouchdownMps = 0.1;
 inline constexpr double kTouchdownStillM = 0.02;
+/// Time constant of the low-pass on the odometry's z and vz the touchdown test reads.
+inline constexpr double kTouchdownFilterS = 0.1;
 inline constexpr double kBelowFloorM = 0.15;
 inline constexpr double kReturnHomeS = 300.0;  ///< bound on the planned flight home
 inline constexpr double kLandS = 60.0;
