@@ -13,11 +13,14 @@
      (without --map: the shipped scan, maps/plant.pcd, the same cloud). -->
 <Mission name="plant_scan_survey" step_timeout_s="180">
   <Platform component="sim" world="plant"/>
-  <!-- The nominal Elios 3 as the controller was tuned to it, as
-       missions/plant_survey.xml flies it (Table I with the pivot
-       compensation, no identification, the whole Prepare Contact bias out of
-       the PD). -->
-  <Controller component="admittance" identify="false" vertical_bias_feedforward="false"/>
+  <!-- The default controller: the vehicle identified at start (<Identify/>
+       below is implicit), gains scheduled from it, the vertical part of
+       Prepare Contact's bias fed forward. Table I tuned to the nominal
+       vehicle (identify="false" vertical_bias_feedforward="false", as
+       missions/plant_survey.xml) ends seeds 1, 3 and 5 at a growing pitch
+       oscillation (114 of 160 within 0.1 mm; this one: 158 of 160, README
+       "The plant from its scan"). -->
+  <Controller component="admittance"/>
   <NdtSensor component="ut_multi_echo"/>
   <!-- 10 cm voxels: see missions/plant_survey.xml. -->
   <Map component="octomap_ingest" file="../maps/plant.pcd" resolution_m="0.1"/>
