@@ -2,6 +2,7 @@
 # area (plugin/, runtime/, log/, mission/, trajectory/, planning/) can grow
 # without edits here.
 find_package(fcl REQUIRED)  # CollisionChecker (src/map/collision_checker.cpp)
+find_package(ZLIB REQUIRED) # the flight log compressed as written (src/log/flight_log.cpp), read back (metrics)
 file(GLOB_RECURSE AERONDT_FRAMEWORK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(aerondt_framework SHARED ${AERONDT_FRAMEWORK_SOURCES})
 add_library(aerondt::framework ALIAS aerondt_framework)
@@ -18,7 +19,7 @@ target_compile_definitions(aerondt_framework PUBLIC
 target_link_libraries(aerondt_framework
   PUBLIC Eigen3::Eigen
   PRIVATE tinyxml2::tinyxml2 nlohmann_json::nlohmann_json fmt::fmt ${OCTOMAP_LIBRARIES} fcl
-          ${CMAKE_DL_LIBS} Threads::Threads)
+          ${CMAKE_DL_LIBS} Threads::Threads ZLIB::ZLIB)
 aerondt_warnings(aerondt_framework)
 
 install(TARGETS aerondt_framework EXPORT aerondtTargets

@@ -1,7 +1,9 @@
 #!/usr/bin/python3
 """Plots of an inspection run like the paper's state figure (Fig. "states").
 
-Reads OUT_DIR/flight.csv, OUT_DIR/truth.csv (if present) and
+Reads OUT_DIR/flight.csv (or OUT_DIR/flight.csv.gz, `aerondt run
+--log-compress`), OUT_DIR/truth.csv (if present; matched to the flight log by
+time when `--log-rate` wrote the flight log at another rate) and
 OUT_DIR/events.jsonl written by aerondt's VehicleRuntime and writes
 OUT_DIR/experiment.png with three panels over time:
   1. position: reference p_r (dashed) vs odometry p, per axis, with the
@@ -15,6 +17,7 @@ Uses Debian's matplotlib (python3-matplotlib) and numpy only:
   /usr/bin/python3 tools/plot_experiment.py OUT_DIR [--show]
 """
 import argparse
+import gzip
 import json
 import os
 import sys
@@ -32,12 +35,42 @@ COLORS = ["tab:red", "tab:green", "tab:blue"]
 
 
 def load_csv(path):
-    if not os.path.exists(path):
+    """PATH, or PATH.gz when only that exists (read as a stream); None if neither."""
+    if not os.path.exists(path) and os.path.exists(path + ".gz"):
+        try:
+            with gzip.open(path + ".gz", "rt") as f:
+                lines = []
+                try:
+                    for line in f:
+                        lines.append(line)
+                except EOFError:  # a run killed mid-write: the rows before the cut
+                    pass
+            if lines and not lines[-1].endswith("\n"):
+                lines.pop()
+            data = np.genfromtxt(lines, delimiter=",", names=True)
+        except (OSError, ValueError):
+            return None
+    elif not os.path.exists(path):
         return None
-    data = np.genfromtxt(path, delimiter=",", names=True)
+    else:
+        data = np.genfromtxt(path, delimiter=",", names=True)
     if data.size == 0:
         return None
     return np.atleast_1d(data)
+
+
+def truth_at(tr, t):
+    """Rows of truth TR at the flight log's times T (truth is kept at 200 Hz
+    whatever the flight log's rate), or None if some time has no truth row."""
+    if tr is None:
+        return None
+    if len(tr) == len(t):
+        return tr
+    tt = tr["t_s"]
+    idx = np.clip(np.searchsorted(tt, t - 1e-9), 0, len(tt) - 1)
+    if not np.all(np.abs(tt[idx] - t) <= 1e-9):
+        return None
+    return tr[idx]
 
 
 def load_events(path):
@@ -98,13 +131,11 @@ def shade_good(ax, t, good):
 def plot(out_dir, show=False):
     fl = load_csv(os.path.join(out_dir, "flight.csv"))
     if fl is None:
-        print(f"no flight.csv in {out_dir}", file=sys.stderr)
+        print(f"no flight.csv (nor flight.csv.gz) in {out_dir}", file=sys.stderr)
         return 1
-    tr = load_csv(os.path.join(out_dir, "truth.csv"))
-    if tr is not None and len(tr) != len(fl):
-        tr = None
-    events = load_events(os.path.join(out_dir, "events.jsonl"))
     t = fl["t_s"]
+    tr = truth_at(load_csv(os.path.join(out_dir, "truth.csv")), t)
+    events = load_events(os.path.join(out_dir, "events.jsonl"))
     spans = state_spans(t, fl["state"])
     good = fl["ndt_good_stable"]
 

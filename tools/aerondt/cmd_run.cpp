@@ -3,7 +3,8 @@
 // tree on a VehicleRuntime (simulated by default). Progress on the terminal;
 // Ctrl-C, SIGTERM and SIGHUP stop safely (back off, hover, write everything);
 // the report is rewritten after every target; `--resume DIR` skips targets
-// already measured. Exit codes: ExitCode below (README, "Safety").
+// already measured. `--log-rate HZ` and `--log-compress` choose the flight
+// log's rate and gzip it (flight.csv.gz). Exit codes: ExitCode below (README, "Safety").
 #include "aerondt/core/error.hpp"
 #include "aerondt/mission/metrics.hpp"
 #include "aerondt/mission/parser.hpp"
@@ -37,6 +38,8 @@ struct Options {
   std::string resume;
   std::string map;  ///< replaces the mission's <Map file>
   std::optional<unsigned> seed;
+  std::string log_rate;  ///< --log-rate as typed: flight.csv rows per second (empty: 200, the full rate)
+  bool log_compress = false;          ///< flight.csv.gz
   bool realtime = false;
   bool quiet = false;
   bool no_plots = false;
@@ -135,6 +138,21 @@ int runMission(const Options& o) {
     if (!o.quiet) std::cerr << "map: " << o.map << " (--map, instead of the mission's)\n";
   }
   const Mission& m = mission;
+  // --log-rate before anything is written: a number on the platform's tick grid.
+  std::optional<double> log_rate_hz;
+  if (!o.log_rate.empty()) {
+    char* end = nullptr;
+    const double hz = std::strtod(o.log_rate.c_str(), &end);
+    const Status why = end == o.log_rate.c_str() || *end != '\0'
+                           ? Status::invalidInput("not a number of rows per second")
+                           : checkMissionLogRate(m, reg, hz);
+    if (!why.ok()) {
+      std::cerr << "aerondt run: --log-rate " << o.log_rate << ": " << why.reason()
+                << "; not flying\n";
+      return kInvalidInput;
+    }
+    log_rate_hz = hz;
+  }
   const std::string out = o.out.empty() ? o.resume : o.out;
   if (out.empty()) {
     std::cerr << "aerondt run: --out DIR is required\n";
@@ -194,8 +212,11 @@ int runMission(const Options& o) {
       return kInternal;
     }
   }
-  // A resumed run's logs go next to the first run's instead of replacing them.
-  const bool logs_exist = fs::exists(fs::path(out) / "flight.csv") || fs::exists(fs::path(out) / "events.jsonl");
+  // A resumed run's logs go next to the first run's instead of replacing them
+  // (plain or compressed, each run's flight log is a whole file of its own).
+  const bool logs_exist = fs::exists(fs::path(out) / "flight.csv") ||
+                          fs::exists(fs::path(out) / "flight.csv.gz") ||
+                          fs::exists(fs::path(out) / "events.jsonl");
   const std::string log_dir = !o.resume.empty() && logs_exist ? nextResumeDir(out) : out;
   fs::create_directories(log_dir);
 
@@ -204,6 +225,8 @@ int runMission(const Options& o) {
   fopt.out_dir = log_dir;
   fopt.seed = o.seed;
   fopt.realtime = o.realtime;
+  fopt.log_rate_hz = log_rate_hz;
+  fopt.log_compress = o.log_compress;
   fopt.previous_rows = previous;
   fopt.stop = [] { return g_interrupts.load() > 0; };
   fopt.progress = [&printer](const RunProgress& p) { printer(p); };
@@ -295,6 +318,14 @@ const aerondt::cli::RegisterSubcommand reg("run", [](CLI::App& app, int& rc) {
       ->check(CLI::ExistingFile);
   sub->add_option("--seed", opt->seed,
                   "seed of the run: every component's ComponentContext::seed and the runtime's");
+  sub->add_option("--log-rate", opt->log_rate,
+                  "flight.csv rows per second (default 200, the full rate); must divide the "
+                  "platform's update rate (1000 Hz simulated: 1000, 500, 250, 200, 125, 100, 50, "
+                  "40, 25, 20, 10, ...). The flight, the report and truth.csv are the same at any rate")
+      ->type_name("HZ");
+  sub->add_flag("--log-compress", opt->log_compress,
+                "write the flight log gzip-compressed as flight.csv.gz instead of flight.csv "
+                "(streamed; zcat or pandas read it)");
   sub->add_flag("--realtime", opt->realtime, "pace with the wall clock");
   sub->add_flag("-q,--quiet", opt->quiet, "no progress output");
   sub->add_flag("--no-plots", opt->no_plots, "do not draw the PNG plots nor report.html");

@@ -1,7 +1,10 @@
 // Per-target traces from the flight log. The log is large (136 MB for the
 // plant survey at 200 Hz), so it is streamed once: only t_s is parsed on a
-// row outside every target's window. truth.csv (simulation) has a row for
-// every flight.csv row; it is read alongside and dropped if the times differ.
+// row outside every target's window. truth.csv (simulation) is read
+// alongside, matched by time: at the default rate it has a row for every
+// flight.csv row; a flight log at another rate (`aerondt run --log-rate`)
+// takes the newest truth row at or before each of its rows (truth is kept at
+// 200 Hz). It is dropped if it runs out or goes back in time.
 #include "report_html/report_html.hpp"
 
 #include <algorithm>
@@ -242,16 +245,40 @@ double readTraces(const std::string& log_dir, const std::map<std::string, Window
   bool truth_ok = truth != nullptr;
 
   double last_t = -1.0;
-  std::string_view tline;
+  // The newest truth row read (`held`, at held_t) and the one after it
+  // (`ahead`, at ahead_t), read but not yet reached by the flight log.
+  std::string held, ahead;
+  double held_t = kNaN, ahead_t = kNaN;
+  bool have_ahead = false;
+  const auto readAhead = [&]() {
+    std::string_view tl;
+    while (truth->next(tl)) {
+      if (tl.empty()) continue;
+      ahead.assign(tl);
+      ahead_t = leadingTime(tl);
+      if (!std::isfinite(ahead_t) || (std::isfinite(held_t) && ahead_t < held_t)) return false;
+      have_ahead = true;
+      return true;
+    }
+    have_ahead = false;
+    return true;  // its end: the last row is held
+  };
   while (flight.next(line)) {
     if (line.empty()) continue;
-    bool have_truth = false;
-    if (truth_ok) {
-      have_truth = truth->next(tline);
-      if (!have_truth) truth_ok = false;
-    }
     const double t = leadingTime(line);
     if (!std::isfinite(t)) continue;
+    bool have_truth = false;
+    if (truth_ok) {
+      if (!have_ahead && !std::isfinite(held_t) && !readAhead()) truth_ok = false;
+      while (truth_ok && have_ahead && ahead_t <= t + 1e-9) {
+        held.swap(ahead);
+        held_t = ahead_t;
+        if (!readAhead()) truth_ok = false;
+      }
+      // Truth of this instant, or at most 5 ms (one 200 Hz row) older.
+      have_truth = truth_ok && std::isfinite(held_t) && t - held_t <= 5e-3 + 1e-9;
+      if (truth_ok && !have_truth && std::isfinite(held_t) && !have_ahead) truth_ok = false;  // ran out
+    }
     last_t = t;
     while (next < wins.size() && wins[next].start <= t) active.push_back(&wins[next++]);
     active.erase(std::remove_if(active.begin(), active.end(), [t](const Win* w) { return w->end < t; }),
@@ -259,10 +286,7 @@ double readTraces(const std::string& log_dir, const std::map<std::string, Window
     if (active.empty()) continue;
     const auto f = split(line);
     std::vector<std::string_view> tf;
-    if (have_truth && truth_ok) {
-      tf = split(tline);
-      if (std::abs(num(tf, 0) - t) > 1e-6) truth_ok = false;  // not the same rows: no truth
-    }
+    if (have_truth && truth_ok) tf = split(held);
     const double valid = num(f, c_valid);
     for (const Win* w : active) {
       Trace& tr = *w->trace;

@@ -30,6 +30,11 @@ struct FlightOptions {
   std::string out_dir;              ///< logs of the VehicleRuntime (flight.csv, events.jsonl, ...)
   std::optional<unsigned> seed;     ///< ComponentContext::seed of every component (unset: 1)
   bool realtime = false;
+  /// flight.csv rows per second (unset: 200, the full rate; see
+  /// RuntimeConfig::log_rate_hz). Set, it must divide the platform's update
+  /// rate (checkLogRate): flyMission refuses it otherwise, InvalidInput.
+  std::optional<double> log_rate_hz;
+  bool log_compress = false;  ///< flight.csv.gz instead of flight.csv
   /// Resume: rows of the survey so far (a target measured there is not flown
   /// again; flyMission refuses, InvalidInput, when one is no longer where its
   /// row has it, e.g. extracted from another scan).
@@ -77,6 +82,13 @@ struct ExtractedTargets {
                                                      const VehicleInfo& vehicle,
                                                      const ComponentContext& ctx,
                                                      const ProgressFn& progress);
+
+/// checkLogRate(log_rate_hz, the update rate of the mission's platform): the
+/// platform is created from its declaration to ask it (not activated: nothing
+/// flies, nothing is written). InvalidInput naming the <Platform> if it cannot
+/// be created. What `aerondt run --log-rate` checks before it writes anything.
+[[nodiscard]] Status checkMissionLogRate(const Mission& mission, const plugin::Registry& registry,
+                                         double log_rate_hz);
 
 /// Never throws for run-time problems; component factories' exceptions are
 /// caught and returned as `status`.

@@ -35,8 +35,20 @@ struct RuntimeConfig {
   std::string out_dir;        ///< logs go here; empty = no files
   bool realtime = false;      ///< pace with the wall clock (hardware)
   unsigned seed = 1;
-  double log_rate_hz = 200.0; ///< flight log rows per second
+  /// flight.csv rows per second (200: the control rate, the full log). On the
+  /// platform's tick grid (rounded to it; `aerondt run --log-rate` refuses a
+  /// rate that is not on it, see checkLogRate). Only the log: the flight, the
+  /// report and truth.csv are the same at any rate.
+  double log_rate_hz = 200.0;
+  double truth_rate_hz = 200.0; ///< truth.csv rows per second (simulation), whatever log_rate_hz
+  bool log_compress = false;    ///< flight.csv.gz (gzip, streamed) instead of flight.csv
 };
+
+/// Ok if `log_rate_hz` is finite, > 0 and divides `platform_rate_hz` exactly
+/// (the executor's tick grid); else InvalidInput naming the rate and listing
+/// the valid ones, e.g. "log rate 7 Hz does not divide the platform's update
+/// rate 1000 Hz; valid rates: 1000, 500, ..., 1 Hz".
+[[nodiscard]] Status checkLogRate(double log_rate_hz, double platform_rate_hz);
 
 /// Per-target figures the runtime gathers while steps run (report row).
 struct TargetSummary {
@@ -73,8 +85,9 @@ class VehicleRuntime : public MissionContext {
   /// Activates the components (in order platform, controller, NDT sensor,
   /// planner; deactivated in reverse by the destructor), gives the controller
   /// the vehicle, holds the current pose and opens the logs in cfg.out_dir:
-  /// flight.csv, truth.csv (only if platform.groundTruth() exists) and
-  /// events.jsonl. Throws if a log cannot be opened.
+  /// flight.csv (flight.csv.gz with cfg.log_compress), truth.csv (only if
+  /// platform.groundTruth() exists) and events.jsonl. Throws if a log cannot
+  /// be opened.
   VehicleRuntime(RuntimeConfig cfg, std::unique_ptr<Platform> platform,
                  std::unique_ptr<InteractionController> controller,
                  std::unique_ptr<NdtSensor> ndt, std::unique_ptr<ApproachPlanner> planner,
@@ -143,8 +156,9 @@ class VehicleRuntime : public MissionContext {
 
  private:
   void stepTick();
-  void logRow(double t_s);
-  void logRowUnguarded(double t_s);
+  /// One row of flight.csv and/or truth.csv at t_s.
+  void logRow(double t_s, bool flight, bool truth);
+  void logRowUnguarded(double t_s, bool flight, bool truth);
   void eventUnguarded(const std::string& kind, const std::string& message);
   /// One base tick with the supervisor acting on what it found.
   void advance();

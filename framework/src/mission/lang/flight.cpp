@@ -76,6 +76,17 @@ ExtractedTargets extractMissionTargets(const Mission& m, const plugin::Registry&
   return res;
 }
 
+Status checkMissionLogRate(const Mission& m, const plugin::Registry& reg, double log_rate_hz) {
+  if (!m.platform) return Status::invalidInput("the mission declares no <Platform>");
+  try {
+    auto platform = reg.create<Platform>(m.platform->component, m.platform->params);
+    if (!platform) return Status::internal("a component factory returned nothing");
+    return checkLogRate(log_rate_hz, platform->update_rate_hz());
+  } catch (const std::exception& e) {
+    return Status::invalidInput(where(*m.platform) + ": " + e.what());
+  }
+}
+
 FlightResult flyMission(const Mission& m, const plugin::Registry& reg, const FlightOptions& o) {
   FlightResult res;
   const auto say = [&](const std::string& s) {
@@ -114,6 +125,12 @@ FlightResult flyMission(const Mission& m, const plugin::Registry& reg, const Fli
     if (!platform) {
       res.status = Status::internal("a component factory returned nothing");
       return res;
+    }
+    if (o.log_rate_hz) {
+      if (Status why = checkLogRate(*o.log_rate_hz, platform->update_rate_hz()); !why.ok()) {
+        res.status = why;
+        return res;
+      }
     }
     res.targets = m.targets.listed;
     std::string extraction;  // for the event log, once it is open
@@ -161,6 +178,8 @@ FlightResult flyMission(const Mission& m, const plugin::Registry& reg, const Fli
     cfg.out_dir = o.out_dir;
     cfg.realtime = o.realtime;
     cfg.seed = o.seed.value_or(1);
+    if (o.log_rate_hz) cfg.log_rate_hz = *o.log_rate_hz;
+    cfg.log_compress = o.log_compress;
     current = &*m.controller;
     auto controller =
         reg.create<InteractionController>(m.controller->component, m.controller->params);

@@ -1,7 +1,9 @@
 #include "csv_table.hpp"
 
+#include <zlib.h>
+
 #include <cstdlib>
-#include <fstream>
+#include <filesystem>
 #include <limits>
 #include <sstream>
 
@@ -20,15 +22,59 @@ const std::vector<double>& CsvTable::col(const std::string& name) const {
   return empty;
 }
 
+namespace {
+
+/// Lines of a plain or gzip file (zlib reads a plain file as it is).
+class GzLines {
+ public:
+  explicit GzLines(const std::string& path) : gz_(gzopen(path.c_str(), "rb")) {
+    if (gz_ != nullptr) gzbuffer(gz_, 1U << 17);
+  }
+  ~GzLines() {
+    if (gz_ != nullptr) gzclose(gz_);
+  }
+  GzLines(const GzLines&) = delete;
+  GzLines& operator=(const GzLines&) = delete;
+  [[nodiscard]] bool ok() const { return gz_ != nullptr; }
+  /// The next line without its '\n'; false at the end (or where a truncated
+  /// file stops).
+  bool next(std::string& line) {
+    line.clear();
+    for (;;) {
+      if (gzgets(gz_, buf_, sizeof(buf_)) == nullptr) return !line.empty();
+      line += buf_;
+      if (!line.empty() && line.back() == '\n') {
+        line.pop_back();
+        return true;
+      }
+    }
+  }
+
+ private:
+  gzFile gz_;
+  char buf_[8192];
+};
+
+}  // namespace
+
+std::string logPath(const std::string& dir, const std::string& name) {
+  std::error_code ec;
+  const std::string plain = dir + "/" + name;
+  if (std::filesystem::exists(plain, ec)) return plain;
+  if (std::filesystem::exists(plain + ".gz", ec)) return plain + ".gz";
+  return plain;
+}
+
 CsvTable readCsv(const std::string& path) {
   CsvTable t;
-  std::ifstream in(path);
-  if (!in) {
+  std::error_code ec;
+  GzLines in(path);
+  if (!std::filesystem::is_regular_file(path, ec) || !in.ok()) {
     t.reason = "cannot open " + path;
     return t;
   }
   std::string line;
-  if (!std::getline(in, line)) {
+  if (!in.next(line)) {
     t.reason = path + ": empty file";
     return t;
   }
@@ -42,7 +88,7 @@ CsvTable readCsv(const std::string& path) {
   }
   t.columns.assign(t.names.size(), {});
   std::size_t lineno = 1;
-  while (std::getline(in, line)) {
+  while (in.next(line)) {
     ++lineno;
     if (line.empty()) continue;
     const char* p = line.c_str();

@@ -1,5 +1,6 @@
 // A numeric CSV file with a header line, read column-wise (flight.csv,
-// truth.csv). Missing or malformed files give ok = false with a reason.
+// truth.csv), plain or gzip-compressed (flight.csv.gz). Missing or malformed
+// files give ok = false with a reason.
 #pragma once
 
 #include <map>
@@ -20,6 +21,12 @@ struct CsvTable {
   [[nodiscard]] const std::vector<double>& col(const std::string& name) const;
 };
 
+/// Reads `path`; a gzip file (any name) is decompressed as it is read, and a
+/// truncated one (the run was killed) gives the rows before the cut.
 [[nodiscard]] CsvTable readCsv(const std::string& path);
+
+/// dir/name if it exists, else dir/name.gz if that exists (`aerondt run
+/// --log-compress`), else dir/name (for readCsv's "cannot open").
+[[nodiscard]] std::string logPath(const std::string& dir, const std::string& name);
 
 }  // namespace aerondt::mission::detail

@@ -43,8 +43,15 @@ std::vector<std::string> FlightRecorder::truthColumns() {
           "cage_fx", "cage_fy", "cage_fz", "cage_on_floor"};
 }
 
-FlightRecorder::FlightRecorder(const std::string& dir, bool with_truth)
-    : flight_(std::make_unique<FlightLog>(dir + "/flight.csv", flightColumns())),
+const char* FlightRecorder::flightFileName(bool compressed) {
+  return compressed ? "flight.csv.gz" : "flight.csv";
+}
+
+FlightRecorder::FlightRecorder(const std::string& dir, bool with_truth, bool compress_flight)
+    : flight_name_(flightFileName(compress_flight)),
+      flight_(std::make_unique<FlightLog>(dir + "/" + flight_name_, flightColumns(),
+                                          compress_flight ? LogCompression::Gzip
+                                                          : LogCompression::None)),
       row_(flightColumns().size(), 0.0) {
   if (with_truth) {
     truth_ = std::make_unique<FlightLog>(dir + "/truth.csv", truthColumns());
@@ -91,7 +98,7 @@ void FlightRecorder::flight(double t_s, const FlightSample& s) {
   row_[i++] = s.ndt_good_stable ? 1.0 : 0.0;
   row_[i++] = s.ndt_thickness_mm;
   row_[i++] = tel.battery_fraction;
-  guarded(flight_, "flight.csv", [&](FlightLog& l) { l.row(t_s, row_); });
+  guarded(flight_, flight_name_, [&](FlightLog& l) { l.row(t_s, row_); });
 }
 
 void FlightRecorder::truth(double t_s, int state, const GroundTruth& gt) {
@@ -113,7 +120,7 @@ void FlightRecorder::truth(double t_s, int state, const GroundTruth& gt) {
 }
 
 void FlightRecorder::flush() {
-  guarded(flight_, "flight.csv", [](FlightLog& l) { l.flush(); });
+  guarded(flight_, flight_name_, [](FlightLog& l) { l.flush(); });
   guarded(truth_, "truth.csv", [](FlightLog& l) { l.flush(); });
 }
 

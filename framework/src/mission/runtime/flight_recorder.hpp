@@ -34,12 +34,18 @@ struct FlightSample {
 /// construction; takeError() hands each failure over once.
 class FlightRecorder {
  public:
-  /// Opens dir/flight.csv and, if `with_truth`, dir/truth.csv.
-  FlightRecorder(const std::string& dir, bool with_truth);
+  /// Opens dir/flight.csv (dir/flight.csv.gz if `compress_flight`, the same
+  /// bytes gzip-compressed as they are written) and, if `with_truth`,
+  /// dir/truth.csv (never compressed). The files are completed (a .gz's
+  /// trailer written) by the destructor, also after a write failed.
+  FlightRecorder(const std::string& dir, bool with_truth, bool compress_flight = false);
+  /// The flight log's file name: "flight.csv" or "flight.csv.gz".
+  [[nodiscard]] static const char* flightFileName(bool compressed);
   void flight(double t_s, const FlightSample& s);
   void truth(double t_s, int state, const GroundTruth& gt);
   void flush();
-  /// The first failure not yet taken ("flight.csv: <why>"), or "".
+  /// The first failure not yet taken ("flight.csv: <why>", "flight.csv.gz:
+  /// <why>"), or "".
   [[nodiscard]] std::string takeError();
 
   [[nodiscard]] static std::vector<std::string> flightColumns();
@@ -49,6 +55,7 @@ class FlightRecorder {
   /// Runs `write` on `log` unless it failed before; a failure closes it.
   template <class F> void guarded(std::unique_ptr<FlightLog>& log, const char* name, F&& write);
 
+  const char* flight_name_;
   std::unique_ptr<FlightLog> flight_;
   std::unique_ptr<FlightLog> truth_;
   std::string error_;

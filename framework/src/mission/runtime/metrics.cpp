@@ -1,5 +1,7 @@
-// Metrics from the run's files. Rows of flight.csv and truth.csv are written
-// at the same ticks, so row i of one matches row i of the other.
+// Metrics from the run's files: flight.csv (or flight.csv.gz), truth.csv,
+// events.jsonl. At the default rate rows of flight.csv and truth.csv are
+// written at the same ticks, so row i of one matches row i of the other; a
+// flight log at another rate (`--log-rate`) is matched to truth by time.
 #include "aerondt/mission/metrics.hpp"
 
 #include "aerondt/mission/vehicle_runtime.hpp"
@@ -121,7 +123,8 @@ double overMeasured(const std::vector<TargetMetrics>& ts, F f) {
 
 ExperimentMetrics computeMetrics(const std::string& dir, const MetricsOptions& opt) {
   ExperimentMetrics m;
-  const detail::CsvTable fl = detail::readCsv(dir + "/flight.csv");
+  const std::string flight_path = detail::logPath(dir, "flight.csv");
+  const detail::CsvTable fl = detail::readCsv(flight_path);
   if (!fl.ok) {
     m.status = Status::ioError(fl.reason);
     return m;
@@ -129,12 +132,30 @@ ExperimentMetrics computeMetrics(const std::string& dir, const MetricsOptions& o
   for (const char* c : {"t_s", "state", "target_index", "px", "pr_x", "fx", "f_normal", "tip_x",
                         "ndt_good_stable"}) {
     if (!fl.has(c)) {
-      m.status = Status::invalidInput(dir + "/flight.csv: missing column " + c);
+      m.status = Status::invalidInput(flight_path + ": missing column " + c);
       return m;
     }
   }
   const detail::CsvTable tr = detail::readCsv(dir + "/truth.csv");
-  const bool truth = tr.ok && tr.rows() == fl.rows();
+  // truth_row[i]: the truth.csv row of flight row i (the same tick), or -1.
+  std::vector<long> truth_row(fl.rows(), -1);
+  bool truth = false;
+  if (tr.ok && tr.rows() == fl.rows()) {
+    for (std::size_t i = 0; i < fl.rows(); ++i) truth_row[i] = static_cast<long>(i);
+    truth = true;
+  } else if (tr.ok && tr.has("t_s") && fl.rows() > 0) {
+    // Another rate: both logs' times are printed from the same tick times.
+    const auto& ft = fl.col("t_s");
+    const auto& tt = tr.col("t_s");
+    std::size_t j = 0;
+    for (std::size_t i = 0; i < ft.size(); ++i) {
+      while (j < tt.size() && tt[j] < ft[i] - 1e-9) ++j;
+      if (j < tt.size() && std::abs(tt[j] - ft[i]) <= 1e-9) {
+        truth_row[i] = static_cast<long>(j);
+        truth = true;
+      }
+    }
+  }
   const std::vector<Event> events = readEvents(dir + "/events.jsonl");
 
   Cols c{};
@@ -160,8 +181,13 @@ ExperimentMetrics computeMetrics(const std::string& dir, const MetricsOptions& o
   auto force = [&](std::size_t i) {
     return Eigen::Vector3d((*c.f[0])[i], (*c.f[1])[i], (*c.f[2])[i]);
   };
+  // Flight row i's truth (only where hasTruth(i)).
+  auto hasTruth = [&](std::size_t i) { return truth && truth_row[i] >= 0; };
+  auto truthAt = [&](const char* col, std::size_t i) {
+    return tr.col(col)[static_cast<std::size_t>(truth_row[i])];
+  };
   auto truthForce = [&](std::size_t i) {
-    return Eigen::Vector3d(tr.col("fx")[i], tr.col("fy")[i], tr.col("fz")[i]);
+    return Eigen::Vector3d(truthAt("fx", i), truthAt("fy", i), truthAt("fz", i));
   };
 
   // --- whole procedure ------------------------------------------------------
@@ -205,7 +231,7 @@ ExperimentMetrics computeMetrics(const std::string& dir, const MetricsOptions& o
       if (static_cast<int>((*c.target)[i]) != t.index) continue;
       if (inProcedure(i)) {
         max_f = std::max(max_f, force(i).norm());
-        if (truth) max_ft = std::max(max_ft, truthForce(i).norm());
+        if (hasTruth(i)) max_ft = std::max(max_ft, truthForce(i).norm());
       }
       if (st(i) == static_cast<int>(InspectionState::Measure)) {
         fn.push_back((*c.fn)[i]);
@@ -213,15 +239,15 @@ ExperimentMetrics computeMetrics(const std::string& dir, const MetricsOptions& o
                                 (*c.tip[2])[i] - t.position.z());
         yz.push_back((d - t.normal.dot(d) * t.normal).norm());
         if ((*c.good)[i] > 0.5) ++good;
-        if (truth) {
+        if (hasTruth(i)) {
           ftruth.push_back(truthForce(i).dot(t.normal));
-          if (tr.col("in_contact")[i] > 0.5) th_truth.push_back(tr.col("thickness_truth_mm")[i]);
+          if (truthAt("in_contact", i) > 0.5) th_truth.push_back(truthAt("thickness_truth_mm", i));
         }
       }
       if (st(i) == static_cast<int>(InspectionState::Detach)) {
         detach_rows.push_back(i);
-        if (truth) {
-          const bool att = tr.col("magnet_attached")[i] > 0.5 || tr.col("in_contact")[i] > 0.5;
+        if (hasTruth(i)) {
+          const bool att = truthAt("magnet_attached", i) > 0.5 || truthAt("in_contact", i) > 0.5;
           if (att) attached_before = true;
           else if (attached_before && !std::isfinite(release_t)) release_t = (*c.t)[i];
         }

@@ -19,6 +19,7 @@
 #include "target_stats.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -47,6 +48,38 @@ InspectionState inspectionStateFromName(const std::string& name) {
   };
   auto it = k.find(name);
   return it == k.end() ? InspectionState::Idle : it->second;
+}
+
+Status checkLogRate(double log_rate_hz, double platform_rate_hz) {
+  // The executor's test (executor.cpp): an integer divider within 1e-9.
+  const auto divides = [platform_rate_hz](double hz) {
+    const double ratio = platform_rate_hz / hz;
+    const double divider = std::round(ratio);
+    return divider >= 1.0 && std::abs(ratio - divider) <= 1e-9 * ratio;
+  };
+  if (std::isfinite(log_rate_hz) && log_rate_hz > 0.0 && std::isfinite(platform_rate_hz) &&
+      platform_rate_hz > 0.0 && divides(log_rate_hz)) {
+    return Status::success();
+  }
+  // The whole rates that divide it (a 1 kHz simulator: 1000, 500, 250, 200, ..., 1),
+  // else the first dividers' rates.
+  std::vector<std::string> valid;
+  if (std::isfinite(platform_rate_hz) && platform_rate_hz > 0.0) {
+    for (double k = 1.0; k <= platform_rate_hz && valid.size() < 64; k += 1.0) {
+      const double hz = platform_rate_hz / k;
+      if (std::abs(hz - std::round(hz)) <= 1e-9 * hz) valid.push_back(fmt::format("{:g}", hz));
+    }
+    for (int k = 1; valid.empty() && k <= 8; ++k) valid.push_back(fmt::format("{:g}", platform_rate_hz / k));
+  }
+  const std::string rate = fmt::format("{:g}", log_rate_hz);
+  if (!std::isfinite(log_rate_hz) || log_rate_hz <= 0.0) {
+    return Status::invalidInput(fmt::format("log rate {} Hz is not a positive finite number of rows per second; "
+                                            "valid rates (dividing the platform's update rate {:g} Hz): {} Hz",
+                                            rate, platform_rate_hz, fmt::join(valid, ", ")));
+  }
+  return Status::invalidInput(fmt::format("log rate {} Hz does not divide the platform's update rate {:g} Hz; "
+                                          "valid rates: {} Hz",
+                                          rate, platform_rate_hz, fmt::join(valid, ", ")));
 }
 
 namespace {
@@ -253,8 +286,8 @@ VehicleRuntime::VehicleRuntime(RuntimeConfig cfg, std::unique_ptr<Platform> plat
   I.controller->hold(hold);
 
   if (!I.cfg.out_dir.empty()) {
-    I.recorder = std::make_unique<detail::FlightRecorder>(I.cfg.out_dir,
-                                                          I.platform->groundTruth().has_value());
+    I.recorder = std::make_unique<detail::FlightRecorder>(
+        I.cfg.out_dir, I.platform->groundTruth().has_value(), I.cfg.log_compress);
   }
 
   // --- the tick order -------------------------------------------------------
@@ -276,7 +309,16 @@ VehicleRuntime::VehicleRuntime(RuntimeConfig cfg, std::unique_ptr<Platform> plat
       I.info.max_tilt_rad, supervisor::OscillationDetector::Thresholds::early());
   I.exec->add("supervisor", onGrid(base_hz, rates.control_hz), [this](double t) { superviseTick(t); });
   if (I.recorder) {
-    I.exec->add("log", onGrid(base_hz, I.cfg.log_rate_hz), [this](double t) { logRow(t); });
+    // flight.csv at its rate, truth.csv at its own: one task when they are
+    // the same (the default), else the flight log's task then truth's.
+    const double flight_hz = onGrid(base_hz, I.cfg.log_rate_hz);
+    const double truth_hz = onGrid(base_hz, I.cfg.truth_rate_hz);
+    if (flight_hz == truth_hz) {
+      I.exec->add("log", flight_hz, [this](double t) { logRow(t, true, true); });
+    } else {
+      I.exec->add("log", flight_hz, [this](double t) { logRow(t, true, false); });
+      I.exec->add("truth_log", truth_hz, [this](double t) { logRow(t, false, true); });
+    }
   }
 
   nlohmann::json start{{"seed", I.cfg.seed},
@@ -348,14 +390,18 @@ void VehicleRuntime::stepTick() {
   }
 }
 
-void VehicleRuntime::logRow(double t) {
+void VehicleRuntime::logRow(double t, bool flight, bool truth) {
   Impl& I = *impl_;
-  logRowUnguarded(t);  // the recorder never throws: a failed log stops alone
+  logRowUnguarded(t, flight, truth);  // the recorder never throws: a failed log stops alone
   I.takeRecorderError();
 }
 
-void VehicleRuntime::logRowUnguarded(double t) {
+void VehicleRuntime::logRowUnguarded(double t, bool flight, bool truth) {
   Impl& I = *impl_;
+  if (!flight) {
+    if (auto gt = I.platform->groundTruth()) I.recorder->truth(t, static_cast<int>(I.state), *gt);
+    return;
+  }
   const Telemetry& tel = I.platform->telemetry();
   detail::FlightSample s;
   s.state = static_cast<int>(I.state);
@@ -370,6 +416,7 @@ void VehicleRuntime::logRowUnguarded(double t) {
   s.ndt_good_stable = flagOf(I.blackboard, bb::kNdtGoodStable);
   s.ndt_thickness_mm = realOf(I.blackboard, bb::kNdtThicknessMm, 0.0);
   I.recorder->flight(t, s);
+  if (!truth) return;
   if (auto gt = I.platform->groundTruth()) I.recorder->truth(t, s.state, *gt);
 }
 
