@@ -3,8 +3,9 @@
 // and damping (0.6 / 1.0), its latency (+0 / +60 ms over the nominal 20) and
 // the mass (-15 / +15 %), each corner flown once through `aerondt campaign`
 // with everything else nominal. Every corner must end safe by ground truth
-// (truth.csv), never silently (one corner is known unsafe and skipped with
-// the reason), with the identification's outcome in the
+// (truth.csv), never silently (the slowest, least damped, latest and lightest
+// corner was skipped as unsafe until the contact re-based on the touch and
+// the runaway unload: measured now), with the identification's outcome in the
 // events; whether it measures is the controller's figure (2026-12-17: 20 of
 // the 32 runs of seeds 1-2), not this test's.
 #include "cli_helpers.hpp"
@@ -25,13 +26,6 @@ class EnvelopeCorner : public ::testing::TestWithParam<Corner> {};
 
 TEST_P(EnvelopeCorner, EndsSafeAndSaysWhatItIdentified) {
   const auto [bw, zeta, latency, mass] = GetParam();
-  if (bw == 9.0 && zeta == 0.6 && latency == 0.08 && mass == -0.345) {
-    // The slowest, least damped, latest and lightest vehicle together: on
-    // seed 1 Measure hits its force limit, the back-off cannot follow and the
-    // run ends unsafe. Issue 17 stays open on it (the vehicle pinned at the
-    // probe tip needs a delay-tolerant design); shown here, not hidden.
-    GTEST_SKIP() << "known unsafe corner (issue 17 open): 9 rad/s, damping 0.6, +60 ms, -15 % mass";
-  }
   const std::string name = fmt::format("corner_{:g}_{:g}_{:g}_{:g}", bw, zeta, latency, mass);
   const fs::path out = freshDir(name);
   const fs::path vary = out.string() + ".vary.xml";

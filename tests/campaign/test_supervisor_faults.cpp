@@ -6,6 +6,7 @@
 #include "cli_helpers.hpp"
 
 #include "aerondt/calibration/inner_loop.hpp"
+#include "aerondt/mission/truth_safety.hpp"
 
 #include <gtest/gtest.h>
 
@@ -214,4 +215,33 @@ TEST(SupervisorFault, WallNearerThanItsTargetIsPressedAtTheDesiredForce) {
     EXPECT_NE(events.find("re-based on the contact: the surface is +0.0"), std::string::npos) << dir;
     EXPECT_NE(events.find("\"kind\":\"target_refined\""), std::string::npos) << dir;
   }
+}
+
+// A runaway about the pinned probe (supervisor/contact_runaway_detector.hpp):
+// run 42 of the robustness campaign (seed 43; its mission, world and vehicle
+// as the campaign wrote them, tests/campaign/data/runaway_about_the_probe):
+// a light vehicle (-0.33 kg) on a slow, late inner loop (9.5 rad/s, +31 ms)
+// against a wall tilted 9 deg. Pressing, it turned nose-down about the
+// probe (tilt 13 -> 33 deg in 0.7 s under a 0-2 deg command) until the cage
+// met the wall at 15-26 N, 0.1 s after the force limit tripped. Now the
+// tilt while pressing trips the detector, the probe is unloaded at once
+// (admittance off, the contact force no longer cancelled, the hold point
+// out along the normal), the back-off is straight and the mission ends
+// safe: exit 3, no cage contact by truth.
+TEST(SupervisorFault, RunawayAboutTheProbeIsUnloadedBeforeTheCageMeetsTheWall) {
+  const fs::path data = kSource + "/tests/campaign/data/runaway_about_the_probe";
+  const fs::path out = freshDir("fault_runaway_about_the_probe");
+  const auto o = runAerondt({"run", (data / "mission.xml").string(), "--seed", "43", "--quiet",
+                             "--no-plots", "--out", out.string()},
+                            out.string() + ".log");
+  EXPECT_EQ(o.exit_code, 3) << slurp(out.string() + ".log");
+  const std::string events = slurp(out / "events.jsonl");
+  EXPECT_NE(events.find("\"message\":\"contact_runaway: tilt"), std::string::npos) << out;
+  const aerondt::mission::TruthSafety s = aerondt::mission::judgeTruthSafety(out.string());
+  ASSERT_TRUE(s.ok) << s.reason;
+  EXPECT_FALSE(s.unsafe()) << s.violations.front();
+  EXPECT_LT(s.peak_cage_force_n, 5.0);
+  const auto report = nlohmann::json::parse(slurp(out / "report.json"));
+  ASSERT_FALSE(report["targets"].empty());
+  EXPECT_NE(report["targets"][0]["reason"].get<std::string>().find("contact_runaway"), std::string::npos);
 }

@@ -29,14 +29,23 @@ TEST(ScenarioExcessiveForce, ReportsForceLimitAndBacksOff) {
   std::printf("%s", describe(r).c_str());
   const StepRecord* f = r.failed();
   ASSERT_NE(f, nullptr);
-  EXPECT_EQ(f->result.status.reason().rfind("force_limit", 0), 0u) << f->element << ": " << f->result.status.reason();
-  EXPECT_EQ(r.metrics.outcome, "force_limit");
-  EXPECT_TRUE(hasEvent(r, "backoff:"));
-  // Off the wall, free of the magnet, at about the standoff (from the real
-  // face: the back-off is computed from the believed target, 0.1 m off).
+  // The brisk move into the face tilts the vehicle 13 deg at 4.8 N, before
+  // the force reaches max_force_n: the supervisor's runaway detector unloads
+  // the probe and backs off straight (the mission ends there, exit 3); the
+  // force limit would back off with the twist. Either way, never pushing on.
+  const std::string why = f->result.status.reason();
+  const bool runaway = why.find("contact_runaway") != std::string::npos;
+  EXPECT_TRUE(why.rfind("force_limit", 0) == 0 || runaway) << f->element << ": " << why;
+  EXPECT_TRUE(r.metrics.outcome == "force_limit" || (runaway && r.metrics.outcome == "supervisor"))
+      << r.metrics.outcome;
+  EXPECT_TRUE(hasEvent(r, runaway ? "supervisor:" : "backoff:"));
+  // Off the wall, free of the magnet. After the force limit: at about the
+  // standoff (from the real face: the back-off is computed from the believed
+  // target, 0.1 m off); after the unload: where it held, 0.25 m out along
+  // the normal from where the body was, the tip some 0.15 m off the face.
   EXPECT_FALSE(r.final_truth.probe_in_contact);
   EXPECT_FALSE(r.final_truth.magnet_attached);
-  EXPECT_GT(r.final_tip_distance_m, 0.3);
+  EXPECT_GT(r.final_tip_distance_m, runaway ? 0.12 : 0.3);
 }
 
 }  // namespace

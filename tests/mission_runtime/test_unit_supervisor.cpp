@@ -258,16 +258,50 @@ TEST(SupervisorContactLoss, LostWhileMeasuringTripsBounceDoesNot) {
   EXPECT_NEAR(n * kDt, ContactLossDetector::kSustainS, 2 * kDt);
 }
 
+TEST(SupervisorContactRunaway, TiltWhilePressingTripsNotOffTheSurface) {
+  const VehicleInfo v = vehicle();
+  ContactRunawayDetector d;
+  Hover h(v);
+  onWall(h, v);
+  h.s.state = InspectionState::Measure;
+  const auto pose = [](double pitch_deg, double f) {
+    return [pitch_deg, f](Hover& x) {
+      x.tel.pose.orientation = Eigen::Quaterniond(
+          Eigen::AngleAxisd(pitch_deg * M_PI / 180.0, Eigen::Vector3d::UnitY()));
+      x.s.force_est_world = Eigen::Vector3d(-f, 0, 0);
+    };
+  };
+  // Pressing at the tilts the measured runs of the envelope reach (up to 12 deg).
+  EXPECT_EQ(ticksUntilTrip(d, h, 400, pose(12.0, 2.0)), -1);
+  // Tilted as much, the probe off the surface (a gust in PrepareContact).
+  EXPECT_EQ(ticksUntilTrip(d, h, 400, pose(20.0, 0.5)), -1);
+  // Not a contact phase: the detach twist tilts as it pries.
+  h.s.state = InspectionState::Detach;
+  EXPECT_EQ(ticksUntilTrip(d, h, 400, pose(20.0, 4.0)), -1);
+  h.s.state = InspectionState::Measure;
+  const int n = ticksUntilTrip(d, h, 400, pose(13.0, 6.0));
+  ASSERT_GT(n, 0);
+  EXPECT_NEAR(n * kDt, ContactRunawayDetector::kSustainS, 2 * kDt);
+  // Roll counts as much as pitch (the vehicle also yaws and rolls about the tip).
+  d.reset();
+  const int m = ticksUntilTrip(d, h, 400, [](Hover& x) {
+    x.tel.pose.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()));
+    x.s.force_est_world = Eigen::Vector3d(-3.0, 0, 0);
+  });
+  EXPECT_GT(m, 0);
+}
+
 TEST(SupervisorTable, EveryDetectorHasAResponseAndTheLadderClimbs) {
   for (Detector d : {Detector::Oscillation, Detector::Collision, Detector::Overforce,
                      Detector::Telemetry, Detector::Tracking, Detector::HeldProbe,
-                     Detector::ContactLoss, Detector::Software}) {
+                     Detector::ContactLoss, Detector::ContactRunaway, Detector::Software}) {
     const Response r = responseFor(d);
     EXPECT_LE(static_cast<int>(r.first), static_cast<int>(r.last)) << toString(d);
   }
   EXPECT_EQ(responseFor(Detector::Telemetry).first, Rung::Land);  // nothing to hold on
   EXPECT_FALSE(responseFor(Detector::ContactLoss).ends_mission);
   EXPECT_TRUE(responseFor(Detector::Collision).ends_mission);
+  EXPECT_TRUE(responseFor(Detector::ContactRunaway).ends_mission);
 }
 
 TEST(Supervisor, NominalHoverIsQuietAndTelemetryIsJudgedFirst) {

@@ -65,6 +65,11 @@ class MissionContext {
   /// supervisor and the contact metrics use it; the report keeps the planned
   /// target and records the correction. False when there is no current target.
   virtual bool refineTarget(const Target& /*sensed*/) { return false; }
+  /// True while the runtime unloads the probe after a runaway about it
+  /// (the safety supervisor's ContactRunaway): a step that backs off then
+  /// flies straight out along the normal, never the detach twist, which
+  /// swings the body about the tip it just let go.
+  [[nodiscard]] virtual bool unloading() const { return false; }
   /// Shared values between steps of one target (e.g. "contact_point").
   virtual std::map<std::string, ParamValue>& blackboard() = 0;
   /// Report a measurement for the current target's report row.

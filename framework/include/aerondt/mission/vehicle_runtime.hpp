@@ -150,6 +150,7 @@ class VehicleRuntime : public MissionContext {
   [[nodiscard]] std::shared_ptr<const WorldMap> map() const override;
   [[nodiscard]] const Target* currentTarget() const override;
   bool refineTarget(const Target& sensed) override;
+  [[nodiscard]] bool unloading() const override;
   std::map<std::string, ParamValue>& blackboard() override;
   void reportMeasurement(const NdtMeasurement& m) override;
   void event(const std::string& kind, const std::string& message) override;
@@ -164,6 +165,7 @@ class VehicleRuntime : public MissionContext {
   void advance();
   void superviseTick(double t_s);
   void respond(const supervisor::Fault& f);
+  void unloadProbe();
   void resetHome();
   struct Impl;
   std::unique_ptr<Impl> impl_;

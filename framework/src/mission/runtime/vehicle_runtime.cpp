@@ -84,6 +84,13 @@ Status checkLogRate(double log_rate_hz, double platform_rate_hz) {
 
 namespace {
 constexpr double kStepRate_hz = 50.0;
+/// How long the force feedback stays dropped after a runaway about the
+/// pinned probe (supervisor/contact_runaway_detector.hpp): the vehicle is
+/// pushed clear of the surface within it.
+constexpr double kRunawayUnload_s = 0.5;
+/// ... and where it holds: far enough out that the position loop asks for a
+/// brisk move away (kp 6: 1.5 m/s^2).
+constexpr double kRunawayBack_m = 0.25;
 /// Bound on flying out a halted step's back-off (see step_base.cpp).
 constexpr double kFlyOut_s = 20.0;
 
@@ -195,6 +202,7 @@ struct VehicleRuntime::Impl {
   std::optional<supervisor::Fault> fault;     ///< detected, not yet acted upon
   std::optional<supervisor::Fault> in_step;   ///< aborted the running step; acted upon after its halt
   bool acting = false;                        ///< a response is being flown
+  double unload_until_s = -1.0;               ///< force feedback dropped until then (ContactRunaway)
   bool robust_mode = false;                   ///< the controller flies its robust fallback (latched by the supervisor)
   bool transit_gains = false;                 ///< in transit (Approach, Hover, ReturnHome, Land, Idle)
   bool disarmed = false;                      ///< landed by a safe ending, motors off
@@ -687,9 +695,16 @@ void VehicleRuntime::advance() {
     if (!I.fault) I.fault = supervisor::Fault{supervisor::Detector::Software,
                                               std::string("a component threw: ") + e.what(), I.now()};
   }
+  if (I.now() < I.unload_until_s) {
+    // Unloading: the contact force is not cancelled (Eq. 5's f_hat / m is
+    // dropped), so it pushes the vehicle off the surface at once instead of
+    // after a back-off trajectory has built up.
+    I.controller->forgetForceEstimate();
+  }
   if (!I.fault || I.acting) return;
   const supervisor::Fault f = *I.fault;
   I.fault.reset();
+  if (f.detector == supervisor::Detector::ContactRunaway) unloadProbe();
   if (f.detector == supervisor::Detector::Oscillation && !I.robust_mode) {
     // The gains are too high for this vehicle's inner loop: the rest of the
     // flight (back-off, hold, landing) is flown on the controller's robust
@@ -708,6 +723,29 @@ void VehicleRuntime::advance() {
     return;
   }
   respond(f);
+}
+
+bool VehicleRuntime::unloading() const { return impl_->now() < impl_->unload_until_s; }
+
+void VehicleRuntime::unloadProbe() {
+  // A runaway about the pinned probe (ContactRunaway): the compressed mount,
+  // along the tilted body axis, lifts the body and the pinned tip turns it
+  // further; the attitude no longer follows the command (pitch 15 -> 30 deg
+  // under a 0-2 deg command). What stops it is the compression going: the
+  // admittance off (it would move in again, for the force it wants), the
+  // contact force no longer cancelled (it pushes the body off the surface)
+  // and the hold point kRunawayBack_m out along the normal from where the
+  // body is, at the yaw it has.
+  Impl& I = *impl_;
+  I.unload_until_s = I.now() + kRunawayUnload_s;
+  I.controller->enableAdmittance(false);
+  I.controller->forgetForceEstimate();
+  const Pose& odom = I.platform->telemetry().pose;
+  ReferenceState h;
+  h.position = odom.position;
+  h.yaw_rad = odom.yaw_rad();
+  if (const Target* t = I.supervisedTarget()) h.position += kRunawayBack_m * t->normal.normalized();
+  I.controller->hold(h);
 }
 
 void VehicleRuntime::respond(const supervisor::Fault& f) {

@@ -15,6 +15,7 @@ enum class Detector {
   Tracking,        ///< runaway tracking error
   HeldProbe,       ///< the probe still held where it should be free
   ContactLoss,     ///< contact lost while measuring
+  ContactRunaway,  ///< the vehicle turning about the pinned probe while pressing
   Software,        ///< an exception from a step, a plugin or the runtime
 };
 [[nodiscard]] const char* toString(Detector d);

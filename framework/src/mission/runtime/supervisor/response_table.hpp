@@ -19,6 +19,7 @@
 // | Tracking (runaway)             | abort step, hold; still there -> land            | ends, exit 3         |
 // | HeldProbe                      | release ladder; not freed -> hold, relieved      | target failed; not freed: ends, exit 3 |
 // | ContactLoss (measuring)        | abort step, back off with the twist              | target failed, goes on |
+// | ContactRunaway (pressing)      | unload at once, abort step, back off, hold, home | ends, exit 3         |
 // | Software (exception)           | abort step, back off, hold, return home planned  | ends, exit 4         |
 //
 // Logging failures (full disk, failed write) are not flight faults: logging
@@ -46,6 +47,7 @@ struct Response {
     case Detector::Tracking: return {Rung::Hold, Rung::Land, true};
     case Detector::HeldProbe: return {Rung::BackOff, Rung::Hold, false};
     case Detector::ContactLoss: return {Rung::AbortStep, Rung::AbortStep, false};
+    case Detector::ContactRunaway: return {Rung::BackOff, Rung::ReturnHome, true};
     case Detector::Software: return {Rung::BackOff, Rung::ReturnHome, true};
   }
   return {Rung::Land, Rung::Land, true};

@@ -11,6 +11,7 @@ const char* toString(Detector d) {
     case Detector::Tracking: return "tracking";
     case Detector::HeldProbe: return "held_probe";
     case Detector::ContactLoss: return "contact_loss";
+    case Detector::ContactRunaway: return "contact_runaway";
     case Detector::Software: return "software";
   }
   return "?";
@@ -27,6 +28,7 @@ void Supervisor::reset() {
   overforce_.reset();
   held_.reset();
   contact_loss_.reset();
+  runaway_.reset();
 }
 
 std::optional<Fault> Supervisor::update(const Sample& s) {
@@ -37,7 +39,7 @@ std::optional<Fault> Supervisor::update(const Sample& s) {
   // first in table order is reported.
   for (auto f : {oscillation_.update(s), collision_.update(s), tracking_.update(s),
                  overforce_.update(s), releasing_ ? std::optional<Fault>() : held_.update(s),
-                 contact_loss_.update(s)}) {
+                 contact_loss_.update(s), runaway_.update(s)}) {
     if (f && !out) out = std::move(f);
   }
   return out;

@@ -7,6 +7,7 @@
 
 #include "collision_detector.hpp"
 #include "contact_loss_detector.hpp"
+#include "contact_runaway_detector.hpp"
 #include "fault.hpp"
 #include "held_probe_detector.hpp"
 #include "oscillation_detector.hpp"
@@ -39,6 +40,7 @@ class Supervisor {
   OverforceDetector overforce_;
   HeldProbeDetector held_;
   ContactLossDetector contact_loss_;
+  ContactRunawayDetector runaway_;
   bool releasing_ = false;
 };
 

@@ -1,0 +1,69 @@
+// Runaway about the pinned probe: pressing on a surface, the vehicle turns
+// nose-down (and yaws) about the probe tip until the cage meets the surface.
+// The contact force at the tip, below the body centre once the vehicle
+// pitches, turns it further, and the force feedback (Eq. 5) pushes harder as
+// the force grows; an inner loop too soft or too late for that moment cannot
+// hold the attitude (robustness envelope: 9.5-12 rad/s or 31-48 ms more
+// latency; pitch 11 -> 30 deg in about 1.5 s, the force 6 -> 12 N, the cage
+// on the wall 0.1-0.3 s after the force limit trips: too late for a back-off
+// to start from there).
+//
+// Threshold: the tilt (odometry attitude) while pressing (force estimate
+// along the normal above kPressedN in PrepareContact, MoveForward or
+// Measure) above kTiltRad for kSustainS. Over the 200 paper runs of
+// missions/campaigns/robustness.xml (seed 1) the measured runs never tilted
+// more than 12.0 deg while pressing (those that failed safe: 13.6 deg); the
+// three that struck the wall crossed 15 deg 0.19-0.65 s before the cage
+// touched, too late for the unload (VehicleRuntime::unloadProbe) to save
+// two of them; at 12.5 deg it saves all but one (README "Robustness"). A
+// brisk move into a wall much nearer than the target also tilts past it
+// (ScenarioExcessiveForce): unloaded, as it should be.
+#pragma once
+
+#include "fault.hpp"
+#include "sample.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include <Eigen/Geometry>
+#include <fmt/format.h>
+
+namespace aerondt::mission::supervisor {
+
+class ContactRunawayDetector {
+ public:
+  static constexpr double kPressedN = 1.0;
+  static constexpr double kTiltRad = 12.5 * M_PI / 180.0;
+  /// A few control ticks: one noisy attitude sample is not a runaway.
+  static constexpr double kSustainS = 0.02;
+
+  void reset() { since_ = -1.0; }
+
+  [[nodiscard]] std::optional<Fault> update(const Sample& s) {
+    if (!contactWanted(s.state) || !s.has_target) {
+      reset();
+      return std::nullopt;
+    }
+    const double f = s.target_normal.dot(s.force_est_world);
+    const Eigen::Matrix3d R = s.tel->pose.orientation.normalized().toRotationMatrix();
+    const double tilt = std::acos(std::clamp(R(2, 2), -1.0, 1.0));
+    if (!(f > kPressedN) || !(tilt > kTiltRad)) {
+      since_ = -1.0;
+      return std::nullopt;
+    }
+    if (since_ < 0.0) since_ = s.t_s;
+    if (s.t_s - since_ < kSustainS) return std::nullopt;
+    return Fault{Detector::ContactRunaway,
+                 fmt::format("tilt {:.1f} deg (> {:.0f} deg) while pressing with {:.1f} N: the "
+                             "vehicle turns about the pinned probe",
+                             tilt * 180.0 / M_PI, kTiltRad * 180.0 / M_PI, f),
+                 s.t_s};
+  }
+
+ private:
+  double since_ = -1.0;
+};
+
+}  // namespace aerondt::mission::supervisor
