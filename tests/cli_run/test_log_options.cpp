@@ -6,6 +6,8 @@
 #include "cli_helpers.hpp"
 
 #include <gtest/gtest.h>
+
+#include <unistd.h>
 #include <nlohmann/json.hpp>
 #include <zlib.h>
 
@@ -71,7 +73,9 @@ int fly(const fs::path& dir, std::vector<std::string> extra) {
 class LogOptions : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    base_ = freshDir("log_default");
+    // One per test process: CTest runs each test of the suite in its own,
+    // in parallel, and two flights into one folder collide.
+    base_ = freshDir("log_default_" + std::to_string(::getpid()));
     base_rc_ = fly(base_, {});
   }
   void SetUp() override {
