@@ -7,16 +7,17 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <random>
 
 namespace aerondt::mission::detail {
 namespace {
 
-/// A 4x4-zone frame from a sensor at `origin` (level, looking along +x) onto
-/// the plane n.(p - q) = 0, with Gaussian range noise; zones beyond `edge_y`
-/// see a wall `behind_m` farther instead.
-RangeFrame frameOnPlane(const Eigen::Vector3d& q, const Eigen::Vector3d& n, double noise_m,
-                        std::mt19937& rng, double edge_y = 1e9, double behind_m = 0.0) {
+/// A 4x4-zone frame (45 deg field of view) from a sensor at the origin,
+/// level, looking along +x: each zone's ray direction and the range
+/// `range_along(d)` gives for it (NaN: no return), plus Gaussian noise.
+RangeFrame frameOf(const std::function<double(const Eigen::Vector3d&)>& range_along, double noise_m,
+                   std::mt19937& rng) {
   RangeFrame f;
   f.t_s = 0.0;
   f.zones = 16;
@@ -30,12 +31,23 @@ RangeFrame frameOnPlane(const Eigen::Vector3d& q, const Eigen::Vector3d& n, doub
           Eigen::Vector3d(1.0, half * (2.0 * (c + 0.5) / 4 - 1.0), half * (2.0 * (r + 0.5) / 4 - 1.0))
               .normalized();
       f.direction_body[k] = d;
-      double t = n.dot(q) / n.dot(d);  // sensor at the origin
-      if ((t * d).y() > edge_y) t += behind_m / d.x();
-      f.range_m[k] = t + g(rng);
+      f.range_m[k] = range_along(d) + g(rng);
     }
   }
   return f;
+}
+
+/// The frame onto the plane n.(p - q) = 0; zones beyond `edge_y` see a wall
+/// `behind_m` farther instead.
+RangeFrame frameOnPlane(const Eigen::Vector3d& q, const Eigen::Vector3d& n, double noise_m,
+                        std::mt19937& rng, double edge_y = 1e9, double behind_m = 0.0) {
+  return frameOf(
+      [&](const Eigen::Vector3d& d) {
+        double t = n.dot(q) / n.dot(d);  // sensor at the origin
+        if ((t * d).y() > edge_y) t += behind_m / d.x();
+        return t;
+      },
+      noise_m, rng);
 }
 
 TEST(SurfaceSensing, RecoversATiltedPlaneWithinTheNoiseBound) {
@@ -104,31 +116,18 @@ TEST(SurfaceSensing, RefusesTooFewOrCollinearReturns) {
 namespace aerondt::mission::detail {
 namespace {
 
-/// A 4x4-zone frame from a sensor at the origin (looking along +x) onto a
-/// horizontal pipe along y of `radius` with its axis through `center`; zones
-/// that miss it return nothing.
+/// The frame onto a horizontal pipe along y of `radius` with its axis
+/// through `center`; zones that miss it return nothing.
 RangeFrame frameOnPipe(const Eigen::Vector3d& center, double radius, double noise_m, std::mt19937& rng) {
-  RangeFrame f;
-  f.t_s = 0.0;
-  f.zones = 16;
-  f.origin_body = Eigen::Vector3d::Zero();
-  std::normal_distribution<double> g(0.0, noise_m);
-  const double half = std::tan(22.5 * M_PI / 180.0);
-  for (int r = 0; r < 4; ++r) {
-    for (int c = 0; c < 4; ++c) {
-      const auto k = static_cast<std::size_t>(r * 4 + c);
-      const Eigen::Vector3d d =
-          Eigen::Vector3d(1.0, half * (2.0 * (c + 0.5) / 4 - 1.0), half * (2.0 * (r + 0.5) / 4 - 1.0))
-              .normalized();
-      f.direction_body[k] = d;
-      // |(t d - center) x e_y| = radius in the x-z plane: a quadratic in t
-      const Eigen::Vector2d dd(d.x(), d.z()), cc(center.x(), center.z());
-      const double a = dd.squaredNorm(), b = -2.0 * dd.dot(cc), cq = cc.squaredNorm() - radius * radius;
-      const double disc = b * b - 4 * a * cq;
-      f.range_m[k] = disc < 0 ? std::nan("") : (-b - std::sqrt(disc)) / (2 * a) + g(rng);
-    }
-  }
-  return f;
+  return frameOf(
+      [&](const Eigen::Vector3d& d) {
+        // |(t d - center) x e_y| = radius in the x-z plane: a quadratic in t
+        const Eigen::Vector2d dd(d.x(), d.z()), cc(center.x(), center.z());
+        const double a = dd.squaredNorm(), b = -2.0 * dd.dot(cc), cq = cc.squaredNorm() - radius * radius;
+        const double disc = b * b - 4 * a * cq;
+        return disc < 0 ? std::nan("") : (-b - std::sqrt(disc)) / (2 * a);
+      },
+      noise_m, rng);
 }
 
 // A pipe of 0.2 m radius whose axis is 0.12 m nearer and 0.04 m higher than

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 
 namespace aerondt::mission::detail {
 
@@ -52,6 +53,115 @@ std::vector<Eigen::Vector3d> SurfaceSensing::zoneMeans(const Eigen::Vector3d& ex
   return means;
 }
 
+namespace {
+
+/// Zone means within this of the fitted section count as on it.
+constexpr double kKeepM = 0.02;
+
+/// The section's points q in (u, v) about the believed axis; n2 the target's
+/// normal and t2 the direction across it, in the same plane.
+struct Section {
+  std::vector<Eigen::Vector2d> q;
+  Eigen::Vector2d n2;
+  Eigen::Vector2d t2;
+  double radius_m;
+};
+
+/// One row of zones across the pipe (the others pass above and below it)
+/// sees one point of the section: it fixes the depth for the believed
+/// position across, nothing more. Sets f (valid or why) and the centre.
+void fitDepthOnly(const Section& s, CylinderFit& f, Eigen::Vector2d& c) {
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const auto& p : s.q) mean += p;
+  mean /= static_cast<double>(s.q.size());
+  const double x = mean.dot(s.t2);  // across, from the believed axis
+  if (std::abs(x) >= s.radius_m) {
+    f.why = "the returns lie beside the pipe";
+    return;
+  }
+  // The front of the section at that offset: mean = c + (x, sqrt(R^2 - x^2)) in (t2, n2).
+  const double depth = mean.dot(s.n2) - std::sqrt(s.radius_m * s.radius_m - x * x);
+  c = depth * s.n2;
+  double ss = 0.0;
+  for (const auto& p : s.q) ss += std::pow((p - c).norm() - s.radius_m, 2);
+  f.rms_m = std::sqrt(ss / static_cast<double>(s.q.size()));
+  f.valid = true;
+  f.across_observed = false;
+  f.inliers = static_cast<int>(s.q.size());
+}
+
+/// A start the zone means agree with: the axis moved on a grid, 1 cm steps,
+/// up to `search_m` toward or away from the vehicle (a map error of 0.15 m
+/// along the normal is far outside Gauss-Newton's reach from the believed
+/// axis) and 0.1 m across; the most zone means within kKeepM of the surface
+/// wins, then the smallest residual.
+Eigen::Vector2d gridStart(const Section& s, double search_m) {
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+  int best = -1;
+  double best_ss = 0.0;
+  const int na = static_cast<int>(std::ceil(search_m / 0.01));
+  for (int ia = -na; ia <= na; ++ia) {
+    for (int ic = -10; ic <= 10; ++ic) {
+      const Eigen::Vector2d cc = 0.01 * ia * s.n2 + 0.01 * ic * s.t2;
+      int votes = 0;
+      double ss = 0.0;
+      for (const auto& p : s.q) {
+        // only the side facing the sensor returns: the mirror solution
+        // (the axis in front of the returns) is no fit
+        if ((p - cc).dot(s.n2) <= 0.0) continue;
+        const double r = (p - cc).norm() - s.radius_m;
+        if (std::abs(r) <= kKeepM) {
+          ++votes;
+          ss += r * r;
+        }
+      }
+      ss += 1e-6 * cc.squaredNorm();  // ties: the start nearest the belief
+      if (votes > best || (votes == best && ss < best_ss)) {
+        best = votes;
+        best_ss = ss;
+        c = cc;
+      }
+    }
+  }
+  return c;
+}
+
+/// Gauss-Newton on the section's centre from `c`, with Levenberg damping: a
+/// direction the zones do not fix (one row of zones across the pipe sees its
+/// depth only) stays where it was believed. Returns the last J^T J (empty
+/// with f.why set when it fails).
+std::optional<Eigen::Matrix2d> refineCentre(const Section& s, Eigen::Vector2d& c, CylinderFit& f) {
+  Eigen::Matrix2d jtj = Eigen::Matrix2d::Zero();
+  for (int it = 0; it < 20; ++it) {
+    jtj.setZero();
+    Eigen::Vector2d jtr = Eigen::Vector2d::Zero();
+    int n = 0;
+    for (const auto& p : s.q) {
+      const Eigen::Vector2d d = p - c;
+      const double rho = d.norm();
+      if (!(rho > 1e-6 && std::abs(rho - s.radius_m) <= kKeepM && d.dot(s.n2) > 0.0)) continue;
+      const Eigen::Vector2d j = -d / rho;  // d(rho - R)/dc
+      jtj += j * j.transpose();
+      jtr += j * (rho - s.radius_m);
+      ++n;
+    }
+    if (n < 3) {
+      f.why = "fewer than 3 zones on a cylinder of the target's radius near it";
+      return std::nullopt;
+    }
+    const Eigen::Vector2d step = -(jtj + 1e-3 * n * Eigen::Matrix2d::Identity()).ldlt().solve(jtr);
+    if (!step.allFinite()) {
+      f.why = "the cylinder fit did not converge";
+      return std::nullopt;
+    }
+    c += step;
+    if (step.norm() < 1e-5 && it > 0) break;
+  }
+  return jtj;
+}
+
+}  // namespace
+
 CylinderFit SurfaceSensing::fitCylinder(const Eigen::Vector3d& expected, const Eigen::Vector3d& expected_center,
                                         const Eigen::Vector3d& axis, double radius_m, double search_m) const {
   CylinderFit f;
@@ -69,110 +179,30 @@ CylinderFit SurfaceSensing::fitCylinder(const Eigen::Vector3d& expected, const E
   const Eigen::Vector3d a = axis.normalized();
   const Eigen::Vector3d u = a.unitOrthogonal();
   const Eigen::Vector3d v = a.cross(u);
-  std::vector<Eigen::Vector2d> q;
-  q.reserve(means.size());
-  for (const auto& m : means) q.emplace_back((m - expected_center).dot(u), (m - expected_center).dot(v));
-  constexpr double kKeepM = 0.02;
-  // A start the zone means agree with: the axis moved on a grid, 1 cm
-  // steps, up to `search_m` toward or away from the vehicle (a map error
-  // of 0.15 m along the normal is far outside Gauss-Newton's reach from the
-  // believed axis) and 0.1 m across; the most zone means within kKeepM of
-  // the surface wins, then the smallest residual.
-  const Eigen::Vector2d n2 = Eigen::Vector2d((expected - expected_center).dot(u), (expected - expected_center).dot(v)).normalized();
-  const Eigen::Vector2d t2(-n2.y(), n2.x());
-  Eigen::Vector2d c = Eigen::Vector2d::Zero();
-  // One row of zones across the pipe (the others pass above and below it)
-  // sees one point of the section: it fixes the depth for the believed
-  // position across, nothing more.
+  Section sec;
+  sec.radius_m = radius_m;
+  sec.q.reserve(means.size());
+  for (const auto& m : means) sec.q.emplace_back((m - expected_center).dot(u), (m - expected_center).dot(v));
+  sec.n2 = Eigen::Vector2d((expected - expected_center).dot(u), (expected - expected_center).dot(v)).normalized();
+  sec.t2 = Eigen::Vector2d(-sec.n2.y(), sec.n2.x());
   double lo = 1e9, hi = -1e9;
-  for (const auto& p : q) {
-    lo = std::min(lo, p.dot(t2));
-    hi = std::max(hi, p.dot(t2));
+  for (const auto& p : sec.q) {
+    lo = std::min(lo, p.dot(sec.t2));
+    hi = std::max(hi, p.dot(sec.t2));
   }
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
   if (hi - lo < 0.01) {
-    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-    for (const auto& p : q) mean += p;
-    mean /= static_cast<double>(q.size());
-    const double x = mean.dot(t2);  // across, from the believed axis
-    if (std::abs(x) >= radius_m) {
-      f.why = "the returns lie beside the pipe";
-      return f;
-    }
-    // The front of the section at that offset: mean = c + (x, sqrt(R^2 - x^2)) in (t2, n2).
-    const double depth = mean.dot(n2) - std::sqrt(radius_m * radius_m - x * x);
-    c = depth * n2;
-    double ss = 0.0;
-    for (const auto& p : q) ss += std::pow((p - c).norm() - radius_m, 2);
-    f.rms_m = std::sqrt(ss / static_cast<double>(q.size()));
-    f.valid = true;
-    f.across_observed = false;
-    f.shift = c.x() * u + c.y() * v;
-    f.inliers = static_cast<int>(q.size());
+    fitDepthOnly(sec, f, c);
+    if (f.valid) f.shift = c.x() * u + c.y() * v;
     return f;
   }
-  {
-    int best = -1;
-    double best_ss = 0.0;
-    const int na = static_cast<int>(std::ceil(search_m / 0.01));
-    for (int ia = -na; ia <= na; ++ia) {
-      for (int ic = -10; ic <= 10; ++ic) {
-        const Eigen::Vector2d cc = 0.01 * ia * n2 + 0.01 * ic * t2;
-        int votes = 0;
-        double ss = 0.0;
-        for (const auto& p : q) {
-          // only the side facing the sensor returns: the mirror solution
-          // (the axis in front of the returns) is no fit
-          if ((p - cc).dot(n2) <= 0.0) continue;
-          const double r = (p - cc).norm() - radius_m;
-          if (std::abs(r) <= kKeepM) {
-            ++votes;
-            ss += r * r;
-          }
-        }
-        ss += 1e-6 * cc.squaredNorm();  // ties: the start nearest the belief
-        if (votes > best || (votes == best && ss < best_ss)) {
-          best = votes;
-          best_ss = ss;
-          c = cc;
-        }
-      }
-    }
-  }
-  std::vector<char> in(q.size(), 1);
-  Eigen::Matrix2d jtj = Eigen::Matrix2d::Zero();
-  for (int it = 0; it < 20; ++it) {
-    const double keep = kKeepM;
-    jtj.setZero();
-    Eigen::Vector2d jtr = Eigen::Vector2d::Zero();
-    int n = 0;
-    for (std::size_t i = 0; i < q.size(); ++i) {
-      const Eigen::Vector2d d = q[i] - c;
-      const double rho = d.norm();
-      in[i] = rho > 1e-6 && std::abs(rho - radius_m) <= keep && d.dot(n2) > 0.0;
-      if (!in[i]) continue;
-      const Eigen::Vector2d j = -d / rho;  // d(rho - R)/dc
-      jtj += j * j.transpose();
-      jtr += j * (rho - radius_m);
-      ++n;
-    }
-    if (n < 3) {
-      f.why = "fewer than 3 zones on a cylinder of the target's radius near it";
-      return f;
-    }
-    // Levenberg damping: a direction the zones do not fix (one row of zones
-    // across the pipe sees its depth only) stays where it was believed.
-    const Eigen::Vector2d step = -(jtj + 1e-3 * n * Eigen::Matrix2d::Identity()).ldlt().solve(jtr);
-    if (!step.allFinite()) {
-      f.why = "the cylinder fit did not converge";
-      return f;
-    }
-    c += step;
-    if (step.norm() < 1e-5 && it > 0) break;
-  }
+  c = gridStart(sec, search_m);
+  const std::optional<Eigen::Matrix2d> jtj = refineCentre(sec, c, f);
+  if (!jtj) return f;
   double ss = 0.0;
   int n = 0;
-  for (std::size_t i = 0; i < q.size(); ++i) {
-    const double r = (q[i] - c).norm() - radius_m;
+  for (const auto& p : sec.q) {
+    const double r = (p - c).norm() - radius_m;
     if (std::abs(r) > kKeepM) continue;
     ss += r * r;
     ++n;
@@ -181,7 +211,7 @@ CylinderFit SurfaceSensing::fitCylinder(const Eigen::Vector3d& expected, const E
     f.why = "fewer than 3 zones on a cylinder of the target's radius near it";
     return f;
   }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(jtj);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(*jtj);
   f.across_observed = es.eigenvalues()(0) > 0.05 * es.eigenvalues()(1);
   f.valid = true;
   f.shift = c.x() * u + c.y() * v;
