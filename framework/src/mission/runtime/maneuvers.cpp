@@ -237,7 +237,9 @@ double pressPitchRad(double force_n, const VehicleInfo& v) {
 std::optional<std::string> flyBackoff(MissionContext& ctx, const Target& t, double standoff_m,
                                       bool twist) {
   const MoveLimits limits{};
-  if (twist) {
+  // Unloading after a runaway about the probe (MissionContext::unloading):
+  // straight out, never the twist, which swings the body about the tip.
+  if (twist && !ctx.unloading()) {
     DetachShape shape;
     shape.standoff_m = standoff_m;
     return flyDetach(ctx, t, shape, limits);

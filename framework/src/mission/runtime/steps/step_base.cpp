@@ -59,7 +59,7 @@ StepResult StepBase::tick(MissionContext& ctx) {
 void StepBase::halt(MissionContext& ctx) {
   if (backing_off_) return;  // already on the way out
   if (contact_ && target_) {
-    if (auto err = flyBackoff(ctx, *target_, standoff_m_, twistOnFailure() && !ctx.unloading())) {
+    if (auto err = flyBackoff(ctx, *target_, standoff_m_, twistOnFailure())) {
       ctx.event("warning", name_ + ": back-off failed: " + *err);
       holdHere(ctx);
     }
@@ -73,7 +73,7 @@ StepResult StepBase::fail(MissionContext& ctx, const std::string& reason, bool t
     holdHere(ctx);
     return StepResult::failure(reason);
   }
-  if (auto err = flyBackoff(ctx, *target_, standoff_m_, twist && !ctx.unloading())) {
+  if (auto err = flyBackoff(ctx, *target_, standoff_m_, twist)) {
     ctx.event("warning", name_ + ": back-off failed: " + *err);
     holdHere(ctx);
     return StepResult::failure(reason);

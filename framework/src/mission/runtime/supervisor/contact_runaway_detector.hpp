@@ -23,11 +23,9 @@
 #include "fault.hpp"
 #include "sample.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <optional>
 
-#include <Eigen/Geometry>
 #include <fmt/format.h>
 
 namespace aerondt::mission::supervisor {
@@ -47,8 +45,7 @@ class ContactRunawayDetector {
       return std::nullopt;
     }
     const double f = s.target_normal.dot(s.force_est_world);
-    const Eigen::Matrix3d R = s.tel->pose.orientation.normalized().toRotationMatrix();
-    const double tilt = std::acos(std::clamp(R(2, 2), -1.0, 1.0));
+    const double tilt = tiltRad(*s.tel);
     if (!(f > kPressedN) || !(tilt > kTiltRad)) {
       since_ = -1.0;
       return std::nullopt;

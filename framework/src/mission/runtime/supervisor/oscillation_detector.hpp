@@ -73,8 +73,7 @@ class OscillationDetector {
   [[nodiscard]] std::optional<Fault> update(const Sample& s) {
     const Eigen::Vector3d& w = s.tel->twist.angular_body;
     const double rate = std::hypot(w.x(), w.y());
-    const Eigen::Vector3d z = s.tel->pose.orientation * Eigen::Vector3d::UnitZ();
-    const double tilt = std::acos(std::clamp(z.z(), -1.0, 1.0));
+    const double tilt = tiltRad(*s.tel);
     if (rate > kUnstableRateRadps) {
       return Fault{Detector::Oscillation,
                    fmt::format("roll/pitch rate {:.2f} rad/s > {:.2f} rad/s (unstable)", rate,

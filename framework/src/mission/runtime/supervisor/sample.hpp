@@ -9,6 +9,10 @@
 #include "aerondt/mission/vehicle_runtime.hpp"
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
 
 namespace aerondt::mission::supervisor {
 
@@ -26,6 +30,12 @@ struct Sample {
   Eigen::Vector3d target_normal = Eigen::Vector3d::UnitX();    ///< unit, outward
   double force_limit_n = 8.0;           ///< the mission's MaxForce (its default if none)
 };
+
+/// Angle (rad) between the body's z axis and the world's vertical.
+[[nodiscard]] inline double tiltRad(const Telemetry& tel) {
+  const Eigen::Vector3d z = tel.pose.orientation * Eigen::Vector3d::UnitZ();
+  return std::acos(std::clamp(z.z(), -1.0, 1.0));
+}
 
 /// True in the phases where the probe is meant to press on the surface.
 [[nodiscard]] inline bool contactWanted(InspectionState s) {
