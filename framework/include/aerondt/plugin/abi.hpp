@@ -24,8 +24,10 @@ class Registry;
 /// (RangeFrame), VehicleInfo::range_zones/range_max_m,
 /// MissionContext::refineTarget, InteractionController::setTransitMode. 7:
 /// InteractionController::beginIdentification/endIdentification
-/// (InnerLoopIdentification, calibration/inner_loop.hpp).
-#define AERONDT_PLUGIN_ABI_VERSION 7u
+/// (InnerLoopIdentification, calibration/inner_loop.hpp). 8:
+/// MissionContext::unloading (the slots of blackboard, reportMeasurement and
+/// event moved).
+#define AERONDT_PLUGIN_ABI_VERSION 8u
 #define AERONDT_PLUGIN_ENTRY_SYMBOL "aerondt_plugin_entry"
 
 extern "C" {
