@@ -3,6 +3,7 @@
 // kinematic fake vehicle with a virtual wall spring.
 #include "fakes.hpp"
 
+#include "aerondt/interfaces/approach_planner.hpp"
 #include "aerondt/mission/builtin_steps.hpp"
 #include "aerondt/mission/vehicle_runtime.hpp"
 #include "aerondt/plugin/registry.hpp"
@@ -10,9 +11,13 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <sstream>
+#include <vector>
 
 namespace aerondt::test {
 namespace {
@@ -31,7 +36,8 @@ struct Rig {
   plugin::Registry reg;
   Target target;
 
-  explicit Rig(const std::string& out, bool truth = true, double wall_x = 2.0) {
+  explicit Rig(const std::string& out, bool truth = true, double wall_x = 2.0,
+               std::unique_ptr<ApproachPlanner> planner = nullptr) {
     auto c = std::make_unique<FakeController>(&log);
     c->wall_x_m = wall_x;
     ctrl = c.get();
@@ -40,7 +46,7 @@ struct Rig {
     mission::RuntimeConfig cfg;
     cfg.out_dir = out;
     rt = std::make_unique<mission::VehicleRuntime>(cfg, std::move(p), std::move(c),
-                                                   std::make_unique<FakeNdt>(), nullptr, nullptr);
+                                                   std::make_unique<FakeNdt>(), std::move(planner), nullptr);
     mission::registerBuiltinSteps(reg);
     target.id = "t0";
     target.position = {2.0, 0.0, 1.4};
@@ -232,6 +238,53 @@ TEST(BuiltinSteps, FullInspectionOnAKinematicVehicle) {
   EXPECT_NEAR((rig.rt->telemetry().pose.position - rig.rt->homePose().position).norm(), 0.0, 0.1);
 }
 
+/// Refuses every plan (as OMPL does for a start inside its inflated
+/// margin); the map is one vertical pillar of radius r at (x, y).
+class PillarPlanner final : public ApproachPlanner {
+ public:
+  PillarPlanner(double x, double y, double r) : x_(x), y_(y), r_(r) {}
+  void setMap(std::shared_ptr<const WorldMap>) override {}
+  PlanResult plan(const Pose&, const Pose&, const Deadline&) override {
+    PlanResult r;
+    r.status = Status::invalidStart("start in collision");
+    return r;
+  }
+  double clearance(const Eigen::Vector3d& p, double max_m) const override {
+    return std::clamp(std::hypot(p.x() - x_, p.y() - y_) - r_, 0.0, max_m);
+  }
+
+ private:
+  double x_, y_, r_;
+};
+
+// Issue 13's ladder: home on a planned path only. With no plan the straight
+// line is flown only where the map keeps the cage clear along all of it;
+// else the step holds and fails (the Land after it lands in place).
+TEST(BuiltinSteps, ReturnHomeWithoutAPlanFliesOnlyAStraightLineTheMapShowsClear) {
+  ParamSet no_planner;
+  no_planner.set("use_planner", false);
+  for (const bool blocked : {true, false}) {
+    SCOPED_TRACE(blocked ? "pillar on the line home" : "pillar beside it");
+    // Home (0.5, 0, 1.4); the Approach ends near (1.25, 0, 1.4).
+    Rig rig(outDir(blocked ? "home_blocked" : "home_clear"), true, 2.0,
+            std::make_unique<PillarPlanner>(0.9, blocked ? 0.0 : 1.0, 0.05));
+    rig.rt->setCurrentTarget(&rig.target);
+    ASSERT_EQ(rig.run("Approach", no_planner).state, StepState::Success);
+    const Eigen::Vector3d before = rig.rt->telemetry().pose.position;
+    ASSERT_GT((before - rig.rt->homePose().position).norm(), 0.5);
+    const StepResult r = rig.run("ReturnHome");
+    const Eigen::Vector3d after = rig.rt->telemetry().pose.position;
+    if (blocked) {
+      ASSERT_EQ(r.state, StepState::Failure);
+      EXPECT_NE(r.status.reason().find("no_path_home"), std::string::npos) << r.status.reason();
+      EXPECT_LT((after - before).norm(), 0.05);  // held where it was
+    } else {
+      ASSERT_EQ(r.state, StepState::Success) << r.status.reason();
+      EXPECT_LT((after - rig.rt->homePose().position).norm(), 0.1);
+    }
+  }
+}
+
 TEST(BuiltinSteps, NoWallMeansNoContactAndABackOff) {
   Rig rig(outDir("nowall"), true, /*wall_x=*/1e9);
   rig.rt->setCurrentTarget(&rig.target);
@@ -242,6 +295,46 @@ TEST(BuiltinSteps, NoWallMeansNoContactAndABackOff) {
   EXPECT_EQ(r.status.reason().rfind("no_contact", 0), 0u) << r.status.reason();
   // Backed off: the probe tip at the standoff again.
   EXPECT_NEAR(rig.rt->telemetry().pose.position.x() + 0.25, 1.5, 0.1);
+}
+
+// A MoveForward stopped before its contact (the supervisor's abort, the
+// user's stop) backs straight out: the detach twist swings the cage about a
+// free probe sideways (campaign seed 1093: into the rods beside the duct).
+TEST(BuiltinSteps, MoveForwardHaltedBeforeContactBacksOffStraight) {
+  Rig rig(outDir("halt_free"), true, /*wall_x=*/1e9);
+  rig.rt->setCurrentTarget(&rig.target);
+  ASSERT_EQ(rig.run("Approach").state, StepState::Success);
+  ASSERT_EQ(rig.run("PrepareContact").state, StepState::Success);
+  const double yaw0 = rig.rt->telemetry().pose.yaw_rad();
+  auto step = rig.reg.create<MissionStep>("MoveForward", ParamSet{});
+  const double t0 = rig.rt->now_s();
+  const StepResult r = rig.rt->run(*step, 120.0, [&] { return rig.rt->now_s() - t0 > 3.0; });
+  EXPECT_EQ(r.state, StepState::Failure);
+  rig.rt->flushLogs();
+  // The back-off the runtime flew after the halt, from flight.csv.
+  std::ifstream f(std::filesystem::path(rig.rt->config().out_dir) / "flight.csv");
+  std::string line;
+  ASSERT_TRUE(std::getline(f, line));
+  std::vector<std::string> head;
+  for (std::stringstream ss(line); std::getline(ss, line, ',');) head.push_back(line);
+  const auto col = [&](const char* n) {
+    return static_cast<std::size_t>(std::find(head.begin(), head.end(), n) - head.begin());
+  };
+  const std::size_t it = col("t_s"), iy = col("py"), iyaw = col("yaw");
+  ASSERT_LT(std::max({it, iy, iyaw}), head.size());
+  double max_yaw_dev = 0.0, max_side = 0.0;
+  int rows = 0;
+  while (std::getline(f, line)) {
+    std::vector<double> v;
+    for (std::stringstream ss(line); std::getline(ss, line, ',');) v.push_back(std::atof(line.c_str()));
+    if (v.size() < head.size() || v[it] < t0 + 3.0) continue;
+    ++rows;
+    max_yaw_dev = std::max(max_yaw_dev, std::abs(std::remainder(v[iyaw] - yaw0, 2 * M_PI)));
+    max_side = std::max(max_side, std::abs(v[iy]));
+  }
+  ASSERT_GT(rows, 100);
+  EXPECT_LT(max_yaw_dev, 0.02);
+  EXPECT_LT(max_side, 0.01);
 }
 
 TEST(BuiltinSteps, ExcessiveForceBacksOff) {

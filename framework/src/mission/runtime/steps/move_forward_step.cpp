@@ -161,6 +161,13 @@ class MoveForward final : public StepBase {
   }
 
   [[nodiscard]] std::string timeoutReason() const override { return "no_contact: timeout"; }
+  // The detach twist pries a probe the surface holds; before a contact the
+  // probe is free, and the swing about it carries the cage sideways (0.18 m
+  // for the paper's 36 deg: into the rods beside the duct). A halt (the
+  // supervisor's abort, a stop) or a timeout before contact goes straight
+  // back; a hood that grabbed the probe unnoticed is the held-probe
+  // detector's (its release ladder pries with the twist).
+  [[nodiscard]] bool twistOnFailure() const override { return contact_; }
 
   /// The surface is where the probe touched, not where the target put it:
   /// the goal depth is re-based on it (not in the paper, whose depth is from

@@ -7,6 +7,9 @@
 #include "aerondt/interfaces/approach_planner.hpp"
 #include "aerondt/mission/builtin_steps.hpp"
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <cmath>
 
 namespace aerondt::mission::detail {
@@ -54,10 +57,39 @@ class ReturnHome final : public StepBase {
         ctx.controller().setTrajectory(r.trajectory, ctx.now_s());
         return std::nullopt;
       }
-      ctx.event("warning",
-                std::string("ReturnHome: planner ") + r.status.toString() + ", flying straight");
+      // No planned path: the straight line only where the map shows it clear
+      // (the planner refuses a start inside its inflated margin, which a
+      // vehicle just off a pipe or hovering low over the floor is); else
+      // hold here and fail, and the Land after it lands in place. Never a
+      // straight line through the plant.
+      const double need = ctx.vehicle().cage_radius_m + params().real("straight_clearance_m");
+      const Eigen::Vector3d from = ctx.controller().state().nominal.position;
+      if (auto blocked = straightBlocked(*planner, from, home_, need)) {
+        holdHere(ctx);
+        return "no_path_home: planner " + r.status.toString() + "; the straight line home " +
+               *blocked + ": holding, then landing in place";
+      }
+      ctx.event("warning", "ReturnHome: planner " + r.status.toString() +
+                               fmt::format("; the straight line home keeps {:.2f} m from the map: flying it", need));
     }
     return flyTo(ctx, home_, home_yaw_, lim);
+  }
+  /// Where the segment a -> b comes closer than `need` to the planner's map
+  /// (sampled at half a 10 cm voxel), or nullopt when it keeps clear.
+  static std::optional<std::string> straightBlocked(const ApproachPlanner& planner,
+                                                    const Eigen::Vector3d& a,
+                                                    const Eigen::Vector3d& b, double need) {
+    const double len = (b - a).norm();
+    const int n = std::max(1, static_cast<int>(std::ceil(len / 0.05)));
+    for (int i = 0; i <= n; ++i) {
+      const Eigen::Vector3d p = a + (b - a) * (static_cast<double>(i) / n);
+      const double c = planner.clearance(p, need);
+      if (!(c >= need)) {
+        return fmt::format("comes within {:.2f} m (< {:.2f} m) of the map at ({:.2f}, {:.2f}, {:.2f})",
+                           c, need, p.x(), p.y(), p.z());
+      }
+    }
+    return std::nullopt;
   }
   StepResult onTick(MissionContext& ctx) override {
     const double err = (ctx.telemetry().pose.position - home_).norm();
@@ -128,6 +160,10 @@ std::vector<ParamDecl> returnHomeParams() {
       ParamDecl::real("position_tol_m", 0.1, "m", "arrival tolerance", 0.01, 2.0),
       ParamDecl::flag("use_planner", true, "plan through the mission's ApproachPlanner if it has one"),
       ParamDecl::real("planning_time_s", 5.0, "s", "planner compute-time limit", 0.1, 120.0),
+      ParamDecl::real("straight_clearance_m", 0.10, "m",
+                      "when the planner finds no path: the straight line home is flown only if it keeps "
+                      "the cage this far from the map along all its length (else hold, fail no_path_home, land in place)",
+                      0.0, 2.0),
       ParamDecl::real("timeout_s", 300.0, "s", "fails with home_timeout after this", 1.0, 36000.0),
   };
 }
