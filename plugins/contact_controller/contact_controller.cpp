@@ -109,7 +109,7 @@ bool ContactController::setTransitMode(bool on) {
 
 void ContactController::selectGains() {
   const bool robust = robust_ || identifying_ || (transit_ && params_.transit_robust_gains);
-  if (robust) {
+  if (robust && !(scheduled_ && scheduled_->scale < 1.0)) {  // softened ones stay softer
     pd_.kp = params_.robust_kp;
     pd_.kv = params_.robust_kv;
     pd_.ki = params_.robust_ki;

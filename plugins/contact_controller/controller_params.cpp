@@ -135,10 +135,12 @@ ParamBindings<C> bindings(Mode mode) {
             "200 runs: 9 -> 69 measured, 41 -> 23 unsafe, with pivot_max_lag 0); 0 flies Table I",
             -180.0, 90.0)
       .real("schedule_refuse_phase_margin",
-            [](C& c) -> auto& { return c.schedule.refuse_phase_margin_deg; }, 0.0, "deg",
+            [](C& c) -> auto& { return c.schedule.refuse_phase_margin_deg; }, 12.0, "deg",
             "not in the paper: even the robust gains keep less phase margin than this on the "
             "identified inner loop: contact is refused (the vehicle is outside what the "
-            "controller can fly at a surface)",
+            "controller can fly at a surface) and it flies home on the robust gains softened "
+            "(robustness campaign, 600 runs: all 3 unsafe runs below 12 deg, 6 of 239 measured "
+            "ones; 0 flies contact on any identified loop)",
             -180.0, 90.0)
       .real("identify_min_r2", [](C& c) -> auto& { return c.schedule.min_r2; }, 0.5, "",
             "an identification explaining less of the measured tilt's variance is not trusted "

@@ -9,7 +9,8 @@
 // (free flight only, frozen in contact), so a mass or thrust-model error
 // leaves no steady offset. When even the robust gains keep less than
 // refuse_phase_margin_deg, the vehicle is outside what this controller can
-// fly in contact and contact is refused. The pivot compensation, which feeds
+// fly in contact and contact is refused; it then flies home and lands on
+// the robust gains softened until the margin holds (down to kMinSoftScale). The pivot compensation, which feeds
 // the inner loop's attitude law forward and so needs it prompt, stays on
 // only when the identified inner loop lags at most pivot_max_lag_deg at
 // kPivotRockRadps, the frequency a vehicle pinned at its probe tip rocks at
@@ -45,9 +46,14 @@ struct ScheduleConfig {
 /// ~14 / 2.8 rad/s on the Elios 3 class).
 inline constexpr double kPivotRockRadps = 5.0;
 
+/// Softest horizontal bandwidth, relative to the robust gains', that a
+/// vehicle refused contact flies home and lands on.
+inline constexpr double kMinSoftScale = 0.55;
+
 struct GainChoice {
   Gains gains;
   double share = 0.0;  ///< 1 = Table I, 0 = robust
+  double scale = 1.0;  ///< < 1: the robust gains softened (contact refused: free flight only)
   calibration::LoopMargins margins;
   bool pivot = false;
   double lag_deg = 0.0;  ///< calibration::innerLoopLagDeg at kPivotRockRadps

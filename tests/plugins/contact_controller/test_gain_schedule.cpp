@@ -141,3 +141,41 @@ TEST(GainSchedule, TableIWhereItHasTheMarginRobustGainsOrRefusalElsewhere) {
   EXPECT_DOUBLE_EQ(c.share, 0.0);
   EXPECT_FALSE(c.pivot);
 }
+
+// A vehicle refused contact still flies home and lands: on a loop where even
+// the robust gains ring (campaign seed 4179: 7.6 rad/s behind 91 ms, 2.4
+// deg; it grew to +-29 deg beside the duct) they are softened, the
+// horizontal bandwidth in steps of 0.15, until the margin holds or down to
+// kMinSoftScale; the vertical loop keeps them. A vehicle allowed contact is
+// never softened (at a surface the softer loop did worse).
+TEST(GainSchedule, ARefusedVehicleFliesHomeOnSoftenedRobustGains) {
+  const Gains table{{14, 14, 20}, {4, 4, 8}, {0, 0, 0}};
+  const Gains robust{{6, 6, 12}, {3, 3, 5.5}, {2, 2, 4}};
+  ScheduleConfig cfg;
+  cfg.min_phase_margin_deg = 30.0;
+  cfg.refuse_phase_margin_deg = 12.0;
+  cfg.min_r2 = 0.5;
+  calibration::InnerLoopFit fit;
+  fit.status = Status::success();
+  fit.r2 = 0.9;
+  fit.model = {8.0, 0.52, 0.087};  // seed 2173: robust ~11 deg
+  const GainChoice c = scheduleGains(fit, table, robust, cfg);
+  ASSERT_FALSE(c.contact_allowed);
+  EXPECT_LT(c.scale, 1.0);
+  EXPECT_GE(c.scale, kMinSoftScale - 1e-9);
+  EXPECT_GE(c.margins.phase_margin_deg, 30.0);
+  const auto robust_m = calibration::positionLoopMargins(robust.kp.x(), robust.kv.x(), fit.model,
+                                                         cfg.feedback_delay_s);
+  EXPECT_LT(robust_m.phase_margin_deg, 12.0);
+  EXPECT_NEAR(c.gains.kp.x(), robust.kp.x() * c.scale * c.scale, 1e-12);
+  EXPECT_NEAR(c.gains.kv.y(), robust.kv.y() * c.scale, 1e-12);
+  EXPECT_NEAR(c.gains.ki.x(), robust.ki.x() * c.scale * c.scale * c.scale, 1e-12);
+  EXPECT_EQ(c.gains.kp.z(), robust.kp.z());
+  EXPECT_NE(c.label.find("robust x"), std::string::npos) << c.label;
+  // Just above the refusal margin: contact allowed, the robust gains as they are.
+  fit.model = {12.0, 0.71, 0.107};  // seed 12: ~14 deg
+  const GainChoice allowed = scheduleGains(fit, table, robust, cfg);
+  EXPECT_TRUE(allowed.contact_allowed);
+  EXPECT_DOUBLE_EQ(allowed.scale, 1.0);
+  EXPECT_EQ(allowed.gains.kp, robust.kp);
+}

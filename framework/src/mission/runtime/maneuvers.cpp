@@ -248,11 +248,46 @@ std::optional<std::string> flyBackoff(MissionContext& ctx, const Target& t, doub
   const Eigen::Vector3d tip = tipFromPose(Pose::fromYaw(nom.position, nom.yaw_rad), ctx.vehicle());
   const double dist = tipDistance(t, tip);
   if (dist >= standoff_m) {
-    holdHere(ctx);
+    // Already out (an unload's hold point, VehicleRuntime::unloadProbe):
+    // hold it, not the odometry (holdHere's fallback when the vehicle is
+    // far from its nominal), which is where the vehicle turns on the probe.
+    ReferenceState h;
+    h.position = nom.position;
+    h.yaw_rad = nom.yaw_rad;
+    ctx.controller().hold(h);
     return std::nullopt;
   }
   const Eigen::Vector3d goal = nom.position + (standoff_m - dist) * t.normal.normalized();
   return flyTo(ctx, goal, nom.yaw_rad, limits);
+}
+
+ReleaseWatch::ReleaseWatch(MissionContext& ctx, const Target* t, double standoff_m)
+    : standoff_m_(standoff_m) {
+  if (t == nullptr) return;
+  const Eigen::Vector3d tip = tipFromPose(ctx.telemetry().pose, ctx.vehicle());
+  const double d = tipDistance(*t, tip);
+  if (d < kArm_m) {  // on the surface, or just off it
+    target_ = *t;
+    sat_ = tip - d * t->normal.normalized();  // where it sits (or would) on the surface
+  }
+}
+
+void ReleaseWatch::update(MissionContext& ctx) {
+  if (!target_) return;
+  const Eigen::Vector3d n = target_->normal.normalized();
+  const Eigen::Vector3d tip = tipFromPose(ctx.telemetry().pose, ctx.vehicle());
+  const ControllerState& c = ctx.controller().state();
+  if (n.dot(tip - sat_) < 0.03 || c.force_estimate_world.norm() > 1.0) return;
+  const Target t = *target_;
+  target_.reset();
+  if (c.trajectory_finished) return;  // nothing left of the swing
+  ctx.controller().forgetForceEstimate();
+  holdAtOdometry(ctx);
+  if (auto err = flyBackoff(ctx, t, standoff_m_, false)) {
+    ctx.event("warning", "back-off after the release: " + *err);
+    return;
+  }
+  ctx.event("released", "probe free during the back-off: straight out along the normal from here");
 }
 
 void ForceTrim::start(MissionContext& ctx, double force_n, double gain_mps_per_ns,

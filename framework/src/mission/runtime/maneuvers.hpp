@@ -92,6 +92,34 @@ struct DetachShape {
   double cage_clearance_m = 0.03;
   bool to_standoff = true;  ///< false: end after the pull (the caller flies back)
 };
+/// Watches a back-off flown with the detach twist (a swing of the body about
+/// the held tip). Once the probe has let go, the rest of the swing flown free
+/// carries the cage sideways about the tip (0.18 m for the paper's 36 deg:
+/// into the rods beside the duct, 9-14 N); so, as the Detach step does at the
+/// release: from rest where it is, straight out along the normal to the
+/// standoff. Let go: the tip 3 cm off the surface and the force estimate
+/// under 1 N (Detach's release_distance_m and release_n). Armed for a tip
+/// within kArm_m of the surface, not only a pressed one: a contact that
+/// bounces (a slow inner loop rocking on the probe) is halted with the tip an
+/// instant off the wall, and the twist then swung the body about a free tip
+/// for 15 s beside it (campaign seed 4072: the cage on a 20 deg wall at 33
+/// N); a MoveForward that found no contact backs off with the twist in case
+/// the hood grabbed the probe unnoticed, and swung on for 8 s after it let
+/// go (seed 5024: the cage on a rod).
+class ReleaseWatch {
+ public:
+  static constexpr double kArm_m = 0.06;
+  ReleaseWatch() = default;
+  ReleaseWatch(MissionContext& ctx, const Target* t, double standoff_m = 0.5);
+  /// Call every tick of the back-off.
+  void update(MissionContext& ctx);
+
+ private:
+  std::optional<Target> target_;
+  Eigen::Vector3d sat_ = Eigen::Vector3d::Zero();
+  double standoff_m_ = 0.5;
+};
+
 /// Largest twist about the probe tip that keeps the cage `clearance_m` off a
 /// flat surface the tip is held on: acos((cage radius + clearance) / reach).
 [[nodiscard]] double detachTwistLimitRad(const VehicleInfo& v, double clearance_m);

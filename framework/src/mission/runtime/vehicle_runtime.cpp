@@ -89,53 +89,12 @@ constexpr double kStepRate_hz = 50.0;
 /// pushed clear of the surface within it.
 constexpr double kRunawayUnload_s = 0.5;
 /// ... and where it holds: far enough out that the position loop asks for a
-/// brisk move away (kp 6: 1.5 m/s^2).
-constexpr double kRunawayBack_m = 0.25;
+/// brisk move away (kp 6: 3 m/s^2). At 0.25 m (1.5 m/s^2) 3 of the 28
+/// runaways of 1200 envelope runs still met the wall with the cage, at 0.5 m
+/// none.
+constexpr double kRunawayBack_m = 0.5;
 /// Bound on flying out a halted step's back-off (see step_base.cpp).
 constexpr double kFlyOut_s = 20.0;
-
-/// The back-off of a step halted (or stopped) with the probe on the wall is
-/// the detach twist: a swing of the body about the held tip. Once the probe
-/// has let go, the rest of the swing flown free carries the cage sideways
-/// about the tip (0.18 m for the paper's 36 deg: into the rods beside the
-/// duct, 9-14 N). So, as the Detach step does at the release: from rest where
-/// it is, straight out along the normal to the standoff. Let go: the tip 3 cm
-/// off where it sat and the force estimate under 1 N (Detach's
-/// release_distance_m and release_n).
-class ReleaseWatch {
- public:
-  ReleaseWatch(MissionContext& ctx, const Target* t) : ctx_(ctx) {
-    if (t == nullptr) return;
-    const Eigen::Vector3d tip = detail::tipFromPose(ctx.telemetry().pose, ctx.vehicle());
-    if (detail::tipDistance(*t, tip) < 0.02) {  // pressed on it
-      target_ = *t;
-      sat_ = tip;
-    }
-  }
-  /// Call every tick of the back-off.
-  void update() {
-    if (!target_) return;
-    const Eigen::Vector3d n = target_->normal.normalized();
-    const Eigen::Vector3d tip = detail::tipFromPose(ctx_.telemetry().pose, ctx_.vehicle());
-    const ControllerState& c = ctx_.controller().state();
-    if (n.dot(tip - sat_) < 0.03 || c.force_estimate_world.norm() > 1.0) return;
-    const Target t = *target_;
-    target_.reset();
-    if (c.trajectory_finished) return;  // nothing left of the swing
-    ctx_.controller().forgetForceEstimate();
-    detail::holdAtOdometry(ctx_);
-    if (auto err = detail::flyBackoff(ctx_, t, 0.5, false)) {
-      ctx_.event("warning", "back-off after the release: " + *err);
-      return;
-    }
-    ctx_.event("released", "probe free during the back-off: straight out along the normal from here");
-  }
-
- private:
-  MissionContext& ctx_;
-  std::optional<Target> target_;
-  Eigen::Vector3d sat_ = Eigen::Vector3d::Zero();
-};
 
 /// Rate on the base grid closest to `want_hz` (the executor needs exact dividers).
 double onGrid(double base_hz, double want_hz) {
@@ -473,7 +432,7 @@ StepResult VehicleRuntime::run(MissionStep& step, double timeout_s,
   const bool blind = aborted_by && supervisor::responseFor(aborted_by->detector).first ==
                                        supervisor::Rung::Land;
   if (I.halt_needed && !blind) {
-    ReleaseWatch release(*this, I.supervisedTarget());
+    detail::ReleaseWatch release(*this, I.supervisedTarget());
     step.halt(*this);
     event("state", "SafeStop");
     const double t0 = I.now();
@@ -485,7 +444,7 @@ StepResult VehicleRuntime::run(MissionStep& step, double timeout_s,
     I.acting = aborted_by.has_value();
     while (I.now() - t0 < kFlyOut_s && !detail::arrived(*this, 0.1, 0.25)) {
       advance();
-      release.update();
+      release.update(*this);
       if (I.fault && supervisor::responseFor(I.fault->detector).first == supervisor::Rung::Land) break;
     }
     I.acting = was_acting;
@@ -613,7 +572,7 @@ TargetSummary VehicleRuntime::takeTargetSummary() {
 void VehicleRuntime::safeStop() {
   Impl& I = *impl_;
   event("state", "SafeStop");
-  ReleaseWatch release(*this, I.target ? &*I.target : nullptr);
+  detail::ReleaseWatch release(*this, I.target ? &*I.target : nullptr);
   const ControllerState& c = I.controller->state();
   bool in_contact = c.admittance_enabled;
   if (I.target) {
@@ -633,7 +592,7 @@ void VehicleRuntime::safeStop() {
   const double t0 = I.now();
   while (I.now() - t0 < kFlyOut_s && !detail::arrived(*this, 0.1, 0.25)) {
     advance();
-    release.update();
+    release.update(*this);
   }
   detail::holdHere(*this);
   I.state = InspectionState::Idle;

@@ -39,6 +39,7 @@ void StepBase::start(MissionContext& ctx) {
 
 StepResult StepBase::tick(MissionContext& ctx) {
   if (backing_off_) {
+    release_.update(ctx);
     const bool done = arrived(ctx, 0.1, 0.25);
     if (done || ctx.now_s() - backoff_start_s_ > kBackoffTimeout_s) {
       backing_off_ = false;
@@ -73,6 +74,7 @@ StepResult StepBase::fail(MissionContext& ctx, const std::string& reason, bool t
     holdHere(ctx);
     return StepResult::failure(reason);
   }
+  release_ = twist ? ReleaseWatch(ctx, &*target_, standoff_m_) : ReleaseWatch();
   if (auto err = flyBackoff(ctx, *target_, standoff_m_, twist)) {
     ctx.event("warning", name_ + ": back-off failed: " + *err);
     holdHere(ctx);

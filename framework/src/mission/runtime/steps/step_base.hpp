@@ -55,6 +55,7 @@ class StepBase : public MissionStep {
   std::optional<std::string> start_failure_;
   // back-off phase
   bool backing_off_ = false;
+  ReleaseWatch release_;  ///< straight out once a twisted back-off has freed the probe
   double backoff_start_s_ = 0.0;
   std::string pending_reason_;
 };
