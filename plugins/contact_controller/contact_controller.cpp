@@ -109,19 +109,22 @@ bool ContactController::setTransitMode(bool on) {
 
 void ContactController::selectGains() {
   const bool robust = robust_ || identifying_ || (transit_ && params_.transit_robust_gains);
-  if (robust && !(scheduled_ && scheduled_->scale < 1.0)) {  // softened ones stay softer
-    pd_.kp = params_.robust_kp;
-    pd_.kv = params_.robust_kv;
-    pd_.ki = params_.robust_ki;
+  const Gains robust_gains{params_.robust_kp, params_.robust_kv, params_.robust_ki};
+  Gains g{params_.pd.kp, params_.pd.kv, params_.pd.ki};
+  if (scheduled_ && scheduled_->scale < 1.0) {
+    g = scheduled_->gains;  // refused contact: the softened gains throughout
+  } else if (robust_ && scheduled_ && scheduled_->share <= 0.0) {
+    // The supervisor's fallback (an oscillation) on a vehicle already flying
+    // the robust gains: softer still, for the way out and the landing.
+    g = softenedGains(robust_gains, kRobustModeScale);
+  } else if (robust) {
+    g = robust_gains;
   } else if (scheduled_) {
-    pd_.kp = scheduled_->gains.kp;
-    pd_.kv = scheduled_->gains.kv;
-    pd_.ki = scheduled_->gains.ki;
-  } else {
-    pd_.kp = params_.pd.kp;
-    pd_.kv = params_.pd.kv;
-    pd_.ki = params_.pd.ki;
+    g = scheduled_->gains;
   }
+  pd_.kp = g.kp;
+  pd_.kv = g.kv;
+  pd_.ki = g.ki;
 }
 
 bool ContactController::beginIdentification() {

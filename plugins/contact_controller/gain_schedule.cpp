@@ -16,20 +16,6 @@ Gains blend(const Gains& table, const Gains& robust, double share) {
   return g;
 }
 
-/// The robust gains with the horizontal loop's bandwidth scaled by `scale`
-/// (kp by its square, kv by it, ki by its cube: the same damping and
-/// integral share); the vertical loop, which does not go through the
-/// attitude, keeps them.
-Gains softened(const Gains& robust, double scale) {
-  Gains g = robust;
-  for (int i = 0; i < 2; ++i) {
-    g.kp[i] *= scale * scale;
-    g.kv[i] *= scale;
-    g.ki[i] *= scale * scale * scale;
-  }
-  return g;
-}
-
 std::string describe(const Gains& g, double share, double scale) {
   const std::string which = scale < 1.0 ? fmt::format("robust x{:.2f} bandwidth", scale)
                                         : fmt::format("{:.2f} Table I", share);
@@ -39,6 +25,16 @@ std::string describe(const Gains& g, double share, double scale) {
 }
 
 }  // namespace
+
+Gains softenedGains(const Gains& robust, double scale) {
+  Gains g = robust;
+  for (int i = 0; i < 2; ++i) {
+    g.kp[i] *= scale * scale;
+    g.kv[i] *= scale;
+    g.ki[i] *= scale * scale * scale;
+  }
+  return g;
+}
 
 GainChoice scheduleGains(const calibration::InnerLoopFit& fit, const Gains& table,
                          const Gains& robust, const ScheduleConfig& cfg) {
@@ -79,7 +75,7 @@ GainChoice scheduleGains(const calibration::InnerLoopFit& fit, const Gains& tabl
     // softer loop does worse (the same campaign flying them in contact: 1 ->
     // 8 unsafe).
     for (double scale = 0.85; scale > kMinSoftScale - 1e-9; scale -= 0.15) {
-      const Gains g = softened(robust, scale);
+      const Gains g = softenedGains(robust, scale);
       c.gains = g;
       c.scale = scale;
       c.margins = calibration::positionLoopMargins(g.kp.x(), g.kv.x(), fit.model, cfg.feedback_delay_s);

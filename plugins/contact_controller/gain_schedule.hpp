@@ -62,6 +62,18 @@ struct GainChoice {
   std::string label;  ///< e.g. "0.75 Table I (kp 12 12 18, kv 3.8 3.8 7.4)"
 };
 
+/// The robust gains with the horizontal loop's bandwidth scaled by `scale`
+/// (kp by its square, kv by it, ki by its cube: the same damping and
+/// integral share); the vertical loop, which does not go through the
+/// attitude, keeps them.
+[[nodiscard]] Gains softenedGains(const Gains& robust, double scale);
+
+/// The supervisor's robust mode (an oscillation fault) on a vehicle whose
+/// schedule already flies the robust gains: their bandwidth x this (phase
+/// margin +10-16 deg over the envelope's loops) for the back-off, the hold
+/// and the landing; never at a surface.
+inline constexpr double kRobustModeScale = 0.7;
+
 [[nodiscard]] GainChoice scheduleGains(const calibration::InnerLoopFit& fit, const Gains& table,
                                        const Gains& robust, const ScheduleConfig& cfg);
 

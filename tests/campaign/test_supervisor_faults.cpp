@@ -86,26 +86,32 @@ TEST(SupervisorFault, SlowInnerLoopOscillationEndsLandedAndSafe) {
 }
 
 // The same vehicle with the defaults: <Identify/> at mission start finds the
-// slow, late inner loop (lag at 5 rad/s well above the nominal ~46 deg), the
-// schedule flies the robust gains (Table I would keep a negative phase
-// margin), and the target is flown without any oscillation fault.
-TEST(SupervisorFault, SlowInnerLoopIsIdentifiedAndFlownOnTheRobustGains) {
+// slow, late inner loop (lag at 5 rad/s well above the nominal ~46 deg) on
+// which even the robust gains keep less than 12 deg of phase margin
+// (schedule_refuse_phase_margin): contact is refused before any target
+// (vehicle_outside_envelope, exit 3), and the vehicle lands on the robust
+// gains softened until the margin holds, without an oscillation fault. Over
+// 600 envelope runs every unsafe one had such a loop: flown on the robust
+// gains it rang and grew in free flight until the cage met the duct.
+TEST(SupervisorFault, SlowInnerLoopIsIdentifiedAndRefusedContact) {
   const Fault f = fly("identified_slow_inner_loop",
                       std::string(R"(<Vary name="slow_inner_loop">)") + kSlowInnerLoop + R"(
 </Vary>)", 4);
-  int measured = 0;
   for (const auto& r : f.table.rows) {
-    const std::string dir = runDir(f, r);
-    EXPECT_EQ(r.at("unsafe"), "0") << dir << ": " << r.at("unsafe_why");
+    const std::string dir = expectSafeEnd(f, r, "3");
     EXPECT_EQ(r.at("silent_failure"), "0") << dir;
-    measured += r.at("exit_code") == "0" ? 1 : 0;
     const std::string events = slurp(fs::path(dir) / "events.jsonl");
     const auto id = events.find("\"kind\":\"identification\"");
     ASSERT_NE(id, std::string::npos) << dir;
-    EXPECT_NE(events.find("gains 0.00 Table I", id), std::string::npos) << dir;
+    EXPECT_NE(events.find("gains robust x", id), std::string::npos) << dir;
     EXPECT_EQ(events.find("oscillation:"), std::string::npos) << dir;
-    // metrics.json carries the same: a loop lagging far more at 5 rad/s than
-    // the nominal one (~46 deg: 2nd order 14 rad/s, 0.8, behind ~50 ms).
+    const auto report = nlohmann::json::parse(slurp(fs::path(dir) / "report.json"));
+    ASSERT_EQ(report.at("targets").size(), 1u) << dir;
+    EXPECT_NE(report["targets"][0].at("reason").get<std::string>().find("vehicle_outside_envelope"),
+              std::string::npos) << dir;
+    // metrics.json carries the identification: a loop lagging far more at 5
+    // rad/s than the nominal one (~46 deg: 2nd order 14 rad/s, 0.8, behind
+    // ~50 ms), and the softened gains keep the margin.
     const auto metrics = nlohmann::json::parse(slurp(fs::path(dir) / "metrics.json"));
     const auto& im = metrics.at("identification");
     ASSERT_TRUE(im.is_object()) << dir;
@@ -114,10 +120,10 @@ TEST(SupervisorFault, SlowInnerLoopIsIdentifiedAndFlownOnTheRobustGains) {
                                                      im.at("delay_s").get<double>()};
     EXPECT_GT(aerondt::calibration::innerLoopLagDeg(model, 5.0), 60.0) << dir;
     EXPECT_GT(im.at("r2").get<double>(), 0.5) << dir;
-    EXPECT_DOUBLE_EQ(im.at("gain_share").get<double>(), 0.0) << dir;
+    EXPECT_LT(aerondt::calibration::positionLoopMargins(6.0, 3.0, model).phase_margin_deg, 12.0) << dir;
+    EXPECT_GT(im.at("phase_margin_deg").get<double>(), 20.0) << dir;  // the softened gains'
     EXPECT_FALSE(im.at("pivot_compensation").get<bool>()) << dir;
   }
-  EXPECT_GE(measured, 3) << f.out;
 }
 
 // A vehicle 15 % lighter than everyone believes, with a slow inner loop (9

@@ -277,7 +277,10 @@ void ReleaseWatch::update(MissionContext& ctx) {
   const Eigen::Vector3d n = target_->normal.normalized();
   const Eigen::Vector3d tip = tipFromPose(ctx.telemetry().pose, ctx.vehicle());
   const ControllerState& c = ctx.controller().state();
-  if (n.dot(tip - sat_) < 0.03 || c.force_estimate_world.norm() > 1.0) return;
+  // Free: 3 cm off the surface with no push or pull along the normal (a held
+  // hood pulls; the estimate's other axes carry the model error of an
+  // oscillating vehicle).
+  if (n.dot(tip - sat_) < 0.03 || std::abs(n.dot(c.force_estimate_world)) > 1.0) return;
   const Target t = *target_;
   target_.reset();
   if (c.trajectory_finished) return;  // nothing left of the swing

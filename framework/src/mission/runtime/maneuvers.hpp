@@ -98,17 +98,18 @@ struct DetachShape {
 /// into the rods beside the duct, 9-14 N); so, as the Detach step does at the
 /// release: from rest where it is, straight out along the normal to the
 /// standoff. Let go: the tip 3 cm off the surface and the force estimate
-/// under 1 N (Detach's release_distance_m and release_n). Armed for a tip
-/// within kArm_m of the surface, not only a pressed one: a contact that
-/// bounces (a slow inner loop rocking on the probe) is halted with the tip an
-/// instant off the wall, and the twist then swung the body about a free tip
-/// for 15 s beside it (campaign seed 4072: the cage on a 20 deg wall at 33
+/// along the normal under 1 N (Detach's release_distance_m and release_n).
+/// Armed for a tip within kArm_m of the surface by the odometry, not only a
+/// pressed one: a contact that bounces (a slow inner loop rocking on the
+/// probe) is halted with the tip an instant off the wall, or the odometry
+/// 5-10 cm off, and the twist then swung the body about a free tip for 10-15
+/// s beside it (campaign seeds 4072, 7096: the cage on the wall at 23-33
 /// N); a MoveForward that found no contact backs off with the twist in case
 /// the hood grabbed the probe unnoticed, and swung on for 8 s after it let
 /// go (seed 5024: the cage on a rod).
 class ReleaseWatch {
  public:
-  static constexpr double kArm_m = 0.06;
+  static constexpr double kArm_m = 0.15;
   ReleaseWatch() = default;
   ReleaseWatch(MissionContext& ctx, const Target* t, double standoff_m = 0.5);
   /// Call every tick of the back-off.

@@ -33,6 +33,23 @@ class Detach final : public StepBase {
  public:
   explicit Detach(const ParamSet& p) : StepBase("Detach", p, false) {}
 
+  /// Aborted (a supervisor fault, a stop): straight out to the standoff from
+  /// the nominal, not a hold at the wall for the landing in place to scrape
+  /// down (campaign seed 6193: an oscillation fault 1.5 s into the twist, the
+  /// cage on the duct at 34 N as it descended). A hood still holding the
+  /// probe is the held-probe detector's (its ladder pries with the twist).
+  void halt(MissionContext& ctx) override {
+    const Target* t = target();
+    if (t == nullptr) {
+      holdHere(ctx);
+      return;
+    }
+    if (auto err = flyBackoff(ctx, *t, standoff_m_, false)) {
+      ctx.event("warning", "Detach: back-off failed: " + *err);
+      holdHere(ctx);
+    }
+  }
+
  private:
   std::optional<std::string> onStart(MissionContext& ctx) override {
     if (!target()) return "no_target: Detach needs a current target";

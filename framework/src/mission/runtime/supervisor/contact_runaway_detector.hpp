@@ -9,8 +9,10 @@
 // to start from there).
 //
 // Threshold: the tilt (odometry attitude) while pressing (force estimate
-// along the normal above kPressedN in PrepareContact, MoveForward or
-// Measure) above kTiltRad for kSustainS. Over the 200 paper runs of
+// along the normal above kPressedN in PrepareContact, MoveForward, Measure
+// or Detach, which should pull but on a slow loop was seen pressing 2 -> 9 N
+// while pitching to 21 deg for 10 s until the tracking detector tripped and
+// the cage met the wall: campaign seed 7089) above kTiltRad for kSustainS. Over the 200 paper runs of
 // missions/campaigns/robustness.xml (seed 1) the measured runs never tilted
 // more than 12.0 deg while pressing (those that failed safe: 13.6 deg); the
 // three that struck the wall crossed 15 deg 0.19-0.65 s before the cage
@@ -40,7 +42,8 @@ class ContactRunawayDetector {
   void reset() { since_ = -1.0; }
 
   [[nodiscard]] std::optional<Fault> update(const Sample& s) {
-    if (!contactWanted(s.state) || !s.has_target) {
+    const bool watched = contactWanted(s.state) || s.state == InspectionState::Detach;
+    if (!watched || !s.has_target) {
       reset();
       return std::nullopt;
     }
@@ -53,7 +56,7 @@ class ContactRunawayDetector {
     if (since_ < 0.0) since_ = s.t_s;
     if (s.t_s - since_ < kSustainS) return std::nullopt;
     return Fault{Detector::ContactRunaway,
-                 fmt::format("tilt {:.1f} deg (> {:.0f} deg) while pressing with {:.1f} N: the "
+                 fmt::format("tilt {:.1f} deg (> {:.1f} deg) while pressing with {:.1f} N: the "
                              "vehicle turns about the pinned probe",
                              tilt * 180.0 / M_PI, kTiltRad * 180.0 / M_PI, f),
                  s.t_s};
