@@ -28,6 +28,31 @@ std::string outDir(const std::string& name) {
   return d.string();
 }
 
+/// flight.csv rows (of `out_dir`) from t >= t0_s: the named columns, in order.
+std::vector<std::vector<double>> flightAfter(const std::string& out_dir, double t0_s,
+                                             const std::vector<std::string>& names) {
+  std::ifstream f(std::filesystem::path(out_dir) / "flight.csv");
+  std::string line;
+  std::vector<std::vector<double>> out;
+  if (!std::getline(f, line)) return out;
+  std::vector<std::string> head;
+  for (std::stringstream ss(line); std::getline(ss, line, ',');) head.push_back(line);
+  std::vector<std::size_t> idx;
+  for (const std::string& n : names) {
+    idx.push_back(static_cast<std::size_t>(std::find(head.begin(), head.end(), n) - head.begin()));
+  }
+  const auto it = static_cast<std::size_t>(std::find(head.begin(), head.end(), "t_s") - head.begin());
+  while (std::getline(f, line)) {
+    std::vector<double> v;
+    for (std::stringstream ss(line); std::getline(ss, line, ',');) v.push_back(std::atof(line.c_str()));
+    if (v.size() < head.size() || v[it] < t0_s) continue;
+    std::vector<double> row;
+    for (std::size_t i : idx) row.push_back(i < v.size() ? v[i] : std::nan(""));
+    out.push_back(std::move(row));
+  }
+  return out;
+}
+
 struct Rig {
   CallLog log;
   FakeController* ctrl = nullptr;
@@ -312,29 +337,37 @@ TEST(BuiltinSteps, MoveForwardHaltedBeforeContactBacksOffStraight) {
   EXPECT_EQ(r.state, StepState::Failure);
   rig.rt->flushLogs();
   // The back-off the runtime flew after the halt, from flight.csv.
-  std::ifstream f(std::filesystem::path(rig.rt->config().out_dir) / "flight.csv");
-  std::string line;
-  ASSERT_TRUE(std::getline(f, line));
-  std::vector<std::string> head;
-  for (std::stringstream ss(line); std::getline(ss, line, ',');) head.push_back(line);
-  const auto col = [&](const char* n) {
-    return static_cast<std::size_t>(std::find(head.begin(), head.end(), n) - head.begin());
-  };
-  const std::size_t it = col("t_s"), iy = col("py"), iyaw = col("yaw");
-  ASSERT_LT(std::max({it, iy, iyaw}), head.size());
+  const auto rows = flightAfter(rig.rt->config().out_dir, t0 + 3.0, {"py", "yaw"});
+  ASSERT_GT(rows.size(), 100u);
   double max_yaw_dev = 0.0, max_side = 0.0;
-  int rows = 0;
-  while (std::getline(f, line)) {
-    std::vector<double> v;
-    for (std::stringstream ss(line); std::getline(ss, line, ',');) v.push_back(std::atof(line.c_str()));
-    if (v.size() < head.size() || v[it] < t0 + 3.0) continue;
-    ++rows;
-    max_yaw_dev = std::max(max_yaw_dev, std::abs(std::remainder(v[iyaw] - yaw0, 2 * M_PI)));
-    max_side = std::max(max_side, std::abs(v[iy]));
+  for (const auto& v : rows) {
+    max_yaw_dev = std::max(max_yaw_dev, std::abs(std::remainder(v[1] - yaw0, 2 * M_PI)));
+    max_side = std::max(max_side, std::abs(v[0]));
   }
-  ASSERT_GT(rows, 100);
   EXPECT_LT(max_yaw_dev, 0.02);
   EXPECT_LT(max_side, 0.01);
+}
+
+// A Detach aborted mid-twist (a supervisor fault, a stop) backs straight out
+// to the standoff: it held where it was, by the wall, for the landing in
+// place to scrape down (campaign seed 6193).
+TEST(BuiltinSteps, DetachHaltedBacksOffToTheStandoff) {
+  Rig rig(outDir("halt_detach"));
+  rig.rt->setCurrentTarget(&rig.target);
+  ASSERT_EQ(rig.run("Approach").state, StepState::Success);
+  ASSERT_EQ(rig.run("PrepareContact").state, StepState::Success);
+  ParamSet rigid;
+  rigid.set("mount_stiffness_npm", 0.0);
+  rigid.set("rebase_on_contact", false);
+  ASSERT_EQ(rig.run("MoveForward", rigid).state, StepState::Success);
+  auto step = rig.reg.create<MissionStep>("Detach", ParamSet{});
+  const double t0 = rig.rt->now_s();
+  const StepResult r = rig.rt->run(*step, 120.0, [&] { return rig.rt->now_s() - t0 > 0.5; });
+  EXPECT_EQ(r.state, StepState::Failure);
+  // Tip 0.5 m off the wall at x = 2 (the body 0.25 m behind its tip).
+  const double tip_x = rig.rt->telemetry().pose.position.x() +
+                       0.25 * std::cos(rig.rt->telemetry().pose.yaw_rad());
+  EXPECT_NEAR(2.0 - tip_x, 0.5, 0.1);
 }
 
 TEST(BuiltinSteps, ExcessiveForceBacksOff) {

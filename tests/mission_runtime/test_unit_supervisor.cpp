@@ -275,9 +275,13 @@ TEST(SupervisorContactRunaway, TiltWhilePressingTripsNotOffTheSurface) {
   EXPECT_EQ(ticksUntilTrip(d, h, 400, pose(12.0, 2.0)), -1);
   // Tilted as much, the probe off the surface (a gust in PrepareContact).
   EXPECT_EQ(ticksUntilTrip(d, h, 400, pose(20.0, 0.5)), -1);
-  // Not a contact phase: the detach twist tilts as it pries.
+  // The detach twist tilts as it pries, pulling on the hood: no runaway.
   h.s.state = InspectionState::Detach;
-  EXPECT_EQ(ticksUntilTrip(d, h, 400, pose(20.0, 4.0)), -1);
+  EXPECT_EQ(ticksUntilTrip(d, h, 400, pose(20.0, -4.0)), -1);
+  // Detach pressing and tilting is one (campaign seed 7089: 2 -> 9 N, 21 deg).
+  d.reset();
+  EXPECT_GT(ticksUntilTrip(d, h, 400, pose(14.0, 5.0)), 0);
+  d.reset();
   h.s.state = InspectionState::Measure;
   const int n = ticksUntilTrip(d, h, 400, pose(13.0, 6.0));
   ASSERT_GT(n, 0);
