@@ -288,11 +288,20 @@ class PillarPlanner final : public ApproachPlanner {
 TEST(BuiltinSteps, ReturnHomeWithoutAPlanFliesOnlyAStraightLineTheMapShowsClear) {
   ParamSet no_planner;
   no_planner.set("use_planner", false);
-  for (const bool blocked : {true, false}) {
-    SCOPED_TRACE(blocked ? "pillar on the line home" : "pillar beside it");
-    // Home (0.5, 0, 1.4); the Approach ends near (1.25, 0, 1.4).
-    Rig rig(outDir(blocked ? "home_blocked" : "home_clear"), true, 2.0,
-            std::make_unique<PillarPlanner>(0.9, blocked ? 0.0 : 1.0, 0.05));
+  // Home (0.5, 0, 1.4); the Approach ends near (1.25, 0, 1.4). The pillar on
+  // the line home, beside it, or just behind the start (closer than the
+  // clearance wanted, as a vehicle just off a pipe is: it may move away).
+  struct Case {
+    const char* name;
+    double x, y;
+    bool blocked;
+  };
+  for (const Case& k : {Case{"on the line home", 0.9, 0.0, true}, Case{"beside it", 0.9, 1.0, false},
+                        Case{"just behind the start", 1.45, 0.0, false}}) {
+    SCOPED_TRACE(k.name);
+    const bool blocked = k.blocked;
+    Rig rig(outDir(std::string("home_") + (blocked ? "blocked" : "clear") + std::to_string(k.x)), true,
+            2.0, std::make_unique<PillarPlanner>(k.x, k.y, 0.05));
     rig.rt->setCurrentTarget(&rig.target);
     ASSERT_EQ(rig.run("Approach", no_planner).state, StepState::Success);
     const Eigen::Vector3d before = rig.rt->telemetry().pose.position;

@@ -66,7 +66,9 @@ class ReturnHome final : public StepBase {
       const Eigen::Vector3d from = ctx.controller().state().nominal.position;
       if (auto blocked = straightBlocked(*planner, from, home_, need)) {
         holdHere(ctx);
-        return "no_path_home: planner " + r.status.toString() + "; the straight line home " +
+        return "no_path_home: planner " + r.status.toString() +
+               fmt::format("; the straight line home ({:.2f}, {:.2f}, {:.2f}) -> ({:.2f}, {:.2f}, {:.2f}) ",
+                           from.x(), from.y(), from.z(), home_.x(), home_.y(), home_.z()) +
                *blocked + ": holding, then landing in place";
       }
       ctx.event("warning", "ReturnHome: planner " + r.status.toString() +
@@ -74,20 +76,28 @@ class ReturnHome final : public StepBase {
     }
     return flyTo(ctx, home_, home_yaw_, lim);
   }
-  /// Where the segment a -> b comes closer than `need` to the planner's map
-  /// (sampled at half a 10 cm voxel), or nullopt when it keeps clear.
+  /// Where the segment a -> b comes closer to the planner's map than it may
+  /// (sampled at half a 10 cm voxel), or nullopt when it keeps clear: never
+  /// more than kSlackM (the grid's step) below the best clearance so far,
+  /// capped at `need`. Once clear the cage so never meets the map; a start
+  /// already closer (a vehicle just off a pipe, or taken off after a battery
+  /// swap beside what a scan put 0.12 m from home) may leave, and moving away
+  /// cannot meet anything the start did not already touch.
   static std::optional<std::string> straightBlocked(const ApproachPlanner& planner,
                                                     const Eigen::Vector3d& a,
                                                     const Eigen::Vector3d& b, double need) {
+    constexpr double kSlackM = 0.1;  // a 10 cm voxel: the distance steps with the grid
     const double len = (b - a).norm();
     const int n = std::max(1, static_cast<int>(std::ceil(len / 0.05)));
+    double floor_m = std::min(need, planner.clearance(a, need)) - kSlackM;
     for (int i = 0; i <= n; ++i) {
       const Eigen::Vector3d p = a + (b - a) * (static_cast<double>(i) / n);
       const double c = planner.clearance(p, need);
-      if (!(c >= need)) {
+      if (!(c >= floor_m)) {
         return fmt::format("comes within {:.2f} m (< {:.2f} m) of the map at ({:.2f}, {:.2f}, {:.2f})",
                            c, need, p.x(), p.y(), p.z());
       }
+      floor_m = std::max(floor_m, std::min(need, c) - kSlackM);  // never closer again
     }
     return std::nullopt;
   }
