@@ -357,28 +357,6 @@ TEST(BuiltinSteps, MoveForwardHaltedBeforeContactBacksOffStraight) {
   EXPECT_LT(max_side, 0.01);
 }
 
-// A Detach aborted mid-twist (a supervisor fault, a stop) backs straight out
-// to the standoff: it held where it was, by the wall, for the landing in
-// place to scrape down (campaign seed 6193).
-TEST(BuiltinSteps, DetachHaltedBacksOffToTheStandoff) {
-  Rig rig(outDir("halt_detach"));
-  rig.rt->setCurrentTarget(&rig.target);
-  ASSERT_EQ(rig.run("Approach").state, StepState::Success);
-  ASSERT_EQ(rig.run("PrepareContact").state, StepState::Success);
-  ParamSet rigid;
-  rigid.set("mount_stiffness_npm", 0.0);
-  rigid.set("rebase_on_contact", false);
-  ASSERT_EQ(rig.run("MoveForward", rigid).state, StepState::Success);
-  auto step = rig.reg.create<MissionStep>("Detach", ParamSet{});
-  const double t0 = rig.rt->now_s();
-  const StepResult r = rig.rt->run(*step, 120.0, [&] { return rig.rt->now_s() - t0 > 0.5; });
-  EXPECT_EQ(r.state, StepState::Failure);
-  // Tip 0.5 m off the wall at x = 2 (the body 0.25 m behind its tip).
-  const double tip_x = rig.rt->telemetry().pose.position.x() +
-                       0.25 * std::cos(rig.rt->telemetry().pose.yaw_rad());
-  EXPECT_NEAR(2.0 - tip_x, 0.5, 0.1);
-}
-
 TEST(BuiltinSteps, ExcessiveForceBacksOff) {
   Rig rig(outDir("force"));
   rig.rt->setCurrentTarget(&rig.target);

@@ -439,16 +439,27 @@ StepResult VehicleRuntime::run(MissionStep& step, double timeout_s,
     // The back-off is the response's first rung: a fault detected on the way
     // out (the release jolt reads as a collision) waits for it to end, it does
     // not cut it short and land the vehicle with the probe on the wall; a
-    // fault that cannot be flown on (telemetry) still lands at once.
+    // fault that cannot be flown on (telemetry) still lands at once, and a
+    // probe still held ends it for the release ladder (the back-off pulled
+    // 11 N on a held hood for its 20 s, then the landing in place swung the
+    // cage into the wall about the held tip: campaign seed 6028).
     const bool was_acting = I.acting;
     I.acting = aborted_by.has_value();
     while (I.now() - t0 < kFlyOut_s && !detail::arrived(*this, 0.1, 0.25)) {
       advance();
       release.update(*this);
-      if (I.fault && supervisor::responseFor(I.fault->detector).first == supervisor::Rung::Land) break;
+      if (I.fault && (supervisor::responseFor(I.fault->detector).first == supervisor::Rung::Land ||
+                      I.fault->detector == supervisor::Detector::HeldProbe)) {
+        break;
+      }
     }
     I.acting = was_acting;
     detail::holdHere(*this);
+    if (I.fault && I.fault->detector == supervisor::Detector::HeldProbe) {
+      const supervisor::Fault held = *I.fault;
+      I.fault.reset();
+      respond(held);
+    }
   } else if (!started) {
     safeStop();  // off the wall if the probe is on it (before that step had pressed: a hold)
   }
@@ -619,7 +630,13 @@ void VehicleRuntime::superviseTick(double t) {
     s.target_position = tg->position;
     s.target_normal = tg->normal;
   }
-  if (auto f = I.sup->update(s); f && !I.fault) I.fault = std::move(f);
+  // One pending fault; a more urgent one replaces it while a response is
+  // flown (a repeated oscillation must not hide a held probe or a telemetry
+  // loss: supervisor::urgency).
+  if (auto f = I.sup->update(s);
+      f && (!I.fault || supervisor::urgency(f->detector) > supervisor::urgency(I.fault->detector))) {
+    I.fault = std::move(f);
+  }
   // Watched while Table I's gains fly free of the surface: holding at the
   // standoff (PrepareContact) and moving in (MoveForward while the probe tip
   // is more than 5 cm off the surface). In contact the touch-down and the press ring

@@ -33,36 +33,6 @@ class Detach final : public StepBase {
  public:
   explicit Detach(const ParamSet& p) : StepBase("Detach", p, false) {}
 
-  /// Aborted (a supervisor fault, a stop): from rest where the vehicle is
-  /// (not where the twist's nominal has got to: a tracking fault is 0.5 m
-  /// off it), straight out to the standoff, not a hold at the wall for the
-  /// landing in place to scrape down (campaign seed 6193: an oscillation
-  /// fault 1.5 s into the twist, the cage on the duct at 34 N as it
-  /// descended). A hood still holding the probe is the held-probe
-  /// detector's (its ladder pries with the twist).
-  void halt(MissionContext& ctx) override {
-    const Target* t = target();
-    if (t == nullptr) {
-      holdHere(ctx);
-      return;
-    }
-    // Unloading after a runaway: its hold point, 0.5 m out, is the back-off.
-    if (ctx.unloading()) {
-      if (auto err = flyBackoff(ctx, *t, standoff_m_, false)) holdHere(ctx);
-      return;
-    }
-    holdAtOdometry(ctx);
-    // Still held (the pull along the normal above release_n): no pull
-    // harder, the hold relieves it and the held-probe detector's ladder
-    // pries the hood off (a straight back-off pulled 10 N on a held hood for
-    // 20 s, then the landing dragged the cage down the wall: seed 4121).
-    if (-forceAlongNormal(ctx, *t) > params().real("release_n")) return;
-    if (auto err = flyBackoff(ctx, *t, standoff_m_, false)) {
-      ctx.event("warning", "Detach: back-off failed: " + *err);
-      holdHere(ctx);
-    }
-  }
-
  private:
   std::optional<std::string> onStart(MissionContext& ctx) override {
     if (!target()) return "no_target: Detach needs a current target";

@@ -59,6 +59,10 @@ StepResult StepBase::tick(MissionContext& ctx) {
 
 void StepBase::halt(MissionContext& ctx) {
   if (backing_off_) return;  // already on the way out
+  // Unloading after a runaway (Detach pressing, the runaway detector): the
+  // unload's hold 0.5 m out is the way off; holdHere would snap it back to
+  // the vehicle at the wall (it is more than 0.3 m off the odometry).
+  if (!contact_ && ctx.unloading()) return;
   if (contact_ && target_) {
     if (auto err = flyBackoff(ctx, *target_, standoff_m_, twistOnFailure())) {
       ctx.event("warning", name_ + ": back-off failed: " + *err);

@@ -12,6 +12,8 @@
 #include "fault.hpp"
 #include "sample.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <optional>
 
 #include <fmt/format.h>
@@ -30,8 +32,17 @@ class HeldProbeDetector {
   /// The twist pries a hood off within ~1 s; 2 s is no release.
   static constexpr double kSustainS = 2.0;
 
+  /// The speed off the surface is low-passed over this: raw odometry
+  /// velocity noise (x3 on a poorer estimator) crosses kStillMps on many
+  /// samples of a vehicle held still, and the 2 s never held (campaign seed
+  /// 4121: 9 N of pull on a held hood for 20 s, unseen).
+  static constexpr double kSpeedFilterS = 0.25;
+
   HeldProbeDetector(const VehicleInfo& v) : tip_body_(v.probe_tip_body) {}
-  void reset() { since_ = -1.0; }
+  void reset() {
+    since_ = -1.0;
+    t_prev_ = -1.0;
+  }
 
   [[nodiscard]] std::optional<Fault> update(const Sample& s) {
     if (!s.has_target || contactWanted(s.state)) {
@@ -44,7 +55,15 @@ class HeldProbeDetector {
     const double d = n.dot(tip - s.target_position);
     const double d_nom = n.dot(tip_nom - s.target_position);
     const double pull = -n.dot(s.force_est_world);
-    const double v_off = n.dot(s.tel->twist.linear_world);
+    const double v_raw = n.dot(s.tel->twist.linear_world);
+    if (t_prev_ < 0.0 || !std::isfinite(v_off_)) {
+      v_off_ = v_raw;
+    } else if (std::isfinite(v_raw)) {
+      const double dt = std::clamp(s.t_s - t_prev_, 0.0, 0.1);
+      v_off_ += dt / (kSpeedFilterS + dt) * (v_raw - v_off_);
+    }
+    t_prev_ = s.t_s;
+    const double v_off = v_off_;
     if (!(d_nom - d > kLagM && v_off < kStillMps && pull > kPullN)) {
       since_ = -1.0;
       return std::nullopt;
@@ -64,6 +83,8 @@ class HeldProbeDetector {
  private:
   Eigen::Vector3d tip_body_;
   double since_ = -1.0;
+  double t_prev_ = -1.0;
+  double v_off_ = 0.0;  ///< low-passed speed off the surface
 };
 
 }  // namespace aerondt::mission::supervisor

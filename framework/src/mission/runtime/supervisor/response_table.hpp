@@ -53,6 +53,15 @@ struct Response {
   return {Rung::Land, Rung::Land, true};
 }
 
+/// Which of two faults the runtime answers when both are pending (one at a
+/// time; a response already flown meets the next): a fault that leaves
+/// nothing to fly on (land at once) first, then a held probe (the back-off
+/// in progress pulls on it), then the rest as they came.
+[[nodiscard]] constexpr int urgency(Detector d) {
+  if (responseFor(d).first == Rung::Land) return 2;
+  return d == Detector::HeldProbe ? 1 : 0;
+}
+
 /// Pull on a held probe the release never exceeds for long (N): the paper's
 /// hood lets go at 1-3 N of twisted pull; 5 N straight tears it off the pipe.
 inline constexpr double kPullLimitN = 5.0;

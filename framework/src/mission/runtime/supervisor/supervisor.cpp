@@ -1,5 +1,7 @@
 #include "supervisor.hpp"
 
+#include "response_table.hpp"
+
 namespace aerondt::mission::supervisor {
 
 const char* toString(Detector d) {
@@ -35,12 +37,14 @@ std::optional<Fault> Supervisor::update(const Sample& s) {
   if (s.tel == nullptr) return Fault{Detector::Software, "supervisor fed no telemetry", s.t_s};
   if (auto f = telemetry_.update(s)) return f;
   std::optional<Fault> out;
-  // Every detector sees every sample (their windows stay current); the
-  // first in table order is reported.
+  // Every detector sees every sample (their windows stay current); the most
+  // urgent fault (urgency, response_table.hpp) is reported, the first in
+  // table order among equals: a tracking error that persists while the
+  // vehicle pulls on a held hood must not hide the hood.
   for (auto f : {oscillation_.update(s), collision_.update(s), tracking_.update(s),
                  overforce_.update(s), releasing_ ? std::optional<Fault>() : held_.update(s),
                  contact_loss_.update(s), runaway_.update(s)}) {
-    if (f && !out) out = std::move(f);
+    if (f && (!out || urgency(f->detector) > urgency(out->detector))) out = std::move(f);
   }
   return out;
 }
