@@ -31,7 +31,9 @@
        aerondt run missions/paper_single_point.xml --out out/paper -->
 <Mission name="paper_single_point">
     <Platform component="sim" world="world.xml" added_mass_kg="-0.32562784798691274"/>
-    <Controller component="admittance" thrust_coefficient="8.5e-06" inner_loop_bandwidth="14" inner_loop_damping="0.8"/>
+    <!-- schedule_refuse_phase_margin="0": since the 12 deg default this vehicle is refused contact at
+         identification; flown as the campaign run was, to exercise the runaway detector -->
+    <Controller component="admittance" thrust_coefficient="8.5e-06" inner_loop_bandwidth="14" inner_loop_damping="0.8" schedule_refuse_phase_margin="0"/>
     <NdtSensor component="ut_multi_echo"/>
     <Targets>
         <Target id="duct_a" position="1.9934187243792947 0.0028901364717591697 1.4403021931433204" normal="-0.9970956751830226 0.059950704796374994 -0.04696943182252011" surface="plane"/>
