@@ -44,7 +44,15 @@ ReleaseOutcome releaseProbe(MissionContext& ctx, const Target& target,
     while (ctx.now_s() - t0 < kReleaseTryS && !give_up()) {
       advance();
       if (off() > kFreedM) {
-        // Free: fly the rest of the way out to the standoff.
+        // Free: from rest where it is, straight out to the standoff, not the
+        // rest of the swing about a tip nothing holds any more (it carried
+        // the cage into the wall 7 s after the release: campaign seed 3008).
+        ctx.controller().forgetForceEstimate();
+        ctx.controller().enableAdmittance(false);
+        holdAtOdometry(ctx);
+        if (auto err = detail::flyBackoff(ctx, t, shape.standoff_m, false)) {
+          ctx.event("warning", "release: back-off after the release: " + *err);
+        }
         while (ctx.now_s() - t0 < kReleaseTryS && !give_up() && !detail::arrived(ctx, 0.1, 0.25))
           advance();
         ctx.controller().forgetForceEstimate();
