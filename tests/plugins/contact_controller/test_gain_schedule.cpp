@@ -44,6 +44,19 @@ std::vector<calibration::TiltSample> recording(const InnerLoopModel& truth, doub
   return s;
 }
 
+/// The shipped Table I and robust gains (controller_params.cpp).
+const Gains kTable{{14, 14, 20}, {4, 4, 8}, {0, 0, 0}};
+const Gains kRobust{{6, 6, 12}, {3, 3, 5.5}, {2, 2, 4}};
+
+/// A fit the schedule trusts (status ok, explaining `r2` of the tilt); the
+/// caller sets its model.
+calibration::InnerLoopFit trustedFit(double r2) {
+  calibration::InnerLoopFit fit;
+  fit.status = Status::success();
+  fit.r2 = r2;
+  return fit;
+}
+
 }  // namespace
 
 // The fit finds what matters for the schedule: the response near the
@@ -100,16 +113,14 @@ TEST(LoopMargins, PdOnADoubleIntegratorAndADeadTime) {
 }
 
 TEST(GainSchedule, TableIWhereItHasTheMarginRobustGainsOrRefusalElsewhere) {
-  const Gains table{{14, 14, 20}, {4, 4, 8}, {0, 0, 0}};
-  const Gains robust{{6, 6, 12}, {3, 3, 5.5}, {2, 2, 4}};
+  const Gains& table = kTable;
+  const Gains& robust = kRobust;
   ScheduleConfig cfg;
   cfg.min_phase_margin_deg = 30.0;
   cfg.refuse_phase_margin_deg = 0.0;
   cfg.min_r2 = 0.5;
   cfg.pivot_max_lag_deg = 50.0;
-  calibration::InnerLoopFit fit;
-  fit.status = Status::success();
-  fit.r2 = 0.95;
+  calibration::InnerLoopFit fit = trustedFit(0.95);
   // A fast, prompt inner loop: Table I keeps 30 deg.
   fit.model = {40.0, 0.8, 0.01};
   GainChoice c = scheduleGains(fit, table, robust, cfg);
@@ -149,15 +160,13 @@ TEST(GainSchedule, TableIWhereItHasTheMarginRobustGainsOrRefusalElsewhere) {
 // kMinSoftScale; the vertical loop keeps them. A vehicle allowed contact is
 // never softened (at a surface the softer loop did worse).
 TEST(GainSchedule, ARefusedVehicleFliesHomeOnSoftenedRobustGains) {
-  const Gains table{{14, 14, 20}, {4, 4, 8}, {0, 0, 0}};
-  const Gains robust{{6, 6, 12}, {3, 3, 5.5}, {2, 2, 4}};
+  const Gains& table = kTable;
+  const Gains& robust = kRobust;
   ScheduleConfig cfg;
   cfg.min_phase_margin_deg = 30.0;
   cfg.refuse_phase_margin_deg = 12.0;
   cfg.min_r2 = 0.5;
-  calibration::InnerLoopFit fit;
-  fit.status = Status::success();
-  fit.r2 = 0.9;
+  calibration::InnerLoopFit fit = trustedFit(0.9);
   fit.model = {8.0, 0.52, 0.087};  // seed 2173: robust ~11 deg
   const GainChoice c = scheduleGains(fit, table, robust, cfg);
   ASSERT_FALSE(c.contact_allowed);
