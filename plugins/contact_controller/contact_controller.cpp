@@ -68,6 +68,7 @@ void ContactController::enableAdmittance(bool on) {
   }
   admittance_.reset();
   state_.admittance_enabled = allowed;
+  setContactObserver(false);
   compose(t_ref_s_);
 }
 
@@ -95,8 +96,23 @@ void ContactController::endBiasEstimation() {
   state_.force_estimate_world = observer_.estimate();
 }
 
+void ContactController::setContactObserver(bool on) {
+  // Not with the pivot compensation: its lift from the push, estimated
+  // 3x faster, rang the nominal vehicle's contact up (force std 0.3 -> 1 N).
+  on = on && state_.admittance_enabled && !robust_ && !(pivot_.config().gain > 0.0) &&
+       params_.contact_observer_gain.minCoeff() > 0.0;
+  if (on == contact_observer_) return;
+  contact_observer_ = on;
+  const ObserverConfig& oc = params_.observer;
+  observer_.setBandwidth(on ? params_.contact_observer_gain : oc.gain,
+                         on && params_.contact_lowpass_cutoff_radps > 0.0
+                             ? params_.contact_lowpass_cutoff_radps
+                             : oc.cutoff_radps);
+}
+
 bool ContactController::setRobustMode(bool on) {
   robust_ = on;
+  if (on) setContactObserver(false);
   selectGains();
   return true;
 }
@@ -202,6 +218,13 @@ void ContactController::updateEstimator(const Telemetry& tel) {
   }
   state_.force_estimate_world = observer_.estimate();
   state_.force_bias_world = observer_.bias();
+  // The contact observer from the first press on (the probe pushing along
+  // its axis): the approach before it keeps the free-flight observer.
+  const double tn = tip_body_.norm();
+  if (state_.admittance_enabled && !contact_observer_ && tn > 0.0 &&
+      -observer_.estimate().dot(attitude_ * (tip_body_ / tn)) > params_.pivot.engage_force_n) {
+    setContactObserver(true);
+  }
 }
 
 void ContactController::updateReference(double t_s) {

@@ -71,7 +71,9 @@ class ContactController final : public InteractionController {
 
  private:
   void initFromTelemetry(const Telemetry& tel);
-  void selectGains();  ///< pd_'s Kp/Kv: Table I (or the schedule's), or the robust fallback
+  void selectGains();
+  /// The observer's contact bandwidth (contact_observer_gain) on or off.
+  void setContactObserver(bool on);  ///< pd_'s Kp/Kv: Table I (or the schedule's), or the robust fallback
   void recordTilt(const Telemetry& tel, const Setpoint& sp);
   /// Nominal at t, then p_r = p_d + admittance offset (no filter step).
   void compose(double t_s);
@@ -106,6 +108,7 @@ class ContactController final : public InteractionController {
   bool identifying_ = false;
   std::optional<GainChoice> scheduled_;  // after endIdentification
   PivotConfig pivot_cfg_;                // as configured from the vehicle
+  bool contact_observer_ = false;        // observer at contact_observer_gain
 };
 
 }  // namespace aerondt::contact_controller

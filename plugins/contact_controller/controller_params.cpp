@@ -85,7 +85,21 @@ ParamBindings<C> bindings(Mode mode) {
         .real("admittance_release_tau", &C::admittance_release_tau_s, 1.0, "s",
               "after disabling, the offset p_r - p_d decays with this time "
               "constant (0: drops at once)",
-              0.0, 30.0);
+              0.0, 30.0)
+        .vec3("contact_observer_gain", [](C& c) -> auto& { return c.contact_observer_gain; },
+              Eigen::Vector3d::Constant(25.0), "1/s",
+              "not in the paper (0: observer_gain throughout): the force observer's L from the "
+              "first press (push along the probe above pivot_engage_force) until the admittance "
+              "is off or the robust mode on. The probe mount and the vehicle ring at 7-15 rad/s; "
+              "the force feedback through 1/L = 0.13 s of lag pumps that mode, through 0.04 s "
+              "much less (8 x 200 envelope runs: 665 measured instead of 610, unsafe 2 instead "
+              "of 3). Free flight keeps L: a fast estimate fed back on a slow inner loop rang "
+              "it up",
+              0.0, 1e3)
+        .real("contact_lowpass_cutoff", &C::contact_lowpass_cutoff_radps, 60.0, "rad/s",
+              "not in the paper (0: lowpass_cutoff throughout): the observer's low-pass while "
+              "contact_observer_gain is on",
+              0.0, 1e4);
   }
   b.vec3("observer_gain", [](C& c) -> auto& { return c.observer.gain; },
          Eigen::Vector3d::Constant(7.5), "1/s",

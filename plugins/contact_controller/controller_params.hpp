@@ -21,6 +21,9 @@ enum class Mode { Admittance, PdBaseline };
 struct ControllerParams {
   Mode mode = Mode::Admittance;
   ObserverConfig observer;     ///< vehicle fields filled by setVehicle
+  /// L and wc while the admittance is on (0: observer's throughout)
+  Eigen::Vector3d contact_observer_gain = Eigen::Vector3d::Zero();
+  double contact_lowpass_cutoff_radps = 0.0;
   AdmittanceConfig admittance;
   PdConfig pd;
   ControllerRates rates;

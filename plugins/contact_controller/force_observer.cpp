@@ -24,6 +24,14 @@ void ForceObserver::configure(const ObserverConfig& cfg) {
   reset();
 }
 
+void ForceObserver::setBandwidth(const Eigen::Vector3d& gain, double cutoff_radps) {
+  if (!gain.allFinite() || !(gain.minCoeff() > 0.0) || !(cutoff_radps > 0.0)) return;
+  cfg_.gain = gain;
+  cfg_.cutoff_radps = cutoff_radps;
+  for (int i = 0; i < 3; ++i) alpha_(i) = std::exp(-cfg_.gain(i) * cfg_.dt_s);
+  beta_ = std::exp(-cfg_.cutoff_radps * cfg_.dt_s);
+}
+
 void ForceObserver::reset() {
   observer_.setZero();
   filtered_.setZero();

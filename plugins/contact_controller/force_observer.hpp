@@ -36,6 +36,9 @@ class ForceObserver {
   ForceObserver() { configure(ObserverConfig{}); }
   /// Not a hot method; precomputes the discrete factors.
   void configure(const ObserverConfig& cfg);
+  /// Changes L and wc on the fly (contact_observer_gain): the states are
+  /// kept, so the estimate does not jump.
+  void setBandwidth(const Eigen::Vector3d& gain, double cutoff_radps);
   /// Forgets the estimate (not the bias).
   void reset();
   /// Takes the external force as zero now: the filters restart at the bias,

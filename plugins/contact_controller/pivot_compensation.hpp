@@ -75,6 +75,8 @@ class PivotCompensator {
                                                    const Eigen::Vector3d& tip_body) const;
   [[nodiscard]] double engagement() const { return engagement_; }
 
+  [[nodiscard]] const PivotConfig& config() const { return cfg_; }
+
  private:
   PivotConfig cfg_;
   double hp_k_ = 0.0;      // high-pass step, from highpass_hz and dt_s

@@ -286,11 +286,17 @@ void ReleaseWatch::update(MissionContext& ctx) {
   if (c.trajectory_finished) return;  // nothing left of the swing
   ctx.controller().forgetForceEstimate();
   holdAtOdometry(ctx);
-  if (auto err = flyBackoff(ctx, t, standoff_m_, false)) {
+  // Out to the target's standoff, the corridor the approach came in on: the
+  // swing carried the body sideways (0.14 m for 25 deg), and straight out
+  // along the normal from there passed the rods beside the duct face 0.18 m
+  // off (campaign seed 4032: the cage on rod_right at 10 N). The cage is a
+  // sphere about the body: the yaw back to facing cannot touch anything.
+  const Pose goal = standoffPose(t, standoff_m_, ctx.vehicle(), ctx.telemetry().pose.yaw_rad());
+  if (auto err = flyTo(ctx, goal.position, goal.yaw_rad(), MoveLimits{})) {
     ctx.event("warning", "back-off after the release: " + *err);
     return;
   }
-  ctx.event("released", "probe free during the back-off: straight out along the normal from here");
+  ctx.event("released", "probe free during the back-off: straight out to the target's standoff from here");
 }
 
 void ForceTrim::start(MissionContext& ctx, double force_n, double gain_mps_per_ns,

@@ -148,6 +148,22 @@ class Detach final : public StepBase {
     return flyTo(ctx, goal.position, goal.yaw_rad(), MoveLimits{});
   }
 
+  /// Halted (a fault, a stop): the twist is the way off the surface, so it
+  /// is not cut short. Holding where it was left the vehicle at the wall
+  /// with the probe on it (an oscillation fault 1.3 s into the unload: the
+  /// hood attached again in the hold and the landing in place dragged it
+  /// down the wall into the duct's edge, the cage at 18 N; campaign seed
+  /// 3117). The twist flies on, watched by the runtime's safe stop (straight
+  /// out once the probe is free, the release ladder if it stays held); a
+  /// return to the standoff already under way flies on as well.
+  void halt(MissionContext& ctx) override {
+    const bool near =
+        target() && tipDistance(*target(), tipFromPose(ctx.telemetry().pose, ctx.vehicle())) <
+                        ReleaseWatch::kArm_m;
+    if (returning_ || (near && !ctx.controller().state().trajectory_finished)) return;
+    StepBase::halt(ctx);
+  }
+
   [[nodiscard]] std::string timeoutReason() const override {
     return released_ ? "stuck: released but not back at the standoff in time"
                      : "stuck: the probe did not release";
