@@ -357,6 +357,36 @@ TEST(BuiltinSteps, MoveForwardHaltedBeforeContactBacksOffStraight) {
   EXPECT_LT(max_side, 0.01);
 }
 
+// A Detach halted in its twist (an oscillation fault 1.3 s in, a stop) flies
+// the twist on and then out to the standoff: holding where it was left the
+// probe on the wall, and the landing in place dragged it down the wall
+// (campaign seed 3117: the cage on the duct's edge at 18 N).
+TEST(BuiltinSteps, DetachHaltedInItsTwistStillLeavesTheSurface) {
+  for (const bool halted : {false, true}) {
+    SCOPED_TRACE(halted ? "halted 1 s in" : "not halted");
+    Rig rig(outDir(halted ? "detach_halted" : "detach_free"));
+    rig.rt->setCurrentTarget(&rig.target);
+    ASSERT_EQ(rig.run("Approach").state, StepState::Success);
+    ASSERT_EQ(rig.run("PrepareContact").state, StepState::Success);
+    ASSERT_EQ(rig.run("MoveForward").state, StepState::Success);
+    // The probe tip's distance in front of the target's plane.
+    const auto tipOff = [&rig] {
+      const Pose& pose = rig.rt->telemetry().pose;
+      const Eigen::Vector3d tip = pose.position + pose.orientation * rig.rt->vehicle().probe_tip_body;
+      return rig.target.normal.normalized().dot(tip - rig.target.position);
+    };
+    ASSERT_LT(tipOff(), 0.02);  // on the wall
+    auto step = rig.reg.create<MissionStep>("Detach", ParamSet{});
+    const double t0 = rig.rt->now_s();
+    const StepResult r =
+        rig.rt->run(*step, 120.0, [&] { return halted && rig.rt->now_s() - t0 > 1.0; });
+    EXPECT_EQ(r.state, halted ? StepState::Failure : StepState::Success) << r.status.reason();
+    // Off the wall at the standoff (0.5 m) either way; the old halt held the
+    // tip within centimetres of it.
+    EXPECT_GT(tipOff(), 0.4);
+  }
+}
+
 TEST(BuiltinSteps, ExcessiveForceBacksOff) {
   Rig rig(outDir("force"));
   rig.rt->setCurrentTarget(&rig.target);

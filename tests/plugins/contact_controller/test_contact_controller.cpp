@@ -281,6 +281,42 @@ TEST(ContactController, AdmittanceShiftsReferenceByForceOverStiffness) {
   EXPECT_FALSE(b->state().admittance_enabled);
 }
 
+// contact_observer_gain: the observer's 1/L = 0.04 s from the first press
+// on, the free-flight 0.13 s before it, with the admittance off, in robust
+// mode and with the pivot compensation (which it rang up).
+TEST(ContactController, ContactObserverFromTheFirstPressOnly) {
+  // 90 % rise of the push along the probe (+x) after a 2 N step.
+  const auto rise = [](bool admittance, bool robust, double pivot, double contact_gain = 25.0) {
+    ParamSet p;
+    p.set("pivot_compensation", pivot);
+    p.set("contact_observer_gain", Eigen::Vector3d::Constant(contact_gain));
+    auto c = make("admittance", p);
+    VehicleInfo v = vehicle();
+    v.probe_tip_body = Eigen::Vector3d(0.27, 0, 0);
+    c->setVehicle(v);
+    const Eigen::Vector3d p0(0, 0, 1);
+    c->hold(refAt(p0));
+    c->enableAdmittance(admittance);
+    if (robust) c->setRobustMode(true);
+    Telemetry tel = at(p0);
+    tel.imu_specific_force_body = Eigen::Vector3d(-2.0 / 2.3, 0, kGravity);  // the wall pushes back
+    for (int k = 1; k <= 200; ++k) {
+      tel.t_s = k * 0.01;
+      c->updateEstimator(tel);
+      if (-c->state().force_estimate_world.x() > 0.9 * 2.0) return k * 0.01;
+    }
+    return 2.0;
+  };
+  const double fast = rise(true, false, 0.0);
+  // The cascade 1/L, 1/wc: 0.36 s at 7.5/s, 31.4 rad/s; 0.11 s at 25/s,
+  // 60 rad/s, reached once the push passes 0.5 N (~0.05 s in).
+  EXPECT_LT(fast, 0.2);
+  EXPECT_GT(rise(false, false, 0.0), 0.3);
+  EXPECT_GT(rise(true, true, 0.0), 0.3);
+  EXPECT_GT(rise(true, false, 1.0), 0.3);
+  EXPECT_GT(rise(true, false, 0.0, 0.0), 0.3);  // 0: the paper's observer throughout
+}
+
 TEST(ContactController, TipTrackingMovesTheBodyReferenceByWhatTheTiltMovesTheTip) {
   const Eigen::Vector3d p0(0, 0, 1);
   Telemetry tel = at(p0);

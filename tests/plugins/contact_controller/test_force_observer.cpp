@@ -49,6 +49,29 @@ TEST(ForceObserver, FirstOrderWithTimeConstantOneOverL) {
   }
 }
 
+// contact_observer_gain: the bandwidth changes on the fly, the states stay.
+TEST(ForceObserver, SetBandwidthKeepsTheEstimateAndTakesTheNewTimeConstant) {
+  ForceObserver obs;
+  obs.configure(config(1e6));
+  const Eigen::Vector3d F(2.0, 0.0, 0.0);
+  const Telemetry tel = staticTelemetry(Eigen::Quaterniond::Identity(),
+                                        Eigen::Vector3d(0, 0, kMass * kGravity), F);
+  const double dt = 0.01;
+  for (int k = 0; k < 10; ++k) obs.update(tel);
+  const double e0 = F.x() - obs.estimate().x();
+  ASSERT_NEAR(e0, F.x() * std::exp(-7.5 * 10 * dt), 1e-9);
+  obs.setBandwidth(Eigen::Vector3d::Constant(25.0), 1e6);
+  EXPECT_NEAR(F.x() - obs.estimate().x(), e0, 1e-12);  // no jump
+  for (int k = 1; k <= 10; ++k) {
+    obs.update(tel);
+    ASSERT_NEAR(F.x() - obs.estimate().x(), e0 * std::exp(-25.0 * k * dt), 1e-9) << k;
+  }
+  // Nonsense is ignored (the bandwidth stays).
+  obs.setBandwidth(Eigen::Vector3d::Zero(), 60.0);
+  obs.setBandwidth(Eigen::Vector3d::Constant(25.0), std::nan(""));
+  EXPECT_EQ(obs.config().gain, Eigen::Vector3d::Constant(25.0));
+}
+
 TEST(ForceObserver, LowPassCascadeMatchesContinuousModelAndConverges) {
   ForceObserver obs;
   obs.configure(config());
