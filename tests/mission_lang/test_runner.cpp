@@ -136,6 +136,20 @@ TEST_F(RunnerTest, ForEachTargetMeasuresAndOrdersNearest) {
   EXPECT_TRUE(o.report.complete);
 }
 
+// A thickness taken before a later step failed (a supervisor fault in
+// Detach, campaign seed 3117) is not lost from the report: the row is
+// measured, and says what failed after it.
+TEST_F(RunnerTest, AMeasurementBeforeALaterFailureStaysMeasured) {
+  const auto o = run(std::string(kThreeTargets) + R"(
+  <ForEachTarget on_failure="skip"><TestMeasure thickness_mm="3.1"/><TestStep outcome="fail" duration_s="0.1"/></ForEachTarget>)");
+  ASSERT_EQ(o.report.rows.size(), 3u);
+  for (const auto& r : o.report.rows) {
+    EXPECT_EQ(r.status, TargetStatus::Measured) << r.target_id;
+    EXPECT_DOUBLE_EQ(r.thickness_mm, 3.1);
+    EXPECT_EQ(r.reason.rfind("measured; then ", 0), 0u) << r.reason;
+  }
+}
+
 TEST_F(RunnerTest, OptimizedOrderVisitsEveryTargetOnce) {
   const auto o = run(std::string(kThreeTargets) + R"(
   <ForEachTarget order="optimized"><TestMeasure/></ForEachTarget>)");

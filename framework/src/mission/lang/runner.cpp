@@ -457,8 +457,12 @@ struct MissionRunner::Impl {
         w.status = TargetStatus::Failed;
         w.reason = "the procedure succeeded without a measurement";
       } else {
-        w.status = !stop && isUnreachableFailure(r) ? TargetStatus::Unreachable : TargetStatus::Failed;
-        w.reason = r.reason;
+        // A thickness taken before a later step failed (a fault in Detach)
+        // is a measurement: the row keeps it as such, with what went wrong.
+        w.status = s.measured ? TargetStatus::Measured
+                   : !stop && isUnreachableFailure(r) ? TargetStatus::Unreachable
+                                                      : TargetStatus::Failed;
+        w.reason = s.measured ? "measured; then " + r.reason : r.reason;
         if (n.on_failure == FailurePolicy::Abort && !stop && !abort) {
           abort = true;
           abort_reason = fmt::format("survey aborted after target {} failed "
