@@ -23,6 +23,10 @@ void ContactController::setVehicle(const VehicleInfo& info) {
   const Eigen::Vector3d bias = observer_.bias();
   observer_.configure(oc);
   observer_.setBias(bias);
+  const Eigen::Vector3d report_bias = report_.bias();
+  report_.configure(oc);
+  report_.setBias(report_bias);
+  contact_observer_ = false;
   pd_ = params_.pd;
   selectGains();
   tip_body_ = info.probe_tip_body.allFinite() ? info.probe_tip_body : Eigen::Vector3d::Zero();
@@ -72,10 +76,14 @@ void ContactController::enableAdmittance(bool on) {
   compose(t_ref_s_);
 }
 
-void ContactController::beginBiasEstimation() { observer_.beginBias(); }
+void ContactController::beginBiasEstimation() {
+  observer_.beginBias();
+  report_.beginBias();
+}
 
 void ContactController::endBiasEstimation() {
   observer_.endBias();
+  report_.endBias();
   // The bias now takes out of the force feedback what the integral was
   // compensating (the observer's offset under force feedback): keeping both
   // would count it twice. Bumpless: -(f - b)/m replaces -f/m + b/m. Where
@@ -92,8 +100,8 @@ void ContactController::endBiasEstimation() {
   } else {
     integral_.setZero();
   }
-  state_.force_bias_world = observer_.bias();
-  state_.force_estimate_world = observer_.estimate();
+  state_.force_bias_world = report_.bias();
+  state_.force_estimate_world = report_.estimate();
 }
 
 void ContactController::setContactObserver(bool on) {
@@ -196,7 +204,8 @@ void ContactController::recordTilt(const Telemetry& tel, const Setpoint& sp) {
 
 void ContactController::forgetForceEstimate() {
   observer_.forget();
-  state_.force_estimate_world = observer_.estimate();
+  report_.forget();
+  state_.force_estimate_world = report_.estimate();
 }
 
 void ContactController::initFromTelemetry(const Telemetry& tel) {
@@ -213,11 +222,12 @@ void ContactController::initFromTelemetry(const Telemetry& tel) {
 void ContactController::updateEstimator(const Telemetry& tel) {
   initFromTelemetry(tel);
   observer_.update(tel);
+  report_.update(tel);
   if (tel.pose.orientation.coeffs().allFinite() && tel.pose.orientation.norm() > 0.5) {
     attitude_ = tel.pose.orientation.normalized().toRotationMatrix();
   }
-  state_.force_estimate_world = observer_.estimate();
-  state_.force_bias_world = observer_.bias();
+  state_.force_estimate_world = report_.estimate();
+  state_.force_bias_world = report_.bias();
   // The contact observer from the first press on (the probe pushing along
   // its axis): the approach before it keeps the free-flight observer.
   const double tn = tip_body_.norm();

@@ -66,7 +66,12 @@ class ContactController final : public InteractionController {
   [[nodiscard]] double stiffnessAlong(const Eigen::Vector3d& dir_world) const override;
 
   [[nodiscard]] const ControllerParams& params() const { return params_; }
+  /// The observer the controller feeds back and the admittance follows (at
+  /// contact_observer_gain in contact); state().force_estimate_world is the
+  /// paper's observer at observer_gain throughout, which the steps, the
+  /// supervisor's detectors and the log read.
   [[nodiscard]] const ForceObserver& observer() const { return observer_; }
+  [[nodiscard]] const ForceObserver& reportObserver() const { return report_; }
   [[nodiscard]] double mass_kg() const { return mass_kg_; }
 
  private:
@@ -79,7 +84,8 @@ class ContactController final : public InteractionController {
   void compose(double t_s);
 
   ControllerParams params_;
-  ForceObserver observer_;
+  ForceObserver observer_;  // control: contact_observer_gain in contact
+  ForceObserver report_;    // the paper's, reported (state().force_estimate_world)
   AdmittanceFilter admittance_;
   PdConfig pd_;
   bool robust_ = false;  ///< setRobustMode: robust_kp / robust_kv instead of Table I

@@ -281,9 +281,10 @@ TEST(ContactController, AdmittanceShiftsReferenceByForceOverStiffness) {
   EXPECT_FALSE(b->state().admittance_enabled);
 }
 
-// contact_observer_gain: the observer's 1/L = 0.04 s from the first press
-// on, the free-flight 0.13 s before it, with the admittance off, in robust
-// mode and with the pivot compensation (which it rang up).
+// contact_observer_gain: the controller's observer at 1/L = 0.04 s from the
+// first press on, the free-flight 0.13 s before it, with the admittance off,
+// in robust mode and with the pivot compensation (which it rang up); the
+// reported estimate is the paper's throughout.
 TEST(ContactController, ContactObserverFromTheFirstPressOnly) {
   // 90 % rise of the push along the probe (+x) after a 2 N step.
   const auto rise = [](bool admittance, bool robust, double pivot, double contact_gain = 25.0) {
@@ -303,7 +304,7 @@ TEST(ContactController, ContactObserverFromTheFirstPressOnly) {
     for (int k = 1; k <= 200; ++k) {
       tel.t_s = k * 0.01;
       c->updateEstimator(tel);
-      if (-c->state().force_estimate_world.x() > 0.9 * 2.0) return k * 0.01;
+      if (-impl(*c).observer().estimate().x() > 0.9 * 2.0) return k * 0.01;
     }
     return 2.0;
   };
@@ -315,6 +316,20 @@ TEST(ContactController, ContactObserverFromTheFirstPressOnly) {
   EXPECT_GT(rise(true, true, 0.0), 0.3);
   EXPECT_GT(rise(true, false, 1.0), 0.3);
   EXPECT_GT(rise(true, false, 0.0, 0.0), 0.3);  // 0: the paper's observer throughout
+  // What the steps and the supervisor read: the paper's observer.
+  ParamSet p;
+  p.set("pivot_compensation", 0.0);
+  auto c = make("admittance", p);
+  VehicleInfo v = vehicle();
+  v.probe_tip_body = Eigen::Vector3d(0.27, 0, 0);
+  c->setVehicle(v);
+  c->hold(refAt(Eigen::Vector3d(0, 0, 1)));
+  c->enableAdmittance(true);
+  Telemetry tel = at(Eigen::Vector3d(0, 0, 1));
+  tel.imu_specific_force_body = Eigen::Vector3d(-2.0 / 2.3, 0, kGravity);
+  for (int k = 1; k <= 20; ++k) c->updateEstimator(tel);
+  EXPECT_EQ(c->state().force_estimate_world, impl(*c).reportObserver().estimate());
+  EXPECT_LT(-c->state().force_estimate_world.x(), -impl(*c).observer().estimate().x() - 0.3);
 }
 
 TEST(ContactController, TipTrackingMovesTheBodyReferenceByWhatTheTiltMovesTheTip) {

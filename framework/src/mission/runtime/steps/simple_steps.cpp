@@ -120,9 +120,13 @@ class Land final : public StepBase {
   std::optional<std::string> onStart(MissionContext& ctx) override {
     ctx.controller().enableAdmittance(false);
     const ReferenceState& nom = ctx.controller().state().nominal;
-    // The cage bottom touches the ground when the body is one cage radius above it.
+    // The cage bottom touches the ground when the body is one cage radius
+    // above it; the descent aims kBelowGroundM below that, so it ends on the
+    // ground: aiming at the touching height, "arrived" within 5 cm of it
+    // counted as landed while the vehicle still hovered there, and the
+    // disarm after it dropped the vehicle (a sortie landing: 61 N).
     goal_ = nom.position;
-    goal_.z() = params().real("ground_z_m") + ctx.vehicle().cage_radius_m;
+    goal_.z() = params().real("ground_z_m") + ctx.vehicle().cage_radius_m - kBelowGroundM;
     slow_since_.reset();
     return flyTo(ctx, goal_, nom.yaw_rad, {params().real("descent_mps"), 0.25});
   }
@@ -148,6 +152,7 @@ class Land final : public StepBase {
     return StepResult::success();
   }
   [[nodiscard]] std::string timeoutReason() const override { return "land_timeout"; }
+  static constexpr double kBelowGroundM = 0.1;
   Eigen::Vector3d goal_ = Eigen::Vector3d::Zero();
   std::optional<double> slow_since_;
 };
