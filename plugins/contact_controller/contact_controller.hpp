@@ -11,6 +11,13 @@
 // against the simulated probe mount (250 N/m) that loop rings at ~0.4 Hz and
 // its linearization has a pole pair at +0.02 +- 15i (see the closed-loop test).
 //
+// From the first press on (admittance on, the push along the probe above
+// pivot_engage_force) the observer the controller feeds back runs at
+// contact_observer_gain (1/L 0.04 s instead of 0.13 s: less lag for the
+// mount's 7-15 rad/s ring to be pumped through); state() reports the
+// paper's observer throughout (reportObserver), which the steps and the
+// supervisor read.
+//
 // In contact (admittance on, probe pressing) the pivot compensation
 // (pivot_compensation.hpp) adds the collective lift a body pinned at its
 // probe tip needs for the turn the inner loop intends.
