@@ -230,11 +230,14 @@ void ContactController::updateEstimator(const Telemetry& tel) {
   state_.force_bias_world = report_.bias();
   // The contact observer from the first press on (the probe pushing along
   // its axis): the approach before it keeps the free-flight observer.
-  const double tn = tip_body_.norm();
-  if (state_.admittance_enabled && !contact_observer_ && tn > 0.0 &&
-      -observer_.estimate().dot(attitude_ * (tip_body_ / tn)) > params_.pivot.engage_force_n) {
+  if (state_.admittance_enabled && !contact_observer_ && push() > params_.pivot.engage_force_n) {
     setContactObserver(true);
   }
+}
+
+double ContactController::push() const {
+  const double tn = tip_body_.norm();
+  return tn > 0.0 ? -observer_.estimate().dot(attitude_ * (tip_body_ / tn)) : 0.0;
 }
 
 void ContactController::updateReference(double t_s) {
@@ -323,10 +326,7 @@ Setpoint ContactController::computeSetpoint(const Telemetry& tel) {
   }
   Eigen::Vector3d i_acc = integral_;
   if (state_.admittance_enabled) {
-    const double tn = tip_body_.norm();
-    const double push =
-        tn > 0.0 ? -observer_.estimate().dot(attitude_ * (tip_body_ / tn)) : 0.0;
-    i_acc += pivot_.update(attitude_, tel.twist.angular_body, last_thrust_cmd_, tip_body_, push,
+    i_acc += pivot_.update(attitude_, tel.twist.angular_body, last_thrust_cmd_, tip_body_, push(),
                            tel.pose.position);
   } else {
     pivot_.reset();

@@ -83,9 +83,11 @@ class ContactController final : public InteractionController {
 
  private:
   void initFromTelemetry(const Telemetry& tel);
-  void selectGains();
+  void selectGains();  ///< pd_'s Kp/Kv: Table I (or the schedule's), or the robust fallback
   /// The observer's contact bandwidth (contact_observer_gain) on or off.
-  void setContactObserver(bool on);  ///< pd_'s Kp/Kv: Table I (or the schedule's), or the robust fallback
+  void setContactObserver(bool on);
+  /// The control observer's force along the probe axis (> 0: pressing), N.
+  [[nodiscard]] double push() const;
   void recordTilt(const Telemetry& tel, const Setpoint& sp);
   /// Nominal at t, then p_r = p_d + admittance offset (no filter step).
   void compose(double t_s);

@@ -92,9 +92,10 @@ ParamBindings<C> bindings(Mode mode) {
               "first press (push along the probe above pivot_engage_force) until the admittance "
               "is off or the robust mode on. The probe mount and the vehicle ring at 7-15 rad/s; "
               "the force feedback through 1/L = 0.13 s of lag pumps that mode, through 0.04 s "
-              "much less (8 x 200 envelope runs: 665 measured instead of 610, unsafe 2 instead "
-              "of 3). Free flight keeps L: a fast estimate fed back on a slow inner loop rang "
-              "it up",
+              "much less (8 x 200 envelope runs: 700 fully measured instead of 610, unsafe 1 "
+              "instead of 3). Free flight keeps L: a fast estimate fed back on a slow inner "
+              "loop rang it up. The controller feeds it back; the steps and the supervisor "
+              "read the paper's observer",
               0.0, 1e3)
         .real("contact_lowpass_cutoff", &C::contact_lowpass_cutoff_radps, 60.0, "rad/s",
               "not in the paper (0: lowpass_cutoff throughout): the observer's low-pass while "

@@ -19,17 +19,20 @@ Eigen::Vector3d rotorForceBody(double c_f, const std::array<double, 4>& w,
 
 void ForceObserver::configure(const ObserverConfig& cfg) {
   cfg_ = cfg;
+  discretize();
+  reset();
+}
+
+void ForceObserver::discretize() {
   for (int i = 0; i < 3; ++i) alpha_(i) = std::exp(-cfg_.gain(i) * cfg_.dt_s);
   beta_ = std::exp(-cfg_.cutoff_radps * cfg_.dt_s);
-  reset();
 }
 
 void ForceObserver::setBandwidth(const Eigen::Vector3d& gain, double cutoff_radps) {
   if (!gain.allFinite() || !(gain.minCoeff() > 0.0) || !(cutoff_radps > 0.0)) return;
   cfg_.gain = gain;
   cfg_.cutoff_radps = cutoff_radps;
-  for (int i = 0; i < 3; ++i) alpha_(i) = std::exp(-cfg_.gain(i) * cfg_.dt_s);
-  beta_ = std::exp(-cfg_.cutoff_radps * cfg_.dt_s);
+  discretize();
 }
 
 void ForceObserver::reset() {

@@ -65,6 +65,7 @@ class ForceObserver {
   [[nodiscard]] const Eigen::Vector3d& thrustWorld() const { return thrust_world_; }
 
  private:
+  void discretize();  ///< alpha_, beta_ from cfg_ (gain, cutoff, dt)
   ObserverConfig cfg_;
   Eigen::Vector3d alpha_ = Eigen::Vector3d::Zero();  // e^{-L dt}
   double beta_ = 0.0;                                 // e^{-wc dt}
