@@ -220,7 +220,6 @@ TEST(SupervisorHeldProbe, PullAwayWithoutReleaseTrips) {
   HeldProbeDetector d(v);
   Hover h(v);
   onWall(h, v);
-  h.s.state = InspectionState::MoveForward;  // backing off after no_contact
   const auto held = [&](Hover& x) {
     x.tel.pose.position.x() = 2 - v.probe_tip_body.x();
     x.s.p_nominal = x.tel.pose.position + Eigen::Vector3d(-0.3, 0, 0);
@@ -230,6 +229,27 @@ TEST(SupervisorHeldProbe, PullAwayWithoutReleaseTrips) {
   h.s.state = InspectionState::Measure;
   EXPECT_EQ(ticksUntilTrip(d, h, 800, held), -1);
   h.s.state = InspectionState::SafeStop;
+  const int n = ticksUntilTrip(d, h, 800, held);
+  EXPECT_NEAR(n * kDt, HeldProbeDetector::kSustainS, 2 * kDt);
+}
+
+// A contact step's own back-off (MoveForward's no_contact, Measure's
+// failure) wants no contact any more: a hood holding the probe there is
+// judged like in a safe stop (plant campaign seed 17: 9 N of pull for 20 s,
+// unseen, then the cage swung into the pipe when it let go).
+TEST(SupervisorHeldProbe, JudgedInAContactStepsOwnBackOff) {
+  const VehicleInfo v = vehicle();
+  HeldProbeDetector d(v);
+  Hover h(v);
+  onWall(h, v);
+  const auto held = [&](Hover& x) {
+    x.tel.pose.position.x() = 2 - v.probe_tip_body.x();
+    x.s.p_nominal = x.tel.pose.position + Eigen::Vector3d(-0.3, 0, 0);
+    x.s.force_est_world = Eigen::Vector3d(3.0, 0, 0);
+  };
+  h.s.state = InspectionState::MoveForward;
+  EXPECT_EQ(ticksUntilTrip(d, h, 800, held), -1);
+  h.s.backing_off = true;
   const int n = ticksUntilTrip(d, h, 800, held);
   EXPECT_NEAR(n * kDt, HeldProbeDetector::kSustainS, 2 * kDt);
 }

@@ -165,6 +165,8 @@ struct VehicleRuntime::Impl {
   bool robust_mode = false;                   ///< the controller flies its robust fallback (latched by the supervisor)
   bool transit_gains = false;                 ///< in transit (Approach, Hover, ReturnHome, Land, Idle)
   bool disarmed = false;                      ///< landed by a safe ending, motors off
+  bool probe_held = false;                    ///< the release ladder did not free the probe
+  bool backing_off = false;                   ///< the step flies its own back-off
   Status mission_stop;                        ///< not ok: the mission must end (no more steps)
   Status record_error;                        ///< not ok: a log could not be written
   double force_limit_n = 8.0;
@@ -474,6 +476,7 @@ StepResult VehicleRuntime::run(MissionStep& step, double timeout_s,
   I.writeEvent("step", name + (succeeded ? " succeeded" : " failed: " + reason), extra.dump());
   if (out.state == StepState::Failure) I.writeEvent("failure", reason, extra.dump());
   I.state = InspectionState::Idle;
+  I.backing_off = false;
   I.state_name = "Idle";
   flushLogs();
   return out;
@@ -607,6 +610,7 @@ void VehicleRuntime::safeStop() {
   }
   detail::holdHere(*this);
   I.state = InspectionState::Idle;
+  I.backing_off = false;
   I.state_name = "Idle";
   flushLogs();
 }
@@ -624,6 +628,7 @@ void VehicleRuntime::superviseTick(double t) {
   s.p_nominal = c.nominal.position;
   s.nominal_yaw_rad = c.nominal.yaw_rad;
   s.state = I.state;
+  s.backing_off = I.backing_off;
   s.force_limit_n = I.force_limit_n;
   if (const Target* tg = I.supervisedTarget()) {
     s.has_target = true;
@@ -741,9 +746,17 @@ void VehicleRuntime::respond(const supervisor::Fault& f) {
     const supervisor::ReleaseOutcome rel = supervisor::releaseProbe(*this, t, tick, worse);
     I.sup->setReleasing(false);
     done = rel.reason;
-    if (!rel.freed && I.mission_stop.ok()) {
-      I.mission_stop = Status::aborted("supervisor: " + f.text() + "; " + rel.reason);
+    if (!rel.freed) {
+      I.probe_held = true;
+      if (I.mission_stop.ok()) I.mission_stop = Status::aborted("supervisor: " + f.text() + "; " + rel.reason);
     }
+  } else if (I.probe_held) {
+    // No landing or flight home on a probe the hood still holds: the land
+    // detector took the vehicle hanging from it for a touchdown and the
+    // motors went off 4.4 m up (plant campaign, seed 11: 1064 N on the
+    // floor). It hovers relieved where it hangs, for the operator.
+    detail::holdAtOdometry(*this);
+    done = "holding relieved: the probe is still held (no landing on a held probe)";
   } else if (r.first == Rung::Land) {
     done = supervisor::landInPlace(*this, tick, [] { return false; }, &I.disarmed);
   } else {
@@ -825,7 +838,9 @@ void VehicleRuntime::event(const std::string& kind, const std::string& message) 
 
 void VehicleRuntime::eventUnguarded(const std::string& kind, const std::string& message) {
   Impl& I = *impl_;
+  if (kind == "backoff") I.backing_off = true;
   if (kind == "state") {
+    I.backing_off = false;
     I.state = inspectionStateFromName(message);
     I.state_name = message;
     // Transit on the robust gains (if the controller flies them: stable down

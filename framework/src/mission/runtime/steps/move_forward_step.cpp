@@ -26,6 +26,9 @@ namespace aerondt::mission::detail {
 
 namespace {
 
+/// Travel allowed past the goal's depth before no_contact (m).
+constexpr double kTravelMarginM = 0.05;
+
 class MoveForward final : public StepBase {
  public:
   explicit MoveForward(const ParamSet& p) : StepBase("MoveForward", p, true) {}
@@ -131,7 +134,12 @@ class MoveForward final : public StepBase {
     }
     const double travel =
         start_tip_dist_ - tipDistance(t, tipFromPose(ctx.telemetry().pose, ctx.vehicle()));
-    if (!contact_ && travel > params().real("max_travel_m")) {
+    // Never short of the goal itself: a surface sensed farther than the plan
+    // (the target refined 0.285 m deeper) was touched 1 cm past 0.8 m of
+    // travel, after no_contact had turned the vehicle back (plant seed 17).
+    const double max_travel =
+        std::max(params().real("max_travel_m"), start_tip_dist_ + depth_ + kTravelMarginM);
+    if (!contact_ && travel > max_travel) {
       return fail(ctx, "no_contact: no contact within " + std::to_string(travel) + " m travel",
                   false);
     }
@@ -245,7 +253,7 @@ std::vector<ParamDecl> moveForwardParams() {
       ParamDecl::real("slow_distance_m", 0.05, "m", "probe distance from the surface where the slow move starts", 0.0, 1.0),
       ParamDecl::real("speed_mps", 0.03, "m/s", "speed limit of the slow move through contact", 0.005, 0.5),
       ParamDecl::real("max_acc_mps2", 0.1, "m/s^2", "acceleration limit of the move", 0.01, 1.0),
-      ParamDecl::real("max_travel_m", 0.8, "m", "no_contact when the probe travels further than this", 0.05, 5.0),
+      ParamDecl::real("max_travel_m", 0.8, "m", "no_contact when the probe travels further than this (or than the surface's distance plus the goal's depth plus 5 cm, if that is more)", 0.05, 5.0),
       ParamDecl::real("lost_threshold_n", 0.3, "N", "after contact: contact_lost below this force", 0.0, 20.0),
       ParamDecl::real("lost_debounce_s", 0.3, "s", "... for this long", 0.0, 5.0),
       ParamDecl::real("lost_travel_m", 0.02, "m", "... with the probe this far beyond the contact point", 0.0, 0.5),

@@ -6,7 +6,8 @@
 // held tip is 10 cm behind it. That is a magnetic hood that did not let
 // go: pulling on it for long tears the probe off or yanks the vehicle when it
 // snaps. Not judged while contact is wanted (PrepareContact, MoveForward,
-// Measure).
+// Measure), but judged in those steps' own back-offs (campaign plant seed 17:
+// MoveForward's no-contact back-off pulled 9 N on a hood for 20 s, unseen).
 #pragma once
 
 #include "fault.hpp"
@@ -45,7 +46,7 @@ class HeldProbeDetector {
   }
 
   [[nodiscard]] std::optional<Fault> update(const Sample& s) {
-    if (!s.has_target || contactWanted(s.state)) {
+    if (!s.has_target || contactWanted(s)) {
       since_ = -1.0;
       return std::nullopt;
     }

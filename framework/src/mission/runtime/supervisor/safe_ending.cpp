@@ -51,6 +51,7 @@ std::string landInPlace(MissionContext& ctx, const std::function<void()>& advanc
   double z = ctx.telemetry().pose.position.z();
   double vz = ctx.telemetry().twist.linear_world.z();
   double t_prev = ctx.now_s();
+  bool touched = false;
   while (ctx.now_s() - t0 < kLandS && !give_up()) {
     advance();
     const double dt = std::max(0.0, ctx.now_s() - t_prev);
@@ -64,9 +65,18 @@ std::string landInPlace(MissionContext& ctx, const std::function<void()>& advanc
       continue;
     }
     if (!stop.on) stop = Stop{true, z, ref_z};
-    if (stop.ref_z - ref_z > kTouchdownGapM) break;  // the reference went on down
+    if (stop.ref_z - ref_z > kTouchdownGapM) {  // the reference went on down
+      touched = true;
+      break;
+    }
   }
   holdAtOdometry(ctx);  // do not keep pushing into what it landed on
+  if (!touched) {
+    // Never motors off in the air: a descent that found no ground in kLandS
+    // (or was given up) holds where it is.
+    return fmt::format("no touchdown within {:.0f} s: holding at z = {:.2f} m", ctx.now_s() - t0,
+                       ctx.telemetry().pose.position.z());
+  }
   std::string landed = fmt::format("landed in place at z = {:.2f} m", ctx.telemetry().pose.position.z());
   // Motors off, as an autopilot's land detector does: thrusting on the
   // ground tips a caged vehicle over.

@@ -25,6 +25,7 @@ struct Sample {
   Eigen::Vector3d p_nominal = Eigen::Vector3d::Zero();         ///< p_d (trajectory)
   double nominal_yaw_rad = 0.0;
   InspectionState state = InspectionState::Idle;
+  bool backing_off = false;             ///< the step flies its own back-off (a "backoff" event)
   bool has_target = false;              ///< target_position/normal valid
   Eigen::Vector3d target_position = Eigen::Vector3d::Zero();
   Eigen::Vector3d target_normal = Eigen::Vector3d::UnitX();    ///< unit, outward
@@ -41,6 +42,12 @@ struct Sample {
 [[nodiscard]] inline bool contactWanted(InspectionState s) {
   return s == InspectionState::PrepareContact || s == InspectionState::MoveForward ||
          s == InspectionState::Measure;
+}
+
+/// True where the probe is meant to press: a contact phase, not its step's
+/// own back-off after a failure.
+[[nodiscard]] inline bool contactWanted(const Sample& s) {
+  return contactWanted(s.state) && !s.backing_off;
 }
 
 }  // namespace aerondt::mission::supervisor
