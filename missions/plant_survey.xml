@@ -13,14 +13,13 @@
        and the survey continues after the swap with
          aerondt run missions/plant_survey.xml --resume out/plant_survey -->
   <Platform component="sim" world="plant" vehicle_overrides="battery_hover_minutes=30"/>
-  <!-- The demo flies the nominal Elios 3 as the controller was tuned to it:
-       Table I with the pivot compensation, no identification
-       (identify="false") and the whole Prepare Contact bias out of the PD
-       (vertical_bias_feedforward="false"). On the scheduled robust gains the
-       probe seats lower on the 200 mm pipe and the cage touches it at p200_a
-       (seed 5); with the vertical bias kept, Table I rings on touching p200_a
-       (seed 5) and in p200_d's Detach (seed 4): open problems of issue 17. -->
-  <Controller component="admittance" identify="false" vertical_bias_feedforward="false"/>
+  <!-- The default controller: it identifies the vehicle it flies at the
+       mission's start and schedules its gains from it. On the
+       nominal Elios 3 (seeds 1-10) it measures 220 of 220 targets (Table I
+       without identification: 219); over missions/campaigns/robustness.xml
+       Table I measured 7 of 440 (seeds 1-20), ending every run at its first
+       supervisor fault (README, Robustness). -->
+  <Controller component="admittance"/>
   <NdtSensor component="ut_multi_echo"/>
   <!-- 10 cm voxels: the scan (200k points from 7 poses, each over a +-60 deg
        band) has about 2.6k rays per steradian a pose, 2 cm between rays per

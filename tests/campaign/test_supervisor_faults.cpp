@@ -235,17 +235,20 @@ TEST(SupervisorFault, WallNearerThanItsTargetIsPressedAtTheDesiredForce) {
 // met the wall at 15-26 N, 0.1 s after the force limit tripped. Now the
 // tilt while pressing trips the detector, the probe is unloaded at once
 // (admittance off, the contact force no longer cancelled, the hold point
-// out along the normal), the back-off is straight and the mission ends
-// safe: exit 3, no cage contact by truth.
+// out along the normal), the back-off is straight, safe by truth (no cage
+// contact). The vehicle then holds steady, so the target is failed and the
+// survey goes on (a runaway is a fault of that contact, not of the vehicle):
+// exit 1, the one target failed.
 TEST(SupervisorFault, RunawayAboutTheProbeIsUnloadedBeforeTheCageMeetsTheWall) {
   const fs::path data = kSource + "/tests/campaign/data/runaway_about_the_probe";
   const fs::path out = freshDir("fault_runaway_about_the_probe");
   const auto o = runAerondt({"run", (data / "mission.xml").string(), "--seed", "43", "--quiet",
                              "--no-plots", "--out", out.string()},
                             out.string() + ".log");
-  EXPECT_EQ(o.exit_code, 3) << slurp(out.string() + ".log");
+  EXPECT_EQ(o.exit_code, 1) << slurp(out.string() + ".log");
   const std::string events = slurp(out / "events.jsonl");
   EXPECT_NE(events.find("\"message\":\"contact_runaway: tilt"), std::string::npos) << out;
+  EXPECT_NE(events.find("target failed, the survey goes on (contact fault 1 of 2)"), std::string::npos) << out;
   const aerondt::mission::TruthSafety s = aerondt::mission::judgeTruthSafety(out.string());
   ASSERT_TRUE(s.ok) << s.reason;
   EXPECT_FALSE(s.unsafe()) << s.violations.front();

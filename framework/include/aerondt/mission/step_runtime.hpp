@@ -30,6 +30,9 @@ class StepRuntime {
   [[nodiscard]] virtual bool simulated() const = 0;
   /// Not ok once the safety supervisor ended the mission (VehicleRuntime::missionStop).
   [[nodiscard]] virtual Status missionStop() const { return {}; }
+  /// True once a contact fault failed the current target and the survey goes
+  /// on (VehicleRuntime::targetFaulted): no further attempt at it.
+  [[nodiscard]] virtual bool targetFaulted() const { return false; }
   /// Not ok once a log could not be written.
   [[nodiscard]] virtual Status recordError() const { return {}; }
   /// The mission's MaxForce, for the supervisor.
@@ -59,6 +62,7 @@ class VehicleRuntimeAdapter final : public StepRuntime {
   void flushLogs() override { rt_.flushLogs(); }
   [[nodiscard]] bool simulated() const override { return rt_.vehicle().simulated; }
   [[nodiscard]] Status missionStop() const override { return rt_.missionStop(); }
+  [[nodiscard]] bool targetFaulted() const override { return rt_.targetFaulted(); }
   [[nodiscard]] Status recordError() const override { return rt_.recordError(); }
   void setForceLimit(double force_n) override { rt_.setForceLimit(force_n); }
   Status serviceBreak(double pause_s) override { return rt_.serviceBreak(pause_s); }

@@ -123,6 +123,10 @@ class VehicleRuntime : public MissionContext {
   /// on a planned path, or landed) and run() refuses every further step with
   /// this status (Aborted; Internal for a software fault).
   [[nodiscard]] Status missionStop() const;
+  /// True once a fault of the contact itself (an oscillation or a runaway
+  /// at the surface) has failed the current target and the survey goes on:
+  /// the target is not tried again.
+  [[nodiscard]] bool targetFaulted() const;
   /// Not ok once a log could not be written (full disk): the first failure.
   /// That log stopped, the others and the flight went on.
   [[nodiscard]] Status recordError() const;
@@ -165,6 +169,8 @@ class VehicleRuntime : public MissionContext {
   void advance();
   void superviseTick(double t_s);
   void respond(const supervisor::Fault& f);
+  /// A contact fault the survey may go on after (see the definition).
+  bool surveyGoesOn(const supervisor::Fault& f);
   void unloadProbe();
   void resetHome();
   struct Impl;

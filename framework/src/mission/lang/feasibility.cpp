@@ -102,13 +102,41 @@ std::string clearancePhrase(double d) {
   return d >= 0.0 ? fmt::format("{:.3f} m from", d) : fmt::format("{:.3f} m into", -d);
 }
 
+/// `t` moved along its normal onto the map's surface: the first occupied
+/// voxel on the normal through it, within `err` either side. A target list
+/// 10 cm off the scanned pipe put the pressed contact pose's cage inside the
+/// pipe's front voxels, past the own-surface band: a quarter of the plant's
+/// targets over the envelope were refused, though PrepareContact senses the
+/// surface and moves the target onto it. Unchanged within `band` (the map's
+/// own misfit) or with no such voxel.
+Target onMapSurface(const octomap::OcTree& tree, const Target& t, double err, double band) {
+  if (!(err > 0.0)) return t;
+  const double res = tree.getResolution();
+  const Vector3d n = t.normal.normalized();
+  const Vector3d o = t.position + (err + res) * n;
+  octomap::point3d hit;
+  if (!tree.castRay(octomap::point3d(float(o.x()), float(o.y()), float(o.z())),
+                    octomap::point3d(float(-n.x()), float(-n.y()), float(-n.z())), hit, true,
+                    2.0 * (err + res))) {
+    return t;
+  }
+  // The voxel's face toward the ray: half its extent along the normal.
+  const double face = 0.5 * res * n.cwiseAbs().sum();
+  const double along = n.dot(Vector3d(hit.x(), hit.y(), hit.z()) - t.position) + face;
+  if (std::abs(along) <= band || std::abs(along) > err) return t;
+  Target m = t;
+  m.position += along * n;
+  return m;
+}
+
 }  // namespace
 
-Status checkFeasible(const WorldMap& map, const Target& t, const VehicleInfo& v,
+Status checkFeasible(const WorldMap& map, const Target& planned, const VehicleInfo& v,
                      const ContactManeuver& mv, const FeasibilityOptions& o) {
   if (!map.octree) return {};
   const octomap::OcTree& tree = *map.octree;
   const double res = tree.getResolution();
+  const Target t = onMapSurface(tree, planned, o.target_error_m, 0.5 * kSqrt3 * res + o.surface_band_m);
   const double r = v.cage_radius_m;
   const double step = std::min(0.02, 0.5 * res);
   const SurfaceModel model(t);

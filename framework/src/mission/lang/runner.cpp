@@ -433,7 +433,7 @@ struct MissionRunner::Impl {
       for (int a = 1; a <= n.attempts; ++a) {
         w.attempts = a;
         r = execSequence(n, c);
-        if (r.ok || stop || abort) break;
+        if (r.ok || stop || abort || rt.targetFaulted()) break;
         if (a < n.attempts) {
           rt.context().event("retry", fmt::format("target {} attempt {} failed: {}", t.id, a, r.reason));
         }

@@ -244,6 +244,14 @@ std::optional<std::string> flyBackoff(MissionContext& ctx, const Target& t, doub
     shape.standoff_m = standoff_m;
     return flyDetach(ctx, t, shape, limits);
   }
+  // Straight out: the probe is not held (it slid, never touched, or lost
+  // the surface). The admittance would go on seeking the force it lost,
+  // its reference back toward the surface, and the estimate's compensation
+  // would push as if the surface still pushed back: the lunge that put the
+  // cage on a 200 mm pipe after the probe slid over its crest (plant
+  // campaign seed 3, 19 N). The admittance's offset is released smoothly.
+  ctx.controller().enableAdmittance(false);
+  ctx.controller().forgetForceEstimate();
   const ReferenceState& nom = ctx.controller().state().nominal;
   const Eigen::Vector3d tip = tipFromPose(Pose::fromYaw(nom.position, nom.yaw_rad), ctx.vehicle());
   const double dist = tipDistance(t, tip);

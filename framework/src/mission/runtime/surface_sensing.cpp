@@ -17,8 +17,9 @@ void SurfaceSensing::reset() {
   frames_ = 0;
 }
 
-void SurfaceSensing::add(const RangeFrame& frame, const Pose& pose, double max_range_m) {
+void SurfaceSensing::add(const RangeFrame& frame, const Pose& pose, double max_range_m, int group) {
   if (frame.t_s < 0.0 || frame.t_s == last_t_s_ || frame.zones <= 0) return;
+  group = std::clamp(group, 0, kGroups - 1);
   if (!pose.position.allFinite() || !pose.orientation.coeffs().allFinite()) return;
   last_t_s_ = frame.t_s;
   ++frames_;
@@ -31,14 +32,14 @@ void SurfaceSensing::add(const RangeFrame& frame, const Pose& pose, double max_r
     if (!std::isfinite(r) || r <= 0.0 || r > max_range_m) continue;
     const Eigen::Vector3d d = frame.direction_body[k];
     if (!d.allFinite() || !(d.norm() > 0.5)) continue;
-    points_.push_back({i, sensor_ + q * (d.normalized() * r)});
+    points_.push_back({i + group * RangeFrame::kMaxZones, sensor_ + q * (d.normalized() * r)});
   }
 }
 
 std::vector<Eigen::Vector3d> SurfaceSensing::zoneMeans(const Eigen::Vector3d& expected, double radius_m) const {
   // Zone means of the returns near the target (noise averaged over frames).
-  std::array<Eigen::Vector3d, RangeFrame::kMaxZones> sum;
-  std::array<int, RangeFrame::kMaxZones> count{};
+  std::array<Eigen::Vector3d, kGroups * RangeFrame::kMaxZones> sum;
+  std::array<int, kGroups * RangeFrame::kMaxZones> count{};
   sum.fill(Eigen::Vector3d::Zero());
   for (const auto& r : points_) {
     if ((r.p - expected).norm() > radius_m) continue;
@@ -46,7 +47,7 @@ std::vector<Eigen::Vector3d> SurfaceSensing::zoneMeans(const Eigen::Vector3d& ex
     ++count[static_cast<std::size_t>(r.zone)];
   }
   std::vector<Eigen::Vector3d> means;
-  for (int z = 0; z < RangeFrame::kMaxZones; ++z) {
+  for (int z = 0; z < kGroups * RangeFrame::kMaxZones; ++z) {
     const auto k = static_cast<std::size_t>(z);
     if (count[k] > 0) means.push_back(sum[k] / count[k]);
   }

@@ -45,7 +45,11 @@ class SurfaceSensing {
   /// Adds a frame's returns once (frames are recognised by their time).
   /// `pose`: the odometry when the frame is read; points farther than
   /// `max_range_m` from the sensor are ignored.
-  void add(const RangeFrame& frame, const Pose& pose, double max_range_m);
+  /// `group` (0 to kGroups - 1) keeps frames taken from another pose apart:
+  /// a zone's returns are averaged within a group only (a vertical sweep
+  /// across a pipe would otherwise average points round its face).
+  void add(const RangeFrame& frame, const Pose& pose, double max_range_m, int group = 0);
+  static constexpr int kGroups = 3;
   /// The plane through the returns within `radius_m` of `expected` (the
   /// planned target: returns from behind or beside the structure are not it).
   [[nodiscard]] SurfaceFit fit(const Eigen::Vector3d& expected, double radius_m) const;

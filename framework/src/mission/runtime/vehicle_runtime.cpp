@@ -88,6 +88,11 @@ constexpr double kStepRate_hz = 50.0;
 /// pinned probe (supervisor/contact_runaway_detector.hpp): the vehicle is
 /// pushed clear of the surface within it.
 constexpr double kRunawayUnload_s = 0.5;
+/// Contact faults (oscillation or runaway at the surface) a flight goes on
+/// after; the next one ends the mission.
+constexpr int kContactFaultsPerFlight = 2;
+/// Hold after such a fault's back-off that must pass without a fault.
+constexpr double kSteadyHoldS = 2.0;
 /// ... and where it holds: far enough out that the position loop asks for a
 /// brisk move away (kp 6: 3 m/s^2). At 0.25 m (1.5 m/s^2) 3 of the 28
 /// runaways of 1200 envelope runs still met the wall with the cage, at 0.5 m
@@ -167,6 +172,8 @@ struct VehicleRuntime::Impl {
   bool disarmed = false;                      ///< landed by a safe ending, motors off
   bool probe_held = false;                    ///< the release ladder did not free the probe
   bool backing_off = false;                   ///< the step flies its own back-off
+  int contact_faults = 0;                     ///< contact faults the survey went on after
+  bool target_faulted = false;                ///< the current target ended in one
   Status mission_stop;                        ///< not ok: the mission must end (no more steps)
   Status record_error;                        ///< not ok: a log could not be written
   double force_limit_n = 8.0;
@@ -533,6 +540,7 @@ void VehicleRuntime::setCurrentTarget(const Target* t) {
     return;
   }
   I.last_target.reset();
+  I.target_faulted = false;
   I.target = *t;
   I.target->normal.normalize();
   ++I.target_index;
@@ -699,7 +707,14 @@ void VehicleRuntime::advance() {
     // Rung 1: abort the step; the back-off and the rest follow its halt.
     I.result = StepResult::failure(Status::aborted("supervisor: " + f.text()));
     I.halt_needed = true;
-    if (!I.in_step) I.in_step = f;
+    if (!I.in_step) {
+      I.in_step = f;
+      const Target* tg = I.supervisedTarget();
+      I.in_step->at_surface =
+          tg && (supervisor::contactWanted(I.state) || I.state == InspectionState::Detach) &&
+          detail::tipDistance(*tg, detail::tipFromPose(I.platform->telemetry().pose, I.info)) <
+              detail::ReleaseWatch::kArm_m;
+    }
     event("supervisor", f.text() + " -> abort the step");
     return;
   }
@@ -732,7 +747,7 @@ void VehicleRuntime::unloadProbe() {
 void VehicleRuntime::respond(const supervisor::Fault& f) {
   Impl& I = *impl_;
   using supervisor::Rung;
-  const supervisor::Response r = supervisor::responseFor(f.detector);
+  supervisor::Response r = supervisor::responseFor(f.detector);
   I.acting = true;
   const auto tick = [this] { advance(); };
   // A worse fault while a response is flown cuts it short: then land.
@@ -759,6 +774,10 @@ void VehicleRuntime::respond(const supervisor::Fault& f) {
     done = "holding relieved: the probe is still held (no landing on a held probe)";
   } else if (r.first == Rung::Land) {
     done = supervisor::landInPlace(*this, tick, [] { return false; }, &I.disarmed);
+  } else if (surveyGoesOn(f)) {
+    r.ends_mission = false;
+    done = fmt::format("steady after the back-off: target failed, the survey goes on (contact fault {} of {})",
+                       I.contact_faults, kContactFaultsPerFlight);
   } else {
     detail::holdHere(*this);
     if (r.ends_mission) {
@@ -781,6 +800,42 @@ void VehicleRuntime::respond(const supervisor::Fault& f) {
   I.sup->reset();
   I.acting = false;
 }
+
+bool VehicleRuntime::surveyGoesOn(const supervisor::Fault& f) {
+  // A fault of the contact itself (the coupled vehicle and probe ringing, or
+  // turning about the pinned tip) that the back-off has ended: the vehicle
+  // flies free again, so the survey goes on at the next target instead of
+  // ending at the first difficult surface (the plant over the envelope: 12
+  // of 20 runs ended there). Only when the vehicle then holds steady, and up
+  // to kContactFaultsPerFlight times; the oscillation's robust gains come off
+  // again (the schedule's gains are the ones contact is flown on) and the
+  // detectors start afresh.
+  Impl& I = *impl_;
+  const bool contact = f.detector == supervisor::Detector::Oscillation ||
+                       f.detector == supervisor::Detector::ContactRunaway;
+  if (!contact || !f.at_surface || I.contact_faults >= kContactFaultsPerFlight) return false;
+  // A tracking error seen on the way out is the unload's and the back-off's
+  // own (the hold point 0.5 m out); any other fault pending from it is not.
+  if (I.fault && I.fault->detector == supervisor::Detector::Tracking) I.fault.reset();
+  I.controller->enableAdmittance(false);  // PrepareContact turns it on again at the next target
+  detail::holdAtOdometry(*this);
+  I.sup->reset();
+  const double t0 = I.now();
+  while (I.now() - t0 < kSteadyHoldS) {
+    advance();
+    if (I.fault) {  // not steady: the table's ending
+      event("supervisor", "not steady after the back-off (" + I.fault->text() + "): the mission ends");
+      return false;
+    }
+  }
+  ++I.contact_faults;
+  I.target_faulted = true;
+  if (I.robust_mode) I.robust_mode = !I.controller->setRobustMode(false);
+  I.sup->reset();
+  return true;
+}
+
+bool VehicleRuntime::targetFaulted() const { return impl_->target_faulted; }
 
 Status VehicleRuntime::missionStop() const { return impl_->mission_stop; }
 Status VehicleRuntime::recordError() const { return impl_->record_error; }

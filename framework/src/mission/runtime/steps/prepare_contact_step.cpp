@@ -33,13 +33,14 @@ class PrepareContact final : public StepBase {
   explicit PrepareContact(const ParamSet& p) : StepBase("PrepareContact", p, false) {}
 
  private:
-  enum class Phase { Settle, Bias, Realign };
+  enum class Phase { Settle, Bias, Sweep, Realign };
 
   std::optional<std::string> onStart(MissionContext& ctx) override {
     phase_ = Phase::Settle;
     phase_t0_ = ctx.now_s();
     sensing_.reset();
     sensed_ = false;
+    sweep_ = Sweep{};
     holdHere(ctx);
     return std::nullopt;
   }
@@ -77,18 +78,26 @@ class PrepareContact final : public StepBase {
         if (canSense(ctx)) {
           sensed_ = true;
           if (auto why = refine(ctx)) return fail(ctx, *why);
+          if (sweep_.wanted) {
+            startSweep(ctx);
+            enter(ctx, Phase::Sweep);
+            break;
+          }
           if (realign_) {
             enter(ctx, Phase::Realign);  // the bias is taken again at the new pose
             break;
           }
         }
-        ctx.controller().enableAdmittance(true);
-        {
-          const Eigen::Vector3d b = ctx.controller().state().force_bias_world;
-          ctx.event("bias", "force bias " + std::to_string(b.x()) + " " + std::to_string(b.y()) +
-                                " " + std::to_string(b.z()) + " N");
+        return ready(ctx);
+      case Phase::Sweep:
+        if (!sweepTick(ctx)) break;
+        // Every stop sensed: fit again with the rows the sweep added.
+        if (auto why = refineCylinder(ctx)) return fail(ctx, *why);
+        if (realign_) {
+          enter(ctx, Phase::Realign);
+          break;
         }
-        return StepResult::success();
+        return ready(ctx);
       case Phase::Realign:
         if (!ctx.controller().state().trajectory_finished) break;
         realign_ = false;
@@ -102,7 +111,16 @@ class PrepareContact final : public StepBase {
   /// the probe cannot meet it.
   std::optional<std::string> refine(MissionContext& ctx) {
     const Target& t = *target();
-    if (t.surface == SurfaceType::Cylinder) return refineCylinder(ctx);
+    // A cylinder whose sag over the sensed footprint (r^2 / 2R) is within a
+    // plane fit's roughness is a plane there: the storage tank (R 4 m, sag
+    // 1.5 cm) gave the pipe fit an axis 0.64 m off, so its target was kept
+    // 22 cm behind the real wall and the probe met it at speed (plant
+    // campaign seed 18).
+    const double footprint = params().real("sense_radius_m");
+    if (t.surface == SurfaceType::Cylinder &&
+        footprint * footprint / (2.0 * t.radius_m) > params().real("max_surface_rms_m")) {
+      return refineCylinder(ctx);
+    }
     const SurfaceFit f = sensing_.fit(t.position, params().real("sense_radius_m"));
     if (!f.valid || f.rms_m > params().real("max_surface_rms_m")) {
       ctx.event("surface", fmt::format("no surface fit near target {} ({}; {} returns in {} frames, rms {:.4f} m): the target is kept as planned",
@@ -192,12 +210,22 @@ class PrepareContact final : public StepBase {
                                        f.shift.norm(), t.id, params().real("max_correction_m")));
       return std::nullopt;
     }
+    // Not seen across: only the depth is known (fitCylinder kept the rest).
+    // One row of the range sensor's zones on a thin pipe (4x4 zones, 11 deg
+    // apart, over a 200 mm pipe from 0.5 m) fixes its depth only, and the
+    // probe seated up to 5 cm off the crest slid round the pipe until the
+    // cage met it (plant campaign, 4 of 4 unsafe runs): a sweep across the
+    // pipe puts other rows on it first (startSweep).
+    if (!f.across_observed && !sweep_.done && params().real("sweep_m") > 0.0 &&
+        t.radius_m <= params().real("sweep_max_radius_m")) {
+      sweep_.wanted = true;
+      return std::nullopt;
+    }
     if (f.shift.norm() < params().real("min_correction_m")) {
       ctx.event("surface", fmt::format("pipe sensed near target {}: {:+.3f} m along the normal, {:.3f} m across (within the sensing accuracy: the target is kept)",
                                        t.id, along, across));
       return std::nullopt;
     }
-    // Not seen across: only the depth is known (fitCylinder kept the rest).
     const auto moved = [&f](Target x) {
       x.position += f.shift;
       return x;
@@ -221,8 +249,74 @@ class PrepareContact final : public StepBase {
     return std::nullopt;
   }
 
+  /// The bias taken, the admittance on: ready for MoveForward.
+  StepResult ready(MissionContext& ctx) {
+    ctx.controller().enableAdmittance(true);
+    const Eigen::Vector3d b = ctx.controller().state().force_bias_world;
+    ctx.event("bias", "force bias " + std::to_string(b.x()) + " " + std::to_string(b.y()) + " " +
+                          std::to_string(b.z()) + " N");
+    return StepResult::success();
+  }
+
+  /// Across a pipe seen by one row of zones: stops at +sweep_m and -sweep_m
+  /// along axis x normal (vertical for a horizontal pipe faced level), each
+  /// sensed as its own group, then back to the start.
+  struct Sweep {
+    bool wanted = false;
+    bool done = false;
+    int stop = 0;  ///< 1, 2: the stops; 3: back at the start
+    bool moving = false;
+    double t0 = 0.0;
+    Eigen::Vector3d start = Eigen::Vector3d::Zero();
+    Eigen::Vector3d dir = Eigen::Vector3d::UnitZ();
+    double yaw = 0.0;
+  };
+
+  void startSweep(MissionContext& ctx) {
+    const Target& t = *target();
+    Eigen::Vector3d d = t.axis.normalized().cross(t.normal.normalized());
+    sweep_.wanted = false;
+    sweep_.done = true;
+    sweep_.stop = 0;
+    sweep_.start = ctx.controller().state().nominal.position;
+    sweep_.yaw = ctx.controller().state().nominal.yaw_rad;
+    sweep_.dir = d.norm() > 1e-6 ? Eigen::Vector3d(d.normalized()) : Eigen::Vector3d::UnitZ();
+    ctx.event("surface", fmt::format("pipe of target {} seen by one row of zones: sweeping {:.2f} m either side across it", t.id, params().real("sweep_m")));
+    nextStop(ctx);
+  }
+
+  void nextStop(MissionContext& ctx) {
+    ++sweep_.stop;
+    const double a = params().real("sweep_m");
+    const double off = sweep_.stop == 1 ? a : (sweep_.stop == 2 ? -a : 0.0);
+    sweep_.moving = true;
+    if (flyTo(ctx, sweep_.start + off * sweep_.dir, sweep_.yaw, {params().real("realign_speed_mps"), 0.25})) {
+      sweep_.stop = 3;  // cannot move: fit what there is
+    }
+  }
+
+  /// True once the sweep is back at its start.
+  bool sweepTick(MissionContext& ctx) {
+    if (sweep_.moving) {
+      if (!ctx.controller().state().trajectory_finished) return false;
+      sweep_.moving = false;
+      sweep_.t0 = ctx.now_s();
+      if (sweep_.stop >= 3) return true;
+    }
+    const double in_stop = ctx.now_s() - sweep_.t0;
+    if (in_stop < kSweepSettleS) return false;
+    sensing_.add(ctx.telemetry().range, ctx.telemetry().pose, ctx.vehicle().range_max_m, sweep_.stop);
+    if (in_stop < kSweepSettleS + kSweepSenseS) return false;
+    nextStop(ctx);
+    return false;
+  }
+
+  static constexpr double kSweepSettleS = 0.3;
+  static constexpr double kSweepSenseS = 0.4;
+
   Phase phase_ = Phase::Settle;
   double phase_t0_ = 0.0;
+  Sweep sweep_;
   SurfaceSensing sensing_;
   bool sensed_ = false;
   bool realign_ = false;
@@ -243,6 +337,8 @@ std::vector<ParamDecl> prepareContactParams() {
       ParamDecl::real("max_correction_m", 0.3, "m", "a sensed surface farther than this along the normal is not the target's: the target is kept", 0.0, 2.0),
       ParamDecl::real("max_correction_deg", 35.0, "deg", "... or with a normal this far off", 0.0, 90.0),
       ParamDecl::real("max_misalignment_deg", 10.0, "deg", "refused (misaligned) when the probe, level but for the pressing pitch, would meet the sensed surface more than this off square (and more than planned): the probe's gimbal aligns within ~10 deg", 0.0, 90.0),
+      ParamDecl::real("sweep_m", 0.06, "m", "a pipe that only one row of the range sensor's zones sees (its position across unknown) is sensed again from this far either side across it, then fitted with all the rows (0: no sweep, the depth only)", 0.0, 0.3),
+      ParamDecl::real("sweep_max_radius_m", 0.15, "m", "... on pipes up to this radius (on a thicker pipe 5 cm across is under 20 deg round its face, where the probe holds)", 0.0, 5.0),
       ParamDecl::real("realign_tol_m", 0.02, "m", "re-align when the standoff for the sensed surface is farther than this", 0.0, 1.0),
       ParamDecl::real("realign_tol_deg", 2.0, "deg", "... or its heading differs by more than this", 0.0, 90.0),
       ParamDecl::real("realign_speed_mps", 0.2, "m/s", "speed limit of the re-alignment move", 0.02, 1.0),

@@ -24,6 +24,7 @@ struct Fault {
   Detector detector = Detector::Software;
   std::string reason;  ///< "roll/pitch rate envelope 1.9 rad/s > 1.5 rad/s"
   double t_s = 0.0;
+  bool at_surface = false;  ///< seen in a contact step (or Detach) with the probe tip at the surface
   [[nodiscard]] std::string text() const { return std::string(toString(detector)) + ": " + reason; }
 };
 
