@@ -355,6 +355,10 @@ TEST(BuiltinSteps, MoveForwardHaltedBeforeContactBacksOffStraight) {
   }
   EXPECT_LT(max_yaw_dev, 0.02);
   EXPECT_LT(max_side, 0.01);
+  // Straight out with the admittance off: on, it would seek the force it
+  // never found, its reference back toward the surface (the lunge of a probe
+  // slid over a pipe's crest, plant campaign seed 3).
+  EXPECT_FALSE(rig.ctrl->state().admittance_enabled);
 }
 
 // A Detach halted in its twist (an oscillation fault 1.3 s in, a stop) flies

@@ -175,5 +175,33 @@ TEST(SurfaceSensing, OneRowOnAPipeFixesItsDepthOnly) {
   EXPECT_NEAR(fit.shift.z(), 0.0, 1e-9);
 }
 
+// The same thin pipe 4 cm higher than believed, swept as PrepareContact
+// does when one row sees it: frames from the sensor 6 cm up and 6 cm down
+// too, each stop its own group (a zone's returns from different heights lie
+// round the pipe's face, their mean inside it). Two rows now meet the pipe:
+// its height is fixed as well as its depth.
+TEST(SurfaceSensing, ASweepAcrossAThinPipeFixesItsHeight) {
+  std::mt19937 rng(5);
+  const Eigen::Vector3d truth(0.6, 0.0, 0.09);
+  const Eigen::Vector3d believed(0.7, 0.0, 0.05);
+  SurfaceSensing s;
+  int k = 0;
+  for (int group = 0; group < SurfaceSensing::kGroups; ++group) {
+    const double z = group == 0 ? 0.0 : (group == 1 ? 0.06 : -0.06);
+    Pose at;
+    at.position = Eigen::Vector3d(0, 0, z);
+    for (int i = 0; i < 20; ++i, ++k) {
+      RangeFrame f = frameOnPipe(truth - at.position, 0.1, 0.005, rng);
+      f.t_s = k / 30.0;
+      s.add(f, at, 4.0, group);
+    }
+  }
+  const CylinderFit fit = s.fitCylinder(believed - Eigen::Vector3d(0.1, 0, 0), believed, Eigen::Vector3d::UnitY(), 0.1, 0.35);
+  ASSERT_TRUE(fit.valid) << fit.why;
+  EXPECT_TRUE(fit.across_observed);
+  EXPECT_NEAR(fit.shift.x(), -0.10, 0.01);
+  EXPECT_NEAR(fit.shift.z(), 0.04, 0.01);
+}
+
 }  // namespace
 }  // namespace aerondt::mission::detail

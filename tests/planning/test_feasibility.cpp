@@ -78,6 +78,31 @@ TEST(Feasibility, FlatWallClearsAndTheMarginIsTheCompressedGeometry) {
       << deep.reason();
 }
 
+// A target list 10 cm off the mapped wall (a map error within the
+// envelope's 0.15 m, which PrepareContact senses and absorbs): behind the
+// wall's face, its pressed contact pose would put the cage 0.1 m into the
+// wall's front voxels, beyond the own-surface band. It is checked where the
+// map has the surface, so it clears as the flat wall does; with
+// target_error_m 0 (as the target says) it is refused on the wall's voxels.
+// Off the wall by more than target_error_m it is refused as before.
+TEST(Feasibility, ATargetOffTheMappedSurfaceIsCheckedOnTheMap) {
+  const WorldMap m = room([](const Vector3d&) { return Cell::Free; });
+  Target behind = wallTarget();
+  behind.position.x() += 0.10;
+  EXPECT_TRUE(check(m, behind).ok()) << check(m, behind).reason();
+  Target in_front = wallTarget();
+  in_front.position.x() -= 0.10;
+  EXPECT_TRUE(check(m, in_front).ok()) << check(m, in_front).reason();
+  FeasibilityOptions as_given;
+  as_given.target_error_m = 0.0;
+  const Status s = check(m, behind, {}, as_given);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.reason().find("occupied space"), std::string::npos) << s.reason();
+  Target deep = wallTarget();
+  deep.position.x() += 0.18;
+  EXPECT_FALSE(check(m, deep).ok());
+}
+
 TEST(Feasibility, PipeAlongTheWallJustAboveTheSeatPutsTheCageOnIt) {
   // A 0.2 m pipe along y against the wall (axis x = 2.9). The compressed
   // cage centre is at (2.76, 1.5): 0.25 m below the axis it is
