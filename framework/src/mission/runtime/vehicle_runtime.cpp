@@ -174,6 +174,12 @@ struct VehicleRuntime::Impl {
   bool backing_off = false;                   ///< the step flies its own back-off
   int contact_faults = 0;                     ///< contact faults the survey went on after
   bool target_faulted = false;                ///< the current target ended in one
+  /// Between steps: no phase, no step back-off.
+  void toIdle() {
+    state = InspectionState::Idle;
+    state_name = "Idle";
+    backing_off = false;
+  }
   Status mission_stop;                        ///< not ok: the mission must end (no more steps)
   Status record_error;                        ///< not ok: a log could not be written
   double force_limit_n = 8.0;
@@ -482,9 +488,7 @@ StepResult VehicleRuntime::run(MissionStep& step, double timeout_s,
   if (!reason.empty()) extra["reason"] = reason;
   I.writeEvent("step", name + (succeeded ? " succeeded" : " failed: " + reason), extra.dump());
   if (out.state == StepState::Failure) I.writeEvent("failure", reason, extra.dump());
-  I.state = InspectionState::Idle;
-  I.backing_off = false;
-  I.state_name = "Idle";
+  I.toIdle();
   flushLogs();
   return out;
 }
@@ -617,9 +621,7 @@ void VehicleRuntime::safeStop() {
     release.update(*this);
   }
   detail::holdHere(*this);
-  I.state = InspectionState::Idle;
-  I.backing_off = false;
-  I.state_name = "Idle";
+  I.toIdle();
   flushLogs();
 }
 

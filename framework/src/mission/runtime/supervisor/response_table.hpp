@@ -12,15 +12,19 @@
 //
 // | fault                          | response (rungs)                                 | the mission          |
 // |--------------------------------|--------------------------------------------------|----------------------|
-// | Oscillation (growing/unstable) | robust gains on, abort step, back off, hold, land | ends, exit 3         |
+// | Oscillation (growing/unstable) | robust gains on, abort step, back off, hold, land | ends, exit 3 (*)     |
 // | Collision (cage strike)        | abort step, back off, hold, return home planned  | ends, exit 3         |
 // | Overforce (sustained)          | abort step, back off with the release verified   | target failed, goes on |
 // | Telemetry (frozen/stale)       | land in place (no position to hold)              | ends, exit 3         |
 // | Tracking (runaway)             | abort step, hold; still there -> land            | ends, exit 3         |
 // | HeldProbe                      | release ladder; not freed -> hold, relieved      | target failed; not freed: ends, exit 3 |
 // | ContactLoss (measuring)        | abort step, back off with the twist              | target failed, goes on |
-// | ContactRunaway (pressing)      | unload at once, abort step, back off, hold, home | ends, exit 3         |
+// | ContactRunaway (pressing)      | unload at once, abort step, back off, hold, home | ends, exit 3 (*)     |
 // | Software (exception)           | abort step, back off, hold, return home planned  | ends, exit 4         |
+//
+// (*) Seen at the surface (Fault::at_surface) and steady for 2 s after the
+// back-off: the target failed, the survey goes on, up to twice a flight
+// (VehicleRuntime::surveyGoesOn); the ending is then not flown.
 //
 // Logging failures (full disk, failed write) are not flight faults: logging
 // stops with a warning, the controller never does (exit 4 at the end).
