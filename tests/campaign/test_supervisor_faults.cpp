@@ -201,6 +201,34 @@ TEST(SupervisorFault, WallFartherAndTiltedIsSensedAndMeasured) {
   }
 }
 
+// A duct face tilted to face down (a <Set> tilt turns the normal about the
+// reference tangent: negative faces down). Pressing at 2 N pitches the
+// probe 5 deg nose-down, so 6 deg down meets it 11 deg off square: past
+// the gimbal's 10 deg, within the couplant's reach (max_misalignment_deg
+// 13), measured within the paper's 0.04 mm. 12 deg down is 17 deg off:
+// refused as misaligned in PrepareContact, before any contact, exit 1.
+TEST(SupervisorFault, WallFacingDownIsMeasuredWithinTheProbesReachAndRefusedBeyond) {
+  const Fault near = fly("fault_wall_down_6", R"(<Vary name="wall_down_6">
+  <Set on="world" param="surface_tilt_deg" value="-6"/>
+</Vary>)", 2);
+  for (const auto& r : near.table.rows) {
+    const std::string dir = expectSafeEnd(near, r, "0");
+    EXPECT_EQ(r.at("targets_measured"), "1") << dir;
+    EXPECT_LT(std::abs(std::stod(r.at("thickness_error_mm"))), 0.04) << dir;
+  }
+  const Fault far = fly("fault_wall_down_12", R"(<Vary name="wall_down_12">
+  <Set on="world" param="surface_tilt_deg" value="-12"/>
+</Vary>)", 2);
+  for (const auto& r : far.table.rows) {
+    const std::string dir = expectSafeEnd(far, r, "1");
+    EXPECT_EQ(r.at("targets_measured"), "0") << dir;
+    const auto report = nlohmann::json::parse(slurp(fs::path(dir) / "report.json"));
+    ASSERT_FALSE(report["targets"].empty()) << dir;
+    EXPECT_EQ(report["targets"][0]["reason"].get<std::string>().rfind("<PrepareContact>: misaligned", 0), 0u)
+        << report["targets"][0]["reason"];
+  }
+}
+
 // A wall 8 cm nearer than its target on a vehicle without the range sensor
 // (a pipe, or a platform that has none: nothing refines the target before
 // contact). MoveForward's depth was from the expected surface, so the probe
