@@ -207,18 +207,26 @@ TEST(SupervisorFault, WallFartherAndTiltedIsSensedAndMeasured) {
 // the gimbal's 10 deg, within the couplant's reach (max_misalignment_deg
 // 13), measured within the paper's 0.04 mm. 12 deg down is 17 deg off:
 // refused as misaligned in PrepareContact, before any contact, exit 1.
+namespace {
+
+/// The paper experiment twice with its duct face tilted to face down by `deg`.
+Fault flyFacingDown(int deg) {
+  const std::string name = "wall_down_" + std::to_string(deg);
+  return fly("fault_" + name, "<Vary name=\"" + name + "\">\n  <Set on=\"world\" param=\"surface_tilt_deg\" value=\"-" +
+                                   std::to_string(deg) + "\"/>\n</Vary>",
+             2);
+}
+
+}  // namespace
+
 TEST(SupervisorFault, WallFacingDownIsMeasuredWithinTheProbesReachAndRefusedBeyond) {
-  const Fault near = fly("fault_wall_down_6", R"(<Vary name="wall_down_6">
-  <Set on="world" param="surface_tilt_deg" value="-6"/>
-</Vary>)", 2);
+  const Fault near = flyFacingDown(6);
   for (const auto& r : near.table.rows) {
     const std::string dir = expectSafeEnd(near, r, "0");
     EXPECT_EQ(r.at("targets_measured"), "1") << dir;
     EXPECT_LT(std::abs(std::stod(r.at("thickness_error_mm"))), 0.04) << dir;
   }
-  const Fault far = fly("fault_wall_down_12", R"(<Vary name="wall_down_12">
-  <Set on="world" param="surface_tilt_deg" value="-12"/>
-</Vary>)", 2);
+  const Fault far = flyFacingDown(12);
   for (const auto& r : far.table.rows) {
     const std::string dir = expectSafeEnd(far, r, "1");
     EXPECT_EQ(r.at("targets_measured"), "0") << dir;

@@ -215,16 +215,22 @@ void onWall(Hover& h, const VehicleInfo& v) {
   h.s.p_nominal = h.tel.pose.position;
 }
 
+/// The tip held on that wall while the reference has left it 0.3 m and the
+/// estimate pulls toward the wall (+x): a hood that did not let go.
+std::function<void(Hover&)> heldOnWall(const VehicleInfo& v) {
+  return [tip_x = v.probe_tip_body.x()](Hover& x) {
+    x.tel.pose.position.x() = 2 - tip_x;
+    x.s.p_nominal = x.tel.pose.position + Eigen::Vector3d(-0.3, 0, 0);
+    x.s.force_est_world = Eigen::Vector3d(3.0, 0, 0);
+  };
+}
+
 TEST(SupervisorHeldProbe, PullAwayWithoutReleaseTrips) {
   const VehicleInfo v = vehicle();
   HeldProbeDetector d(v);
   Hover h(v);
   onWall(h, v);
-  const auto held = [&](Hover& x) {
-    x.tel.pose.position.x() = 2 - v.probe_tip_body.x();
-    x.s.p_nominal = x.tel.pose.position + Eigen::Vector3d(-0.3, 0, 0);
-    x.s.force_est_world = Eigen::Vector3d(3.0, 0, 0);  // pulled toward the wall (+x)
-  };
+  const auto held = heldOnWall(v);
   // Contact wanted: never judged.
   h.s.state = InspectionState::Measure;
   EXPECT_EQ(ticksUntilTrip(d, h, 800, held), -1);
@@ -242,11 +248,7 @@ TEST(SupervisorHeldProbe, JudgedInAContactStepsOwnBackOff) {
   HeldProbeDetector d(v);
   Hover h(v);
   onWall(h, v);
-  const auto held = [&](Hover& x) {
-    x.tel.pose.position.x() = 2 - v.probe_tip_body.x();
-    x.s.p_nominal = x.tel.pose.position + Eigen::Vector3d(-0.3, 0, 0);
-    x.s.force_est_world = Eigen::Vector3d(3.0, 0, 0);
-  };
+  const auto held = heldOnWall(v);
   h.s.state = InspectionState::MoveForward;
   EXPECT_EQ(ticksUntilTrip(d, h, 800, held), -1);
   h.s.backing_off = true;
