@@ -9,6 +9,8 @@
 #include "aerondt/interfaces/ndt_sensor.hpp"
 #include "aerondt/interfaces/platform.hpp"
 
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -90,6 +92,8 @@ class FakePlatform final : public Platform {
   }
   bool ndt_contact_needed = true;  ///< readings only while pressing > 0.5 N
   double thickness_mm = 3.0;
+  /// When set, the reading at a time (nullopt: a lost A-scan) in place of thickness_mm.
+  std::function<std::optional<double>(double t_s)> reading_at;
 
   [[nodiscard]] VehicleInfo info() const override {
     VehicleInfo v;
@@ -121,7 +125,8 @@ class FakePlatform final : public Platform {
     RawNdtReading r;
     r.t_s = tel_.t_s;
     const double push = -ctrl_->state().force_estimate_world.x();
-    if (!ndt_contact_needed || push > 0.5) r.samples = {static_cast<float>(thickness_mm)};
+    const std::optional<double> th = reading_at ? reading_at(tel_.t_s) : thickness_mm;
+    if (th && (!ndt_contact_needed || push > 0.5)) r.samples = {static_cast<float>(*th)};
     return r;
   }
   [[nodiscard]] std::optional<GroundTruth> groundTruth() const override {

@@ -391,6 +391,61 @@ TEST(BuiltinSteps, DetachHaltedInItsTwistStillLeavesTheSurface) {
   }
 }
 
+// A turbulent contact drops single A-scans while the wall reads the same on
+// both sides (paper campaign seeds 1-200: 10 targets timed out in Measure, 6
+// of them with every reading 3.000 mm but none without a break for hold_s).
+// Measure bridges a dropout up to max_gap_s; a longer one, or a reading of
+// another thickness, starts the stable run again.
+TEST(BuiltinSteps, MeasureBridgesShortDropoutsAndRestartsAfterLongOnesOrAnotherWall) {
+  struct Case {
+    const char* what;
+    std::vector<std::pair<double, double>> lost;  ///< from Measure's start, s
+    double other_wall_from_s;                     ///< readings 3.1 mm from here
+    double max_gap_s;                             ///< < 0: the default
+    double min_s, max_s;                          ///< Measure's duration
+    int bridged;                                  ///< dropouts in the ndt_gaps event
+  };
+  // hold_s 3; the fake sensor is stable 3 readings (60 ms) after a dropout.
+  const std::vector<Case> cases = {
+      {"two 0.1 s dropouts, bridged", {{1.0, 1.1}, {2.0, 2.1}}, 1e9, -1.0, 3.0, 3.3, 2},
+      {"the same, strict (max_gap_s 0)", {{1.0, 1.1}, {2.0, 2.1}}, 1e9, 0.0, 5.1, 5.4, 0},
+      {"a 0.6 s dropout restarts", {{1.0, 1.6}}, 1e9, -1.0, 4.6, 4.9, 0},
+      {"another thickness restarts", {}, 1.5, -1.0, 4.5, 4.8, 0},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.what);
+    Rig rig(outDir("measure_gaps"));
+    rig.rt->setCurrentTarget(&rig.target);
+    ASSERT_EQ(rig.run("Approach").state, StepState::Success);
+    ASSERT_EQ(rig.run("PrepareContact").state, StepState::Success);
+    ASSERT_EQ(rig.run("MoveForward").state, StepState::Success);
+    const double t0 = rig.rt->now_s();
+    rig.plat->reading_at = [&c, t0](double t) -> std::optional<double> {
+      for (const auto& [a, b] : c.lost) {
+        if (t - t0 >= a && t - t0 < b) return std::nullopt;
+      }
+      return t - t0 >= c.other_wall_from_s ? 3.1 : 3.0;
+    };
+    ParamSet p;
+    p.set("hold_s", 3.0);
+    if (c.max_gap_s >= 0.0) p.set("max_gap_s", c.max_gap_s);
+    const StepResult r = rig.run("Measure", p);
+    ASSERT_EQ(r.state, StepState::Success) << r.status.reason();
+    const double took = rig.rt->now_s() - t0;
+    EXPECT_GE(took, c.min_s);
+    EXPECT_LE(took, c.max_s);
+    const double expected = c.other_wall_from_s < 1e9 ? 3.1 : 3.0;
+    EXPECT_NEAR(rig.rt->takeTargetSummary().thickness_mm, expected, 1e-6);
+    rig.rt->flushLogs();
+    int bridged = 0;
+    for (const std::string& l : readLines(rig.rt->config().out_dir + "/events.jsonl")) {
+      if (l.find("\"ndt_gaps\"") == std::string::npos) continue;
+      bridged = std::atoi(l.substr(l.find(" with ") + 6).c_str());
+    }
+    EXPECT_EQ(bridged, c.bridged);
+  }
+}
+
 TEST(BuiltinSteps, ExcessiveForceBacksOff) {
   Rig rig(outDir("force"));
   rig.rt->setCurrentTarget(&rig.target);

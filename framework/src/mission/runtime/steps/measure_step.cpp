@@ -1,7 +1,9 @@
 // Perform Measurement (paper state 5): dispense couplant, feed every raw
 // reading of the payload to the NdtSensor, and succeed once the readings have
-// been "good and stable" without a break for hold_s; the recorded thickness is
-// the median of that stable run. While measuring, the contact is watched: a
+// been "good and stable" for hold_s, with no break longer than max_gap_s (a
+// turbulent contact drops single readings while the wall reads the same on
+// both sides of the gap; the readings of the run must agree within
+// max_spread_mm); the recorded thickness is the median of that stable run. While measuring, the contact is watched: a
 // force along the normal below lost_threshold_n for lost_debounce_s is
 // contact_lost, above max_force_n is force_limit.
 #include "../slip_watch.hpp"
@@ -11,6 +13,8 @@
 #include "aerondt/interfaces/ndt_sensor.hpp"
 #include "aerondt/interfaces/platform.hpp"
 #include "aerondt/mission/builtin_steps.hpp"
+
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cstdint>
@@ -32,6 +36,9 @@ class Measure final : public StepBase {
     (void)ctx.platform().takeNdtReading();  // drop a reading taken before this contact
     stable_since_.reset();
     low_since_.reset();
+    gap_since_.reset();
+    gaps_ = 0;
+    gap_s_ = 0.0;
     contact_dist_ = 0.0;
     auto cp = ctx.blackboard().find(bb::kContactPoint);
     if (cp != ctx.blackboard().end() && std::holds_alternative<Eigen::Vector3d>(cp->second)) {
@@ -91,15 +98,33 @@ class Measure final : public StepBase {
       const NdtMeasurement m = ctx.ndtSensor()->process(*raw);
       publish(ctx, m);
       if (m.good_and_stable) {
-        if (!stable_since_) stable_since_ = ctx.now_s();
+        if (!stable_since_ || !agreesWithRun(m)) {
+          stable_since_ = ctx.now_s();
+          run_.clear();
+          gaps_ = 0;
+          gap_s_ = 0.0;
+        } else if (gap_since_) {
+          ++gaps_;
+          gap_s_ += ctx.now_s() - *gap_since_;
+        }
+        gap_since_.reset();
         run_.push_back(m);
       } else {
-        stable_since_.reset();
-        run_.clear();
+        if (!gap_since_) gap_since_ = ctx.now_s();
+        if (ctx.now_s() - *gap_since_ > params().real("max_gap_s")) {
+          stable_since_.reset();
+          run_.clear();
+        }
         last_reason_ = m.reason.empty() ? "not stable" : m.reason;
       }
     }
-    if (stable_since_ && ctx.now_s() - *stable_since_ >= params().real("hold_s") && !run_.empty()) {
+    if (stable_since_ && !gap_since_ && ctx.now_s() - *stable_since_ >= params().real("hold_s") &&
+        !run_.empty()) {
+      if (gaps_ > 0) {
+        ctx.event("ndt_gaps", fmt::format("stable run of {:.2f} s with {} dropout(s), {:.2f} s in all (each at most max_gap_s {:.2f} s)",
+                                          ctx.now_s() - *stable_since_, gaps_, gap_s_,
+                                          params().real("max_gap_s")));
+      }
       ctx.reportMeasurement(summarize());
       return StepResult::success();
     }
@@ -118,6 +143,16 @@ class Measure final : public StepBase {
     b[bb::kNdtValid] = m.valid;
     b[bb::kNdtGoodStable] = m.good_and_stable;
     b[bb::kNdtThicknessMm] = m.thickness_mm;
+  }
+
+  /// Whether a stable reading reads the same wall as the run so far.
+  [[nodiscard]] bool agreesWithRun(const NdtMeasurement& m) const {
+    if (run_.empty()) return true;
+    const auto [lo, hi] = std::minmax_element(
+        run_.begin(), run_.end(),
+        [](const NdtMeasurement& a, const NdtMeasurement& b) { return a.thickness_mm < b.thickness_mm; });
+    const double spread = std::max(hi->thickness_mm, m.thickness_mm) - std::min(lo->thickness_mm, m.thickness_mm);
+    return spread <= params().real("max_spread_mm");
   }
 
   /// Median thickness and mean quality of the stable run.
@@ -140,6 +175,9 @@ class Measure final : public StepBase {
 
   std::optional<double> stable_since_;
   std::optional<double> low_since_;
+  std::optional<double> gap_since_;  ///< first not-good reading of the current gap
+  int gaps_ = 0;                     ///< dropouts bridged in the current run
+  double gap_s_ = 0.0;
   ForceTrim trim_;
   double contact_dist_ = 0.0;  ///< probe tip from the surface plane at contact
   SlipWatch slip_;
@@ -152,7 +190,9 @@ class Measure final : public StepBase {
 
 std::vector<ParamDecl> measureParams() {
   return {
-      ParamDecl::real("hold_s", 4.0, "s", "good and stable without a break for this long", 0.1, 60.0),
+      ParamDecl::real("hold_s", 4.0, "s", "good and stable for this long, with no break longer than max_gap_s", 0.1, 60.0),
+      ParamDecl::real("max_gap_s", 0.4, "s", "a stable run goes on across a dropout of good-and-stable readings this short (a single lost A-scan costs the sensor's window to refill: 0.3 s at 20 Hz; 0: no dropout at all)", 0.0, 5.0),
+      ParamDecl::real("max_spread_mm", 0.04, "mm", "the readings of one stable run agree within this (else the run restarts at the reading that disagrees)", 0.0, 10.0),
       ParamDecl::real("couplant_ml", 0.5, "ml", "couplant dispensed at the start (0: none)", 0.0, 10.0),
       ParamDecl::real("force_n", 0.0, "N", "contact force regulated while measuring (0: the one MoveForward regulated)", 0.0, 20.0),
       ParamDecl::real("force_trim_mpns", 0.03, "m/(N s)", "outer force loop: nominal depth trim rate per N of force error (0: off)", 0.0, 1.0),
