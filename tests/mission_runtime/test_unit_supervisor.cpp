@@ -7,8 +7,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
+#include <vector>
 
 namespace aerondt::mission::supervisor {
 namespace {
@@ -86,6 +88,24 @@ TEST(SupervisorOscillation, RingDownAfterAReleaseIsQuiet) {
               x.tel.twist.angular_body.y() = 1.5 * std::exp(-2.0 * t) * std::sin(2 * M_PI * 3.0 * t);
             }),
             -1);
+}
+
+TEST(SupervisorOscillation, ThreeGrowingPeaksOfABounceAreQuietAFourthTrips) {
+  // A probe bouncing on touch-down in turbulence: the pitch rate's peaks grow
+  // three half-cycles in a row to 0.68 rad/s and ring down (paper campaign
+  // seed 9). A fourth growing half-cycle is an oscillation building up.
+  const auto fly = [](std::vector<double> peaks) {
+    OscillationDetector d(0.6);
+    Hover h(vehicle());
+    const double half = 1.0 / 6.0;  // 3 Hz
+    return ticksUntilTrip(d, h, static_cast<int>(peaks.size() * half / kDt) + 40, [&](Hover& x) {
+      const double t = x.k * kDt;
+      const auto i = std::min(peaks.size() - 1, static_cast<std::size_t>(t / half));
+      x.tel.twist.angular_body.y() = peaks[i] * std::sin(2 * M_PI * 3.0 * t);
+    });
+  };
+  EXPECT_EQ(fly({0.45, 0.52, 0.6, 0.68, 0.5, 0.35, 0.25, 0.2}), -1);
+  EXPECT_GT(fly({0.45, 0.52, 0.6, 0.68, 0.78, 0.6, 0.4, 0.3}), 0);
 }
 
 TEST(SupervisorOscillation, SlowRampIsNoOscillation) {

@@ -36,8 +36,15 @@ class OscillationDetector {
   /// robustness campaign at bandwidth 9-12 rad/s); faster rings are the
   /// attitude loop's own. A half-cycle longer than this is a manoeuvre.
   static constexpr double kMaxHalfCycleS = 1.0;
-  /// Three half-cycles growing in a row: a damped ring-down never does that.
-  static constexpr int kGrowingHalfCycles = 3;
+  /// Four half-cycles growing in a row: a damped ring-down never does that.
+  /// Three did, often, in turbulence x2: a probe bouncing on touch-down
+  /// (contact made and lost 2-13 times in the last 3 s) and gusts rang up
+  /// three peaks by chance (paper campaign, seeds 1-200: 20 targets ended by
+  /// an oscillation fault, 14 of them bouncing, 3 before any contact; with
+  /// four, 8 fewer targets failed, and over 1600 runs the unsafe runs went
+  /// from 1 to 0). A position loop the inner loop destabilises grows on
+  /// (30 % a period: SupervisorOscillation.GrowingRollOscillationTrips).
+  static constexpr int kGrowingHalfCycles = 4;
   static constexpr double kGrowthRatio = 1.1;
   /// Nominal flight and contact (campaign, nominal.xml) stay below 0.5 rad/s
   /// apart from release transients, which ring down.
