@@ -210,7 +210,7 @@ TEST(BuiltinSteps, AreRegisteredWithTimeoutsAndUnits) {
       if (d.type == ParamType::Double) {
         // Units in the names: every numeric attribute ends with its unit.
         const auto u = d.name.substr(d.name.rfind('_') + 1);
-        EXPECT_TRUE(std::set<std::string>({"s", "m", "n", "mps", "mps2", "deg", "dps", "ml", "npm", "mpns"}).count(u))
+        EXPECT_TRUE(std::set<std::string>({"s", "m", "n", "mps", "mps2", "deg", "dps", "ml", "npm", "mpns", "mm"}).count(u))
             << name << "." << d.name;
         EXPECT_FALSE(d.help.empty());
       }

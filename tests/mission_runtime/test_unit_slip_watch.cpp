@@ -61,6 +61,26 @@ TEST(SlipWatch, APressIsMeasuredOnlyWhileItLasts) {
   EXPECT_LT(w.slip_m(), 1e-12);  // has stayed where it landed
 }
 
+TEST(SlipWatch, ASlideTowardItsSeatIsNoSlipOneAwayFromBothIs) {
+  // Touched 4 cm below the target (the height loop sagging at touch-down),
+  // then dragged up onto it: 4 cm from where it touched, 0 from its seat.
+  const Eigen::Vector3d touched(2, 0, 0.96), seat(2, 0, 1.0);
+  const auto slideTo = [&](const Eigen::Vector3d& to, bool seated) {
+    SlipWatch w;
+    w.start(touched, kNormal, 0.0);
+    if (seated) w.seatAt(seat);
+    double s = 0.0;
+    for (int i = 1; i <= 1000; ++i) s = w.update(to, 0.005 * i);
+    return s;
+  };
+  EXPECT_NEAR(slideTo(Eigen::Vector3d(2, 0, 1.0), false), 0.04, 1e-4);
+  EXPECT_NEAR(slideTo(Eigen::Vector3d(2, 0, 1.0), true), 0.0, 1e-4);
+  // Past the seat by 1 cm: 1 cm of slip.
+  EXPECT_NEAR(slideTo(Eigen::Vector3d(2, 0, 1.01), true), 0.01, 1e-4);
+  // Sideways 5 cm: away from both (6.4 cm from the seat, 5 from the touch).
+  EXPECT_NEAR(slideTo(Eigen::Vector3d(2, 0.05, 0.96), true), 0.05, 1e-4);
+}
+
 TEST(SlipWatch, InactiveOrBadInputsReportNothingNew) {
   SlipWatch w;
   EXPECT_FALSE(w.active());

@@ -300,6 +300,19 @@ TEST(SupervisorContactLoss, LostWhileMeasuringTripsBounceDoesNot) {
   EXPECT_NEAR(n * kDt, ContactLossDetector::kSustainS, 2 * kDt);
 }
 
+TEST(SupervisorContactLoss, MeasuresOwnBackOffIsNoLoss) {
+  // Measure failed (slipped) and backs off: the force falls as it should.
+  const VehicleInfo v = vehicle();
+  ContactLossDetector d;
+  Hover h(v);
+  onWall(h, v);
+  h.s.state = InspectionState::Measure;
+  const auto press = [](double f) { return [f](Hover& x) { x.s.force_est_world = Eigen::Vector3d(-f, 0, 0); }; };
+  EXPECT_EQ(ticksUntilTrip(d, h, 100, press(2.0)), -1);
+  h.s.backing_off = true;
+  EXPECT_EQ(ticksUntilTrip(d, h, 1000, press(0.0)), -1);  // 5 s off the surface
+}
+
 TEST(SupervisorContactRunaway, TiltWhilePressingTripsNotOffTheSurface) {
   const VehicleInfo v = vehicle();
   ContactRunawayDetector d;

@@ -21,8 +21,12 @@ double SlipWatch::update(const Eigen::Vector3d& tip, double t_s) {
   const double dt = std::clamp(t_s - t_s_, 0.0, 0.5);
   t_s_ = t_s;
   lp_ += (1.0 - std::exp(-dt / kTimeConstantS)) * (tip - lp_);
-  const Eigen::Vector3d d = lp_ - origin_;
-  slip_m_ = (d - normal_.dot(d) * normal_).norm();
+  const auto along = [this](const Eigen::Vector3d& from) {
+    const Eigen::Vector3d d = lp_ - from;
+    return (d - normal_.dot(d) * normal_).norm();
+  };
+  slip_m_ = along(origin_);
+  if (has_seat_) slip_m_ = std::min(slip_m_, along(seat_));
   return slip_m_;
 }
 
@@ -40,7 +44,7 @@ double SlipWatch::press(const Eigen::Vector3d& tip, double t_s, double force_n, 
 
 std::string slippedReason(double slip_m) {
   return "slipped: the probe slid " + std::to_string(slip_m) +
-         " m along the surface from where it touched";
+         " m along the surface from where it touched (and is as far from its target)";
 }
 
 }  // namespace aerondt::mission::detail

@@ -4,7 +4,12 @@
 // slides, and a tip running down a pipe's flank brings the cage onto the
 // pipe. The estimate is the odometry tip, low-passed (tau 0.5 s) so that
 // odometry noise and the pressing wobble (about 1-2 cm peak) stay out; the
-// steps fail with "slipped" once it exceeds their max_slip_m.
+// steps fail with "slipped" once it exceeds their max_slip_m. With a seat
+// (the target), a slide counts only as far as the tip is from the nearer of
+// where it touched and the seat: a probe that touched low and is dragged up
+// toward its target by the height loop is coming to its spot, not sliding
+// off it (paper campaign seeds 1-200: 12 of 22 "slipped" tips had slid
+// toward the target, ending 1-2 cm from it).
 #pragma once
 
 #include "aerondt/core/types.hpp"
@@ -22,6 +27,8 @@ class SlipWatch {
   void start(const Eigen::Vector3d& contact_tip, const Eigen::Vector3d& normal, double t_s);
   /// Tangential distance (m) of the low-passed tip from the contact point.
   double update(const Eigen::Vector3d& tip, double t_s);
+  /// The spot the probe is meant to sit on (kept across start()).
+  void seatAt(const Eigen::Vector3d& seat) { seat_ = seat; has_seat_ = seat.allFinite(); }
   /// One tick of a press, measured only while it is continuous: a force
   /// below `lost_n` lifts it (0 returned: a probe that bounced off and
   /// touched again elsewhere has not slid); back above `touch_n` it restarts
@@ -39,6 +46,8 @@ class SlipWatch {
   Eigen::Vector3d lp_ = Eigen::Vector3d::Zero();
   double t_s_ = 0.0;
   double slip_m_ = 0.0;
+  Eigen::Vector3d seat_ = Eigen::Vector3d::Zero();
+  bool has_seat_ = false;
   bool lifted_ = false;
   bool retouched_ = false;
 };

@@ -686,10 +686,12 @@ void VehicleRuntime::advance() {
     if (!I.fault) I.fault = supervisor::Fault{supervisor::Detector::Software,
                                               std::string("a component threw: ") + e.what(), I.now()};
   }
-  if (I.now() < I.unload_until_s) {
+  if (I.now() < I.unload_until_s || I.probe_held) {
     // Unloading: the contact force is not cancelled (Eq. 5's f_hat / m is
     // dropped), so it pushes the vehicle off the surface at once instead of
-    // after a back-off trajectory has built up.
+    // after a back-off trajectory has built up. Hanging from a probe the
+    // hood still holds: cancelling the pull would keep pulling as hard
+    // (the release ladder's relief, release_ladder.cpp).
     I.controller->forgetForceEstimate();
   }
   if (!I.fault || I.acting) return;

@@ -47,6 +47,7 @@ class Measure final : public StepBase {
     } else {
       slip_.start(tipFromPose(ctx.telemetry().pose, ctx.vehicle()), target()->normal, ctx.now_s());
     }
+    slip_.seatAt(target()->position);
     run_.clear();
     // Keep regulating the contact force (explicit force_n, else the one
     // MoveForward regulated).

@@ -123,6 +123,7 @@ class MoveForward final : public StepBase {
           contact_dist_ = tipDistance(t, tip);
           ctx.blackboard()[bb::kContactPoint] = tip;
           slip_.start(tip, t.normal, ctx.now_s());
+          slip_.seatAt(t.position);
           ctx.event("contact", "contact at " + std::to_string(f) + " N, tip " +
                                    std::to_string(tipDistance(t, tip)) + " m from the target plane");
           if (auto err = rebaseGoal(ctx, t, f)) return fail(ctx, *err, true);

@@ -28,7 +28,10 @@ class ContactLossDetector {
   }
 
   [[nodiscard]] std::optional<Fault> update(const Sample& s) {
-    if (s.state != InspectionState::Measure || !s.has_target) {
+    // Not in Measure's own back-off: the step has already failed (slipped,
+    // lost) and leaves the surface; the force falls because it should (paper
+    // campaign seeds 1-200: five slipped targets were reported as lost).
+    if (s.state != InspectionState::Measure || !s.has_target || s.backing_off) {
       reset();
       return std::nullopt;
     }

@@ -11,7 +11,6 @@
 namespace aerondt::mission::supervisor {
 
 using detail::holdAtOdometry;
-using detail::waitFor;
 
 ReleaseOutcome releaseProbe(MissionContext& ctx, const Target& target,
                             const std::function<void()>& advance,
@@ -25,8 +24,16 @@ ReleaseOutcome releaseProbe(MissionContext& ctx, const Target& target,
   ctx.controller().enableAdmittance(true);  // compliant while it pries
   for (int k = 1; k <= kReleaseTries && !give_up(); ++k) {
     out.tries = k;
-    holdAtOdometry(ctx);  // relieve the pull first
-    waitFor(ctx, 0.5, advance, give_up);
+    // Relieve the pull first: hold where it is, the pull not compensated.
+    // Eq. 5 cancels an estimated pull with as much thrust away from the
+    // surface, which on a held probe sustains itself (paper campaign seed
+    // 177: 11 N on the hood, pitched 25 deg back, through every try).
+    holdAtOdometry(ctx);
+    const double relieve0 = ctx.now_s();
+    while (ctx.now_s() - relieve0 < 0.5 && !give_up()) {
+      advance();
+      ctx.controller().forgetForceEstimate();
+    }
     // The surface where the tip is held (the believed target may be off).
     Target t = target;
     t.position = held_tip;
