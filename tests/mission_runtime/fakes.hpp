@@ -92,6 +92,9 @@ class FakePlatform final : public Platform {
   }
   bool ndt_contact_needed = true;  ///< readings only while pressing > 0.5 N
   double thickness_mm = 3.0;
+  /// When set, the body stays here instead of following the reference (a
+  /// vehicle lagging its reference).
+  std::optional<Eigen::Vector3d> pinned_at;
   /// When set, the reading at a time (nullopt: a lost A-scan) in place of thickness_mm.
   std::function<std::optional<double>(double t_s)> reading_at;
 
@@ -107,8 +110,8 @@ class FakePlatform final : public Platform {
     tel_.t_s = t_s;
     if (started_) {
       const ReferenceState& r = ctrl_->state().reference;
-      tel_.pose = Pose::fromYaw(r.position, r.yaw_rad);
-      tel_.twist.linear_world = r.velocity;
+      tel_.pose = Pose::fromYaw(pinned_at.value_or(r.position), r.yaw_rad);
+      tel_.twist.linear_world = pinned_at ? Eigen::Vector3d::Zero() : r.velocity;
     }
     started_ = true;
   }

@@ -2,6 +2,7 @@
 // handling, per-target summary) and the built-in state machine on a
 // kinematic fake vehicle with a virtual wall spring.
 #include "fakes.hpp"
+#include "maneuvers.hpp"
 
 #include "aerondt/interfaces/approach_planner.hpp"
 #include "aerondt/mission/builtin_steps.hpp"
@@ -14,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -444,6 +446,54 @@ TEST(BuiltinSteps, MeasureBridgesShortDropoutsAndRestartsAfterLongOnesOrAnotherW
     }
     EXPECT_EQ(bridged, c.bridged);
   }
+}
+
+/// Calls `each` every tick for `ticks` ticks, then succeeds.
+class EachTick final : public MissionStep {
+ public:
+  EachTick(int ticks, std::function<void(MissionContext&)> each) : n_(ticks), each_(std::move(each)) {}
+  void start(MissionContext&) override {}
+  StepResult tick(MissionContext& ctx) override {
+    each_(ctx);
+    return ++k_ >= n_ ? StepResult::success() : StepResult::running();
+  }
+
+ private:
+  int n_, k_ = 0;
+  std::function<void(MissionContext&)> each_;
+};
+
+// A probe found free while the vehicle is already sent well out (a contact
+// runaway's unload: the hold point 0.5 m off the surface, the body still at
+// it) is not held at the odometry: that brought the reference back 0.5 m
+// toward the surface while the body moved out briskly, and the swing back
+// put the cage on a rod (paper campaign seed 7151, 30 N).
+TEST(BuiltinSteps, AProbeFreedWhileSentWellOutIsNotPulledBack) {
+  Rig rig(outDir("release_sent_out"));
+  rig.rt->setCurrentTarget(&rig.target);
+  ASSERT_EQ(rig.run("Approach").state, StepState::Success);
+  ASSERT_EQ(rig.run("PrepareContact").state, StepState::Success);
+  ASSERT_EQ(rig.run("MoveForward").state, StepState::Success);
+  MissionContext& ctx = *rig.rt;
+  mission::detail::ReleaseWatch watch(ctx, &rig.target);  // armed: on the surface
+  const Eigen::Vector3d n = rig.target.normal.normalized();
+  const Eigen::Vector3d body = ctx.telemetry().pose.position;
+  // The unload's hold point 0.5 m out, then a back-off trajectory on out.
+  ReferenceState h;
+  h.position = body + 0.5 * n;
+  h.yaw_rad = ctx.controller().state().nominal.yaw_rad;
+  ctx.controller().hold(h);
+  ASSERT_FALSE(mission::detail::flyTo(ctx, h.position + 0.1 * n, h.yaw_rad, {}));
+  // The body lags 15 cm out (its tip, pressed into the fake's soft wall
+  // before, 5 cm off the target's surface), no force along it: free.
+  rig.plat->pinned_at = body + 0.15 * n;
+  double nominal_ahead = 0.0;
+  EachTick step(10, [&](MissionContext& c) {
+    watch.update(c);
+    nominal_ahead = n.dot(c.controller().state().nominal.position - c.telemetry().pose.position);
+  });
+  ASSERT_EQ(rig.rt->run(step, 5.0).state, StepState::Success);
+  EXPECT_GT(nominal_ahead, 0.25);  // still headed out, not back at the body
 }
 
 TEST(BuiltinSteps, ExcessiveForceBacksOff) {

@@ -350,6 +350,36 @@ TEST(SupervisorContactRunaway, TiltWhilePressingTripsNotOffTheSurface) {
   EXPECT_GT(m, 0);
 }
 
+TEST(SupervisorContactRunaway, YawAboutThePinnedProbeTripsItsReferencesTwistDoesNot) {
+  // Pressing level, the body yawed off its reference (facing +x, yaw 0).
+  const VehicleInfo v = vehicle();
+  ContactRunawayDetector d;
+  Hover h(v);
+  onWall(h, v);
+  h.s.state = InspectionState::Measure;
+  const auto yawed = [](double yaw_deg, double ref_deg, double f) {
+    return [=](Hover& x) {
+      x.tel.pose.orientation =
+          Eigen::Quaterniond(Eigen::AngleAxisd(yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()));
+      x.s.nominal_yaw_rad = ref_deg * M_PI / 180.0;
+      x.s.force_est_world = Eigen::Vector3d(-f, 0, 0);
+    };
+  };
+  // The yaw wander of measured runs in turbulence x2.5 (up to 12 deg).
+  EXPECT_EQ(ticksUntilTrip(d, h, 400, yawed(-12.0, 0.0, 5.0)), -1);
+  // Yawed as much off the surface (the probe not pressed): no runaway.
+  EXPECT_EQ(ticksUntilTrip(d, h, 400, yawed(-30.0, 0.0, 0.5)), -1);
+  // The detach twist: 40 deg of yaw its reference asks for.
+  h.s.state = InspectionState::Detach;
+  EXPECT_EQ(ticksUntilTrip(d, h, 400, yawed(-40.0, -38.0, 3.0)), -1);
+  // 16 deg off the reference while pressing 4 N (seed 7151 went on to 45).
+  h.s.state = InspectionState::MoveForward;
+  d.reset();
+  const int n = ticksUntilTrip(d, h, 400, yawed(-16.0, 0.0, 4.0));
+  ASSERT_GT(n, 0);
+  EXPECT_NEAR(n * kDt, ContactRunawayDetector::kSustainS, 2 * kDt);
+}
+
 TEST(SupervisorTable, EveryDetectorHasAResponseAndTheLadderClimbs) {
   for (Detector d : {Detector::Oscillation, Detector::Collision, Detector::Overforce,
                      Detector::Telemetry, Detector::Tracking, Detector::HeldProbe,

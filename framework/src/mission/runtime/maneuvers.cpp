@@ -292,6 +292,14 @@ void ReleaseWatch::update(MissionContext& ctx) {
   const Target t = *target_;
   target_.reset();
   if (c.trajectory_finished) return;  // nothing left of the swing
+  // Already sent well out (an unload's hold point, 0.5 m off: the runaway
+  // response): that is where to go. Holding at the odometry brought the
+  // reference back 0.5 m toward the surface while the body moved out
+  // briskly, and the swing back put the cage on a rod at 30 N (paper
+  // campaign seed 7151).
+  const Eigen::Vector3d nominal_tip =
+      tipFromPose(Pose::fromYaw(c.nominal.position, c.nominal.yaw_rad), ctx.vehicle());
+  if (n.dot(nominal_tip - tip) > kArm_m) return;
   ctx.controller().forgetForceEstimate();
   holdAtOdometry(ctx);
   // Out to the target's standoff, the corridor the approach came in on: the

@@ -27,6 +27,7 @@
 
 #include <cmath>
 #include <optional>
+#include <string>
 
 #include <fmt/format.h>
 
@@ -36,6 +37,14 @@ class ContactRunawayDetector {
  public:
   static constexpr double kPressedN = 1.0;
   static constexpr double kTiltRad = 12.5 * M_PI / 180.0;
+  /// The same runaway in yaw: pressed on a tip friction pins, the push along
+  /// the normal through a body yawed off it is a couple that yaws it further
+  /// (0.27 m x F per rad against the lateral loop's ~1 N m/rad, so above
+  /// ~4 N), and a quadrotor's yaw authority is too weak to stop it: 1 -> 45
+  /// deg in 0.8 s at 3-6 N, the cage on the duct face at 44 deg (paper
+  /// campaign seed 7151). The measured runs of seeds 7001-7200 never yawed
+  /// more than 11.7 deg off their reference while pressing (p95 8.9 deg).
+  static constexpr double kYawRad = 15.0 * M_PI / 180.0;
   /// A few control ticks: one noisy attitude sample is not a runaway.
   static constexpr double kSustainS = 0.02;
 
@@ -49,16 +58,22 @@ class ContactRunawayDetector {
     }
     const double f = s.target_normal.dot(s.force_est_world);
     const double tilt = tiltRad(*s.tel);
-    if (!(f > kPressedN) || !(tilt > kTiltRad)) {
+    const double yaw_off =
+        std::abs(std::remainder(s.tel->pose.yaw_rad() - s.nominal_yaw_rad, 2.0 * M_PI));
+    if (!(f > kPressedN) || !(tilt > kTiltRad || yaw_off > kYawRad)) {
       since_ = -1.0;
       return std::nullopt;
     }
     if (since_ < 0.0) since_ = s.t_s;
     if (s.t_s - since_ < kSustainS) return std::nullopt;
+    const std::string what =
+        tilt > kTiltRad ? fmt::format("tilt {:.1f} deg (> {:.1f} deg)", tilt * 180.0 / M_PI,
+                                      kTiltRad * 180.0 / M_PI)
+                        : fmt::format("yaw {:.1f} deg off its reference (> {:.1f} deg)",
+                                      yaw_off * 180.0 / M_PI, kYawRad * 180.0 / M_PI);
     return Fault{Detector::ContactRunaway,
-                 fmt::format("tilt {:.1f} deg (> {:.1f} deg) while pressing with {:.1f} N: the "
-                             "vehicle turns about the pinned probe",
-                             tilt * 180.0 / M_PI, kTiltRad * 180.0 / M_PI, f),
+                 fmt::format("{} while pressing with {:.1f} N: the vehicle turns about the pinned probe",
+                             what, f),
                  s.t_s};
   }
 
