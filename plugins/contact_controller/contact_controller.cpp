@@ -306,7 +306,8 @@ Setpoint ContactController::computeSetpoint(const Telemetry& tel) {
       ref.yaw_rad += tau * ref.yaw_rate_radps;
     }
   }
-  Eigen::Vector3d ff = params_.force_feedback ? observer_.estimate() : Eigen::Vector3d::Zero();
+  Eigen::Vector3d ff = params_.force_feedback && !feedback_suspended_ ? observer_.estimate()
+                                                                     : Eigen::Vector3d::Zero();
   if (params_.force_feedback && params_.bias_feedforward) {
     ff += observer_.bias();
   } else if (params_.force_feedback && params_.vertical_bias_feedforward) {

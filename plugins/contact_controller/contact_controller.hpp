@@ -54,6 +54,7 @@ class ContactController final : public InteractionController {
   void beginBiasEstimation() override;
   void endBiasEstimation() override;
   void forgetForceEstimate() override;
+  void suspendForceFeedback(bool on) override { feedback_suspended_ = on; }
   bool setRobustMode(bool on) override;
   bool setTransitMode(bool on) override;
   /// Records the commanded and measured tilt (at most kMaxIdentifySamples,
@@ -98,6 +99,7 @@ class ContactController final : public InteractionController {
   AdmittanceFilter admittance_;
   PdConfig pd_;
   bool robust_ = false;  ///< setRobustMode: robust_kp / robust_kv instead of Table I
+  bool feedback_suspended_ = false;  ///< suspendForceFeedback: no f_hat / m in the PD
   bool transit_ = false;  ///< setTransitMode (with params_.transit_robust_gains: robust gains too)
   double mass_kg_ = 2.3;
 

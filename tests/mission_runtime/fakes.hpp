@@ -9,6 +9,7 @@
 #include "aerondt/interfaces/ndt_sensor.hpp"
 #include "aerondt/interfaces/platform.hpp"
 
+#include <cmath>
 #include <functional>
 #include <optional>
 #include <string>
@@ -95,6 +96,11 @@ class FakePlatform final : public Platform {
   /// When set, the body stays here instead of following the reference (a
   /// vehicle lagging its reference).
   std::optional<Eigen::Vector3d> pinned_at;
+  /// When set, the body rests on a floor at this height instead of
+  /// following the reference below it; `z_noise_m` jitters its odometry.
+  std::optional<double> floor_z;
+  double z_noise_m = 0.0;
+  bool armed = true;
   /// When set, the reading at a time (nullopt: a lost A-scan) in place of thickness_mm.
   std::function<std::optional<double>(double t_s)> reading_at;
 
@@ -110,8 +116,16 @@ class FakePlatform final : public Platform {
     tel_.t_s = t_s;
     if (started_) {
       const ReferenceState& r = ctrl_->state().reference;
-      tel_.pose = Pose::fromYaw(pinned_at.value_or(r.position), r.yaw_rad);
-      tel_.twist.linear_world = pinned_at ? Eigen::Vector3d::Zero() : r.velocity;
+      Eigen::Vector3d p = pinned_at.value_or(r.position);
+      Eigen::Vector3d v = pinned_at ? Eigen::Vector3d::Zero() : r.velocity;
+      if (floor_z && p.z() < *floor_z) {
+        p.z() = *floor_z;
+        v.z() = 0.0;
+      }
+      // A sawtooth of +-z_noise_m over 0.4 s (odometry wandering on the floor).
+      if (z_noise_m > 0.0) p.z() += z_noise_m * (2.0 * (t_s / 0.4 - std::floor(t_s / 0.4)) - 1.0);
+      tel_.pose = Pose::fromYaw(p, r.yaw_rad);
+      tel_.twist.linear_world = v;
     }
     started_ = true;
   }
@@ -119,6 +133,10 @@ class FakePlatform final : public Platform {
   void command(const Setpoint& sp) override {
     log_->add('C', sp.t_s);
     ++commands;
+  }
+  Status setArmed(bool on) override {
+    armed = on;
+    return {};
   }
   Status dispenseCouplant(double) override {
     ++couplant;

@@ -61,6 +61,12 @@ class InteractionController : public Component {
   /// feedback does not keep pushing against a force that is gone while the
   /// estimate decays. Default: nothing (a controller without an estimate).
   virtual void forgetForceEstimate() {}
+  /// While on, fly without the force feedback (Eq. 5's f_hat / m is not
+  /// subtracted; the estimate and any model-error bias stay): a probe the
+  /// magnetic hood holds, whose pull the feedback would cancel with as much
+  /// thrust away from the surface, sustaining the pull it measures. Default:
+  /// nothing (a controller without force feedback).
+  virtual void suspendForceFeedback(bool /*on*/) {}
   /// Fly with the controller's robust fallback: a lower position-loop
   /// bandwidth with the phase margin to stay stable on a slower or later
   /// inner loop than the nominal gains assume. The safety supervisor switches

@@ -443,6 +443,7 @@ StepResult VehicleRuntime::run(MissionStep& step, double timeout_s,
   StepResult out = I.result;
   const std::optional<supervisor::Fault> aborted_by = I.in_step;
   I.in_step.reset();
+  bool held_freed = false;  ///< the release ladder freed a probe during the back-off
   // Telemetry that cannot be trusted: no back-off flown on it, land at once.
   const bool blind = aborted_by && supervisor::responseFor(aborted_by->detector).first ==
                                        supervisor::Rung::Land;
@@ -474,11 +475,23 @@ StepResult VehicleRuntime::run(MissionStep& step, double timeout_s,
       const supervisor::Fault held = *I.fault;
       I.fault.reset();
       respond(held);
+      held_freed = !I.probe_held;
     }
   } else if (!started) {
     safeStop();  // off the wall if the probe is on it (before that step had pressed: a hold)
   }
-  if (aborted_by) respond(*aborted_by);
+  if (aborted_by && held_freed && (aborted_by->detector == supervisor::Detector::Tracking ||
+                                   aborted_by->detector == supervisor::Detector::Collision)) {
+    // The tracking error (or the jolt read as a collision) was the hood
+    // holding the body back, and the ladder has freed it: the target
+    // failed, the vehicle flies free; a fault that persists trips again.
+    I.sup->reset();
+    event("supervisor", aborted_by->text() +
+                            " -> the hood held the probe and the release ladder freed it: "
+                            "target failed, the survey goes on");
+  } else if (aborted_by) {
+    respond(*aborted_by);
+  }
   const bool succeeded = out.state == StepState::Success;
   const std::string& reason = out.status.reason();
   nlohmann::json extra{{"status", succeeded ? "success" : "failure"},
@@ -686,12 +699,10 @@ void VehicleRuntime::advance() {
     if (!I.fault) I.fault = supervisor::Fault{supervisor::Detector::Software,
                                               std::string("a component threw: ") + e.what(), I.now()};
   }
-  if (I.now() < I.unload_until_s || I.probe_held) {
+  if (I.now() < I.unload_until_s) {
     // Unloading: the contact force is not cancelled (Eq. 5's f_hat / m is
     // dropped), so it pushes the vehicle off the surface at once instead of
-    // after a back-off trajectory has built up. Hanging from a probe the
-    // hood still holds: cancelling the pull would keep pulling as hard
-    // (the release ladder's relief, release_ladder.cpp).
+    // after a back-off trajectory has built up.
     I.controller->forgetForceEstimate();
   }
   if (!I.fault || I.acting) return;
@@ -762,11 +773,28 @@ void VehicleRuntime::respond(const supervisor::Fault& f) {
   if (f.detector == supervisor::Detector::HeldProbe && I.supervisedTarget()) {
     const Target t = *I.supervisedTarget();
     I.sup->setReleasing(true);
-    const supervisor::ReleaseOutcome rel = supervisor::releaseProbe(*this, t, tick, worse);
+    // The pull on a held hood leaves the body behind its reference and jolts
+    // the force estimate: a tracking or collision fault is what holding
+    // looks like, not a worse fault (they had ended the ladder at once, the
+    // probe still held: plant campaign seeds 1-20, 4 runs ended hanging from
+    // a hood after a 0 s try). The ladder bounds its own pulls and time.
+    const auto worse_than_held = [&I] {
+      const bool symptom = I.fault && (I.fault->detector == supervisor::Detector::Tracking ||
+                                       I.fault->detector == supervisor::Detector::Collision);
+      return I.fault && !symptom && supervisor::responseFor(I.fault->detector).ends_mission;
+    };
+    const supervisor::ReleaseOutcome rel = supervisor::releaseProbe(*this, t, tick, worse_than_held);
     I.sup->setReleasing(false);
+    if (I.fault && (I.fault->detector == supervisor::Detector::Tracking ||
+                    I.fault->detector == supervisor::Detector::Collision)) {
+      I.fault.reset();  // raised by the pull the ladder has just dealt with
+      I.sup->reset();
+    }
     done = rel.reason;
     if (!rel.freed) {
       I.probe_held = true;
+      // Hanging from it: cancelling the pull would keep pulling as hard.
+      I.controller->suspendForceFeedback(true);
       if (I.mission_stop.ok()) I.mission_stop = Status::aborted("supervisor: " + f.text() + "; " + rel.reason);
     }
   } else if (I.probe_held) {

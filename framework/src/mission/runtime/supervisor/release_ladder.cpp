@@ -11,6 +11,7 @@
 namespace aerondt::mission::supervisor {
 
 using detail::holdAtOdometry;
+using detail::waitFor;
 
 ReleaseOutcome releaseProbe(MissionContext& ctx, const Target& target,
                             const std::function<void()>& advance,
@@ -22,18 +23,20 @@ ReleaseOutcome releaseProbe(MissionContext& ctx, const Target& target,
   const auto off = [&] { return n.dot(detail::tipFromPose(ctx.telemetry().pose, v) - held_tip); };
   const auto pull = [&] { return -n.dot(ctx.controller().state().force_estimate_world); };
   ctx.controller().enableAdmittance(true);  // compliant while it pries
+  // No force feedback while the hood holds: Eq. 5 cancels an estimated pull
+  // with as much thrust away from the surface, which sustains itself on a
+  // held probe (paper campaign seed 177: 11 N on the hood, pitched 25 deg
+  // back, through every try) and drove each twist past kPullLimitN within
+  // 0.5 s, before it had turned far enough to pry the hood off.
+  ctx.controller().suspendForceFeedback(true);
+  struct Resume {
+    MissionContext& c;
+    ~Resume() { c.controller().suspendForceFeedback(false); }
+  } resume{ctx};
   for (int k = 1; k <= kReleaseTries && !give_up(); ++k) {
     out.tries = k;
-    // Relieve the pull first: hold where it is, the pull not compensated.
-    // Eq. 5 cancels an estimated pull with as much thrust away from the
-    // surface, which on a held probe sustains itself (paper campaign seed
-    // 177: 11 N on the hood, pitched 25 deg back, through every try).
-    holdAtOdometry(ctx);
-    const double relieve0 = ctx.now_s();
-    while (ctx.now_s() - relieve0 < 0.5 && !give_up()) {
-      advance();
-      ctx.controller().forgetForceEstimate();
-    }
+    holdAtOdometry(ctx);  // relieve the pull first
+    waitFor(ctx, 0.5, advance, give_up);
     // The surface where the tip is held (the believed target may be off).
     Target t = target;
     t.position = held_tip;

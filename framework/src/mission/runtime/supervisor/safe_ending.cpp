@@ -65,7 +65,13 @@ std::string landInPlace(MissionContext& ctx, const std::function<void()>& advanc
       continue;
     }
     if (!stop.on) stop = Stop{true, z, ref_z};
-    if (stop.ref_z - ref_z > kTouchdownGapM) {  // the reference went on down
+    // The reference went on down since the vehicle stopped, or it is that
+    // far below a vehicle that has stopped: odometry noise on the floor
+    // restarted the stop over and over, each time at a reference nearer its
+    // goal, and the gap since the stop never grew to kTouchdownGapM while
+    // the vehicle sat on the floor 2.5 s thrusting less and less, until its
+    // cage struck it at 62 N (plant campaign seed 105).
+    if (stop.ref_z - ref_z > kTouchdownGapM || z - ref_z > kTouchdownGapM) {
       touched = true;
       break;
     }
