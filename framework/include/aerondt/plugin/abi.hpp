@@ -26,8 +26,9 @@ class Registry;
 /// InteractionController::beginIdentification/endIdentification
 /// (InnerLoopIdentification, calibration/inner_loop.hpp). 8:
 /// MissionContext::unloading (the slots of blackboard, reportMeasurement and
-/// event moved).
-#define AERONDT_PLUGIN_ABI_VERSION 8u
+/// event moved). 9: InteractionController::suspendForceFeedback (the slots
+/// after forgetForceEstimate moved).
+#define AERONDT_PLUGIN_ABI_VERSION 9u
 #define AERONDT_PLUGIN_ENTRY_SYMBOL "aerondt_plugin_entry"
 
 extern "C" {
