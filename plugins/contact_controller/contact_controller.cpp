@@ -17,6 +17,8 @@ void ContactController::setVehicle(const VehicleInfo& info) {
   oc.thrust_coefficient =
       params_.thrust_coefficient > 0.0 ? params_.thrust_coefficient : info.thrust_coefficient;
   oc.rotor_axis_body = info.rotor_axis_body;
+  oc.commanded_thrust =
+      info.rotor_speed_rate_hz >= 0.0 && info.rotor_speed_rate_hz < params_.min_rotor_speed_rate_hz;
   for (auto& a : oc.rotor_axis_body) {
     a = a.norm() > 1e-9 ? Eigen::Vector3d(a.normalized()) : Eigen::Vector3d::UnitZ();
   }
@@ -334,6 +336,11 @@ Setpoint ContactController::computeSetpoint(const Telemetry& tel) {
   }
   Setpoint sp = pdSetpoint(pd_, ref, tel, ff, mass_kg_, i_acc);
   last_thrust_cmd_ = sp.thrust_acceleration_world;
+  // The collective the inner loop is asked for (along the body z it has):
+  // the observer's rotor force when the link reports no rotor speeds.
+  const double collective = mass_kg_ * sp.thrust_acceleration_world.dot(attitude_ * Eigen::Vector3d::UnitZ());
+  observer_.setCommandedThrust(collective);
+  report_.setCommandedThrust(collective);
   recordTilt(tel, sp);
   limitYawLead(tel, sp);
   return sp;

@@ -109,6 +109,13 @@ ParamBindings<C> bindings(Mode mode) {
             "rad/s", "cutoff of the first-order low-pass after the observer", 1e-2, 1e4)
       .real("force_saturation", [](C& c) -> auto& { return c.observer.saturation_n; }, 20.0, "N",
             "force estimates above this norm are implausible and clamped", 1e-3, 1e4)
+      .real("min_rotor_speed_rate", &C::min_rotor_speed_rate_hz, 50.0, "Hz",
+            "measured rotor speeds slower than this (or none: a link without ESC telemetry, "
+            "VehicleInfo::rotor_speed_rate_hz) and the force observer works from the IMU and "
+            "the commanded collective thrust instead (issue 17, item 6)", 0.0, 1e4)
+      .real("thrust_lag", [](C& c) -> auto& { return c.observer.thrust_lag_s; }, 0.04, "s",
+            "that observer: the commanded thrust through a first-order lag of this time "
+            "constant (the inner loop's latency and the motors)", 1e-3, 1.0)
       .real("thrust_coefficient", &C::thrust_coefficient, 0.0, "N*s^2/rad^2",
             "c_f of the quadratic rotor model; 0 = the vehicle's value", 0.0, 1.0)
       .real("mass_kg", &C::mass_kg, 0.0, "kg", "vehicle mass; 0 = the vehicle's value", 0.0,

@@ -29,6 +29,9 @@ struct ControllerParams {
   ControllerRates rates;
   double thrust_coefficient = 0.0;  ///< 0: VehicleInfo::thrust_coefficient
   double mass_kg = 0.0;             ///< 0: VehicleInfo::mass_kg
+  /// Rotor speeds slower than this (VehicleInfo::rotor_speed_rate_hz; 0:
+  /// none) leave the observer on the commanded collective thrust.
+  double min_rotor_speed_rate_hz = 50.0;
   double max_tilt_rad = 0.0;        ///< 0: VehicleInfo::max_tilt_rad
   bool force_feedback = true;       ///< the -f_hat/m term of Eq. (5)
   bool bias_feedforward = false;

@@ -1,5 +1,6 @@
 #include "force_observer.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace aerondt::contact_controller {
@@ -50,10 +51,19 @@ void ForceObserver::forget() {
 void ForceObserver::update(const Telemetry& tel) {
   // Without a thrust model the estimate would be the whole weight: report
   // nothing rather than a 20 N phantom that the PD would feed forward.
-  if (!(cfg_.thrust_coefficient > 0.0) || !(cfg_.mass_kg > 0.0)) return;
+  if ((!cfg_.commanded_thrust && !(cfg_.thrust_coefficient > 0.0)) || !(cfg_.mass_kg > 0.0)) return;
   const Eigen::Matrix3d R = tel.pose.orientation.normalized().toRotationMatrix();
-  const Eigen::Vector3d f_rot_body =
-      rotorForceBody(cfg_.thrust_coefficient, tel.rotor_speed_radps, cfg_.rotor_axis_body);
+  Eigen::Vector3d f_rot_body;
+  if (cfg_.commanded_thrust) {
+    // What the inner loop was asked for, as far as it has come (its latency
+    // and the motors' lag as one first-order lag); its thrust-model and mass
+    // errors are a force bias, taken in Prepare Contact as with c_f's.
+    if (lagged_n_ < 0.0) lagged_n_ = commanded_n_;
+    lagged_n_ += (1.0 - std::exp(-cfg_.dt_s / std::max(cfg_.thrust_lag_s, 1e-3))) * (commanded_n_ - lagged_n_);
+    f_rot_body = Eigen::Vector3d(0.0, 0.0, lagged_n_);
+  } else {
+    f_rot_body = rotorForceBody(cfg_.thrust_coefficient, tel.rotor_speed_radps, cfg_.rotor_axis_body);
+  }
   // m a + m g e3 - f_rot with a = R a_imu - g e3: gravity cancels exactly.
   const Eigen::Vector3d u = R * (cfg_.mass_kg * tel.imu_specific_force_body - f_rot_body);
   if (!u.allFinite()) return;  // bad sample: keep the previous estimate

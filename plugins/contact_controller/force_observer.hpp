@@ -29,6 +29,11 @@ struct ObserverConfig {
       Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitZ(),
       Eigen::Vector3d::UnitZ()};
   double saturation_n = 20.0;  ///< |f_hat| above this is implausible: clamped
+  /// The rotor force from the commanded collective thrust (setCommandedThrust)
+  /// through a first-order lag, instead of the measured rotor speeds: for a
+  /// link that reports them slowly or not at all (VehicleInfo::rotor_speed_rate_hz).
+  bool commanded_thrust = false;
+  double thrust_lag_s = 0.04;  ///< the inner loop's latency and the motors' lag
 };
 
 class ForceObserver {
@@ -47,6 +52,9 @@ class ForceObserver {
   /// One observer step of dt. <= 1 us, no allocation; non-finite input is skipped,
   /// and without a thrust coefficient (c_f <= 0) the estimate stays at -bias (0).
   void update(const Telemetry& tel);
+  /// The collective thrust (N, along body z) the controller last commanded;
+  /// used with ObserverConfig::commanded_thrust.
+  void setCommandedThrust(double collective_n) { commanded_n_ = collective_n; }
 
   /// Starts averaging the (low-passed) estimate; restarts if already running.
   void beginBias();
@@ -75,6 +83,8 @@ class ForceObserver {
   Eigen::Vector3d bias_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d bias_sum_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d thrust_world_ = Eigen::Vector3d::Zero();
+  double commanded_n_ = 0.0;  ///< setCommandedThrust
+  double lagged_n_ = -1.0;    ///< it through the lag (< 0: not started)
   long bias_count_ = 0;
   bool bias_active_ = false;
 };

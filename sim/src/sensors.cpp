@@ -76,8 +76,12 @@ RotorSpeedSensor::RotorSpeedSensor(const VehicleParams& p, unsigned seed) : p_(p
 
 bool RotorSpeedSensor::update(double t_s, const std::array<double, 4>& truth,
                               std::array<double, 4>* out) {
+  if (!(p_.rotor_speed_rate_hz > 0.0)) {  // none reported
+    out->fill(0.0);
+    return false;
+  }
   if (t_s + 1e-9 < next_t_) return false;
-  const double dt = 1.0 / p_.imu_rate_hz;
+  const double dt = 1.0 / std::min(p_.imu_rate_hz, p_.rotor_speed_rate_hz);
   next_t_ += dt;
   if (next_t_ < t_s) next_t_ = t_s + dt;
   for (std::size_t i = 0; i < 4; ++i) (*out)[i] = truth[i] + p_.rotor_speed_noise_radps * n_(rng_);

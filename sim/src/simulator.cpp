@@ -75,6 +75,7 @@ void Simulator::teleport(const Eigen::Vector3d& p, double yaw_rad) {
   telemetry_.twist = Twist{};
   telemetry_.imu_specific_force_body = Eigen::Vector3d(0, 0, kGravity);
   telemetry_.rotor_speed_radps = {w, w, w, w};
+  if (!(world_.vehicle.rotor_speed_rate_hz > 0.0)) telemetry_.rotor_speed_radps.fill(0.0);
   telemetry_.t_s = t_;
 }
 
@@ -216,6 +217,7 @@ VehicleInfo Simulator::info() const {
   v.attitude_damping = p.fc_attitude_damping;
   v.range_zones = range_sensor_.zones();
   v.range_max_m = v.range_zones > 0 ? p.range_max_m : 0.0;
+  v.rotor_speed_rate_hz = p.rotor_speed_rate_hz >= p.imu_rate_hz ? -1.0 : p.rotor_speed_rate_hz;
   return v;
 }
 

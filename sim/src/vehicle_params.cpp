@@ -88,6 +88,7 @@ const std::vector<VehicleParamInfo>& vehicleParamTable() {
       {"imu_accel_turn_on_bias_std", "", "m/s^2", &VehicleParams::imu_accel_turn_on_bias_std},
       {"imu_gyro_noise_density", "", "rad/s/sqrt(Hz)", &VehicleParams::imu_gyro_noise_density},
       {"rotor_speed_noise_radps", "rad/s", "measured rotor speed noise", &VehicleParams::rotor_speed_noise_radps},
+      {"rotor_speed_rate_hz", "Hz", "rate of the measured rotor speeds (at most the IMU's; 0: none reported)", &VehicleParams::rotor_speed_rate_hz},
       {"battery_hover_minutes", "", "endurance at hover thrust", &VehicleParams::battery_hover_minutes},
       {"battery_swap_s", "s", "landed and disarmed this long: the battery is swapped for a full one", &VehicleParams::battery_swap_s},
       {"range_zones_per_side", "", "range sensor zones per side (4: 16 zones, VL53L5CX 4x4 mode); 0 = none", &VehicleParams::range_zones_per_side},
@@ -213,6 +214,8 @@ void validateVehicleParams(const VehicleParams& p, const std::string& source) {
   need(p.odom_latency_s >= 0 && p.odom_latency_s <= 0.2, "odom_latency_s", p.odom_latency_s,
        "0..0.2 s");
   need(p.imu_rate_hz > 0 && p.imu_rate_hz <= 1000, "imu_rate_hz", p.imu_rate_hz, "0..1000");
+  need(p.rotor_speed_rate_hz >= 0 && p.rotor_speed_rate_hz <= p.imu_rate_hz, "rotor_speed_rate_hz",
+       p.rotor_speed_rate_hz, "0..imu_rate_hz");
   need(p.range_zones_per_side >= 0 && p.range_zones_per_side <= 4 &&
            p.range_zones_per_side == std::floor(p.range_zones_per_side),
        "range_zones_per_side", p.range_zones_per_side, "0..4, whole (at most 16 zones)");

@@ -92,6 +92,7 @@
   <param name="imu_gyro_noise_density" value="0.0003394" unit="" help="rad/s/sqrt(Hz)"/>
   <!-- Rotor speed measurement. -->
   <param name="rotor_speed_noise_radps" value="2.0" unit="rad/s" help="measured rotor speed noise"/>
+  <param name="rotor_speed_rate_hz" value="200.0" unit="Hz" help="rate of the measured rotor speeds (at most the IMU's; 0: none reported)"/>
   <!-- Battery (simple linear drain with thrust). -->
   <param name="battery_hover_minutes" value="9.0" unit="" help="endurance at hover thrust"/>
   <param name="battery_swap_s" value="60.0" unit="s" help="landed and disarmed this long: the battery is swapped for a full one"/>

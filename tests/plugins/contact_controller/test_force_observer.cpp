@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace aerondt::contact_controller {
@@ -155,6 +156,54 @@ TEST(ForceObserver, SaturatesImplausibleAndSkipsBadInput) {
   blind.configure(c);
   for (int k = 0; k < 100; ++k) blind.update(huge);
   EXPECT_EQ(blind.estimate(), Eigen::Vector3d::Zero());
+}
+
+}  // namespace
+}  // namespace aerondt::contact_controller
+
+namespace aerondt::contact_controller {
+namespace {
+
+// Issue 17, item 6: a link without rotor speeds (PX4 without ESC
+// telemetry). The rotor force is the commanded collective through the
+// inner loop's lag; a tilted vehicle pressed by F reads F once the lag and
+// the observer have settled, and a step in the collective the vehicle has
+// not yet followed is not read as a force for longer than the lag.
+TEST(ForceObserver, CommandedThrustVariantEstimatesTheForceWithoutRotorSpeeds) {
+  ObserverConfig c = config(1e6);
+  c.commanded_thrust = true;
+  c.thrust_lag_s = 0.04;
+  ForceObserver obs;
+  obs.configure(c);
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY()));
+  const Eigen::Vector3d thrust_world = q * Eigen::Vector3d(0, 0, kMass * kGravity / std::cos(0.1));
+  const Eigen::Vector3d F(-2.0, 0.5, 0.0);
+  Telemetry tel = staticTelemetry(q, thrust_world, F);
+  tel.rotor_speed_radps = {0.0, 0.0, 0.0, 0.0};  // none reported
+  obs.setCommandedThrust((q.inverse() * thrust_world).z());
+  for (int k = 0; k < 200; ++k) obs.update(tel);  // 2 s
+  EXPECT_NEAR((obs.estimate() - F).norm(), 0.0, 1e-6);
+  // The collective steps up 3 N; the vehicle's thrust follows through the
+  // lag (the IMU reads it the same way): the estimate stays at F all along
+  // (taken as the command at once, it read 0.47 N that is not there).
+  const double T0 = (q.inverse() * thrust_world).z();
+  obs.setCommandedThrust(T0 + 3.0);
+  double T = T0, worst = 0.0;
+  for (int k = 0; k < 30; ++k) {
+    T += (1.0 - std::exp(-0.01 / 0.04)) * (T0 + 3.0 - T);
+    Telemetry t2 = staticTelemetry(q, q * Eigen::Vector3d(0, 0, T), F);
+    t2.rotor_speed_radps = {0.0, 0.0, 0.0, 0.0};
+    obs.update(t2);
+    worst = std::max(worst, (obs.estimate() - F).norm());
+  }
+  EXPECT_LT(worst, 0.05);
+  // Rotor speeds alone would read nothing here: the variant works without a c_f.
+  c.thrust_coefficient = 0.0;
+  ForceObserver no_cf;
+  no_cf.configure(c);
+  no_cf.setCommandedThrust((q.inverse() * thrust_world).z());
+  for (int k = 0; k < 200; ++k) no_cf.update(tel);
+  EXPECT_NEAR((no_cf.estimate() - F).norm(), 0.0, 1e-6);
 }
 
 }  // namespace

@@ -97,6 +97,11 @@ struct VehicleInfo {
   /// platform has none) and its maximum range.
   int range_zones = 0;
   double range_max_m = 0.0;
+  /// Rate the measured rotor speeds (Telemetry::rotor_speed_radps) arrive
+  /// at: < 0 with every sample (the default), 0 none (an autopilot link
+  /// without ESC telemetry), > 0 this rate. A contact controller estimates
+  /// the force from the IMU and the commanded thrust when they are too slow.
+  double rotor_speed_rate_hz = -1.0;
 };
 
 /// Simulator-only truth, logged for evaluation and never given to control.

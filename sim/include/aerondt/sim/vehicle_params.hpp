@@ -99,6 +99,10 @@ struct VehicleParams {
   double imu_gyro_noise_density = 0.0003394;   ///< rad/s/sqrt(Hz)
   // Rotor speed measurement.
   double rotor_speed_noise_radps = 2.0;
+  /// Rate the measured rotor speeds reach the link: the IMU's (200 Hz) up
+  /// to it; lower (ESC telemetry at 10 Hz) holds each sample; 0: none (an
+  /// autopilot without ESC telemetry reports no rotor speeds).
+  double rotor_speed_rate_hz = 200.0;
   // Battery (simple linear drain with thrust).
   double battery_hover_minutes = 9.0;
   /// Landed with the motors off this long, the battery is swapped for a
