@@ -100,6 +100,13 @@ constexpr double kSteadyHoldS = 2.0;
 constexpr double kRunawayBack_m = 0.5;
 /// Bound on flying out a halted step's back-off (see step_base.cpp).
 constexpr double kFlyOut_s = 20.0;
+/// What pulling on a probe the hood holds looks like to the supervisor: the
+/// body left behind its reference (tracking) and the estimate jolted
+/// (collision). The release ladder deals with the cause.
+bool holdSymptom(const supervisor::Fault& f) {
+  return f.detector == supervisor::Detector::Tracking ||
+         f.detector == supervisor::Detector::Collision;
+}
 
 /// Rate on the base grid closest to `want_hz` (the executor needs exact dividers).
 double onGrid(double base_hz, double want_hz) {
@@ -480,8 +487,7 @@ StepResult VehicleRuntime::run(MissionStep& step, double timeout_s,
   } else if (!started) {
     safeStop();  // off the wall if the probe is on it (before that step had pressed: a hold)
   }
-  if (aborted_by && held_freed && (aborted_by->detector == supervisor::Detector::Tracking ||
-                                   aborted_by->detector == supervisor::Detector::Collision)) {
+  if (aborted_by && held_freed && holdSymptom(*aborted_by)) {
     // The tracking error (or the jolt read as a collision) was the hood
     // holding the body back, and the ladder has freed it: the target
     // failed, the vehicle flies free; a fault that persists trips again.
@@ -779,14 +785,11 @@ void VehicleRuntime::respond(const supervisor::Fault& f) {
     // probe still held: plant campaign seeds 1-20, 4 runs ended hanging from
     // a hood after a 0 s try). The ladder bounds its own pulls and time.
     const auto worse_than_held = [&I] {
-      const bool symptom = I.fault && (I.fault->detector == supervisor::Detector::Tracking ||
-                                       I.fault->detector == supervisor::Detector::Collision);
-      return I.fault && !symptom && supervisor::responseFor(I.fault->detector).ends_mission;
+      return I.fault && !holdSymptom(*I.fault) && supervisor::responseFor(I.fault->detector).ends_mission;
     };
     const supervisor::ReleaseOutcome rel = supervisor::releaseProbe(*this, t, tick, worse_than_held);
     I.sup->setReleasing(false);
-    if (I.fault && (I.fault->detector == supervisor::Detector::Tracking ||
-                    I.fault->detector == supervisor::Detector::Collision)) {
+    if (I.fault && holdSymptom(*I.fault)) {
       I.fault.reset();  // raised by the pull the ladder has just dealt with
       I.sup->reset();
     }
