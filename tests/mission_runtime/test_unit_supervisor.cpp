@@ -286,17 +286,21 @@ TEST(SupervisorHeldProbe, ReleasedProbeIsQuiet) {
   EXPECT_EQ(ticksUntilTrip(d, h, 800, [](Hover& x) { x.s.p_nominal = x.tel.pose.position; }), -1);
 }
 
+/// Pressing the wall (facing -x) with `f` N, as the force estimate reads it.
+std::function<void(Hover&)> pressing(double f) {
+  return [f](Hover& x) { x.s.force_est_world = Eigen::Vector3d(-f, 0, 0); };
+}
+
 TEST(SupervisorContactLoss, LostWhileMeasuringTripsBounceDoesNot) {
   const VehicleInfo v = vehicle();
   ContactLossDetector d;
   Hover h(v);
   onWall(h, v);
   h.s.state = InspectionState::Measure;
-  const auto press = [](double f) { return [f](Hover& x) { x.s.force_est_world = Eigen::Vector3d(-f, 0, 0); }; };
-  EXPECT_EQ(ticksUntilTrip(d, h, 100, press(2.0)), -1);
-  EXPECT_EQ(ticksUntilTrip(d, h, 200, press(0.0)), -1);  // a 1 s bounce
-  EXPECT_EQ(ticksUntilTrip(d, h, 100, press(2.0)), -1);
-  const int n = ticksUntilTrip(d, h, 800, press(0.0));
+  EXPECT_EQ(ticksUntilTrip(d, h, 100, pressing(2.0)), -1);
+  EXPECT_EQ(ticksUntilTrip(d, h, 200, pressing(0.0)), -1);  // a 1 s bounce
+  EXPECT_EQ(ticksUntilTrip(d, h, 100, pressing(2.0)), -1);
+  const int n = ticksUntilTrip(d, h, 800, pressing(0.0));
   EXPECT_NEAR(n * kDt, ContactLossDetector::kSustainS, 2 * kDt);
 }
 
@@ -307,10 +311,9 @@ TEST(SupervisorContactLoss, MeasuresOwnBackOffIsNoLoss) {
   Hover h(v);
   onWall(h, v);
   h.s.state = InspectionState::Measure;
-  const auto press = [](double f) { return [f](Hover& x) { x.s.force_est_world = Eigen::Vector3d(-f, 0, 0); }; };
-  EXPECT_EQ(ticksUntilTrip(d, h, 100, press(2.0)), -1);
+  EXPECT_EQ(ticksUntilTrip(d, h, 100, pressing(2.0)), -1);
   h.s.backing_off = true;
-  EXPECT_EQ(ticksUntilTrip(d, h, 1000, press(0.0)), -1);  // 5 s off the surface
+  EXPECT_EQ(ticksUntilTrip(d, h, 1000, pressing(0.0)), -1);  // 5 s off the surface
 }
 
 TEST(SupervisorContactRunaway, TiltWhilePressingTripsNotOffTheSurface) {

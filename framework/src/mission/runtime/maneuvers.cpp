@@ -60,6 +60,11 @@ Eigen::Vector3d tipFromPose(const Pose& pose, const VehicleInfo& v) {
   return pose.transform(v.probe_tip_body);
 }
 
+Eigen::Vector3d nominalTip(MissionContext& ctx) {
+  const ReferenceState& nom = ctx.controller().state().nominal;
+  return tipFromPose(Pose::fromYaw(nom.position, nom.yaw_rad), ctx.vehicle());
+}
+
 Pose standoffPose(const Target& t, double standoff_m, const VehicleInfo& v,
                   double fallback_yaw_rad) {
   const double yaw = facingYaw(t.normal, fallback_yaw_rad);
@@ -253,8 +258,7 @@ std::optional<std::string> flyBackoff(MissionContext& ctx, const Target& t, doub
   ctx.controller().enableAdmittance(false);
   ctx.controller().forgetForceEstimate();
   const ReferenceState& nom = ctx.controller().state().nominal;
-  const Eigen::Vector3d tip = tipFromPose(Pose::fromYaw(nom.position, nom.yaw_rad), ctx.vehicle());
-  const double dist = tipDistance(t, tip);
+  const double dist = tipDistance(t, nominalTip(ctx));
   if (dist >= standoff_m) {
     // Already out (an unload's hold point, VehicleRuntime::unloadProbe):
     // hold it, not the odometry (holdHere's fallback when the vehicle is
@@ -297,9 +301,7 @@ void ReleaseWatch::update(MissionContext& ctx) {
   // reference back 0.5 m toward the surface while the body moved out
   // briskly, and the swing back put the cage on a rod at 30 N (paper
   // campaign seed 7151).
-  const Eigen::Vector3d nominal_tip =
-      tipFromPose(Pose::fromYaw(c.nominal.position, c.nominal.yaw_rad), ctx.vehicle());
-  if (n.dot(nominal_tip - tip) > kArm_m) return;
+  if (n.dot(nominalTip(ctx) - tip) > kArm_m) return;
   ctx.controller().forgetForceEstimate();
   holdAtOdometry(ctx);
   // Out to the target's standoff, the corridor the approach came in on: the

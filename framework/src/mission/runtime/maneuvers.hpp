@@ -30,6 +30,8 @@ namespace aerondt::mission::detail {
 
 /// Probe tip in the world from the odometry pose.
 [[nodiscard]] Eigen::Vector3d tipFromPose(const Pose& pose, const VehicleInfo& v);
+/// Where the probe tip would be at the controller's nominal reference (p_d, yaw_d).
+[[nodiscard]] Eigen::Vector3d nominalTip(MissionContext& ctx);
 
 /// Pose of the body with the probe tip `standoff_m` off the target along its
 /// normal, facing it.

@@ -26,7 +26,7 @@ double SlipWatch::update(const Eigen::Vector3d& tip, double t_s) {
     return (d - normal_.dot(d) * normal_).norm();
   };
   slip_m_ = along(origin_);
-  if (has_seat_) slip_m_ = std::min(slip_m_, along(seat_));
+  if (seat_) slip_m_ = std::min(slip_m_, along(*seat_));
   return slip_m_;
 }
 

@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 
+#include <optional>
 #include <string>
 
 namespace aerondt::mission::detail {
@@ -28,7 +29,9 @@ class SlipWatch {
   /// Tangential distance (m) of the low-passed tip from the contact point.
   double update(const Eigen::Vector3d& tip, double t_s);
   /// The spot the probe is meant to sit on (kept across start()).
-  void seatAt(const Eigen::Vector3d& seat) { seat_ = seat; has_seat_ = seat.allFinite(); }
+  void seatAt(const Eigen::Vector3d& seat) {
+    seat_ = seat.allFinite() ? std::optional<Eigen::Vector3d>(seat) : std::nullopt;
+  }
   /// One tick of a press, measured only while it is continuous: a force
   /// below `lost_n` lifts it (0 returned: a probe that bounced off and
   /// touched again elsewhere has not slid); back above `touch_n` it restarts
@@ -46,8 +49,7 @@ class SlipWatch {
   Eigen::Vector3d lp_ = Eigen::Vector3d::Zero();
   double t_s_ = 0.0;
   double slip_m_ = 0.0;
-  Eigen::Vector3d seat_ = Eigen::Vector3d::Zero();
-  bool has_seat_ = false;
+  std::optional<Eigen::Vector3d> seat_;
   bool lifted_ = false;
   bool retouched_ = false;
 };

@@ -69,9 +69,7 @@ class Detach final : public StepBase {
     max_pull_n_ = std::max(max_pull_n_, pull);
     // Held: the probe stays on the surface while the nominal tip is well off
     // it (a free probe follows the nominal).
-    const ReferenceState& nom = ctx.controller().state().nominal;
-    const double nominal_dist =
-        tipDistance(t, tipFromPose(Pose::fromYaw(nom.position, nom.yaw_rad), ctx.vehicle()));
+    const double nominal_dist = tipDistance(t, nominalTip(ctx));
     const double moved = dist - dist0_;
     if (nominal_dist - dist > 0.5 * params().real("pull_m") && moved < params().real("release_distance_m")) {
       held_ = true;
