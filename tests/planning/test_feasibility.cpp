@@ -84,7 +84,8 @@ TEST(Feasibility, FlatWallClearsAndTheMarginIsTheCompressedGeometry) {
 // wall's front voxels, beyond the own-surface band. It is checked where the
 // map has the surface, so it clears as the flat wall does; with
 // target_error_m 0 (as the target says) it is refused on the wall's voxels.
-// Off the wall by more than target_error_m it is refused as before.
+// Off the wall by more than target_error_m plus a voxel (the map's face may
+// be a voxel nearer than the surface) it is refused as before.
 TEST(Feasibility, ATargetOffTheMappedSurfaceIsCheckedOnTheMap) {
   const WorldMap m = room([](const Vector3d&) { return Cell::Free; });
   Target behind = wallTarget();
@@ -99,7 +100,50 @@ TEST(Feasibility, ATargetOffTheMappedSurfaceIsCheckedOnTheMap) {
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.reason().find("occupied space"), std::string::npos) << s.reason();
   Target deep = wallTarget();
-  deep.position.x() += 0.18;
+  deep.position.x() += 0.22;
+  EXPECT_FALSE(check(m, deep).ok());
+}
+
+// A target 5 cm behind the wall's face (within the map's own misfit band,
+// 0.063 m at 5 cm voxels) beside a bump of scan noise on the wall (one voxel
+// in front of the face, 7.5 cm to the side): checked 5 cm deep, the bump is
+// 0.075 m off the target's plane, so not its own surface, and the pressed
+// cage reaches into it. Moved out onto the face, the bump is the wall's.
+TEST(Feasibility, ATargetJustBehindTheFaceOwnsTheFacesVoxels) {
+  const WorldMap m = room([](const Vector3d& p) {
+    const bool bump = p.x() >= kWallX - kRes && std::abs(p.y() - 2.075) < 0.5 * kRes &&
+                      std::abs(p.z() - 1.525) < 0.5 * kRes;
+    return bump ? Cell::Occupied : Cell::Free;
+  });
+  Target behind = wallTarget();
+  behind.position.x() += 0.05;
+  EXPECT_TRUE(check(m, behind).ok()) << check(m, behind).reason();
+  FeasibilityOptions as_given;
+  as_given.target_error_m = 0.0;
+  const Status s = check(m, behind, {}, as_given);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.reason().find("occupied space at (2.98 2.08 1.53)"), std::string::npos) << s.reason();
+}
+
+// The scan puts points just in front of the wall (x in [2.95, 3.0): the
+// voxel before its face is occupied), so the map's face is a voxel nearer
+// than the wall. A target 0.13 m behind the wall (within the 0.15 m target
+// error) is 0.18 m behind the map's face: it is still checked on the map's
+// face (the voxels behind it the target's own), so it clears as on the exact
+// map; as given it is refused on those voxels, and so is a target 0.22 m
+// behind the face (0.15 m plus a voxel is the reach).
+TEST(Feasibility, ATargetBehindAMapFaceAVoxelNearerThanTheWallIsCheckedOnTheMap) {
+  const WorldMap m = room([](const Vector3d& p) {
+    return p.x() >= kWallX - kRes ? Cell::Occupied : Cell::Free;
+  });
+  Target behind = wallTarget();
+  behind.position.x() += 0.13;
+  EXPECT_TRUE(check(m, behind).ok()) << check(m, behind).reason();
+  FeasibilityOptions as_given;
+  as_given.target_error_m = 0.0;
+  EXPECT_FALSE(check(m, behind, {}, as_given).ok());
+  Target deep = wallTarget();
+  deep.position.x() += 0.22 - kRes;
   EXPECT_FALSE(check(m, deep).ok());
 }
 

@@ -55,9 +55,10 @@ struct FeasibilityOptions {
   double cage_margin_m = 0.005;       ///< the cage must keep this off the map (voxel boxes)
   double probe_compression_m = 0.03;  ///< stroke taken up at the contact pose
   double surface_band_m = 0.02;       ///< map/model misfit taken as the target's own surface
-  /// A target up to this far off the map's surface along its normal is
-  /// checked where the map has the surface (PrepareContact senses it there);
-  /// 0: checked where the target says.
+  /// A target up to this far off the surface along its normal (so up to a
+  /// voxel more off the map's face, which may be a voxel nearer) is checked
+  /// where the map has the surface (PrepareContact senses it there); 0:
+  /// checked where the target says.
   double target_error_m = 0.15;
   bool unknown_is_occupied = true;
 };

@@ -107,23 +107,31 @@ std::string clearancePhrase(double d) {
 /// 10 cm off the scanned pipe put the pressed contact pose's cage inside the
 /// pipe's front voxels, past the own-surface band: a quarter of the plant's
 /// targets over the envelope were refused, though PrepareContact senses the
-/// surface and moves the target onto it. Unchanged within `band` (the map's
-/// own misfit) or with no such voxel.
+/// surface and moves the target onto it. The map's face is up to a voxel
+/// nearer than the surface (a scan point just in front of it fills the voxel
+/// before): a target `err` behind the surface can be err + res behind the
+/// face (plant, 10 cm voxels: a target 6 cm inside a pipe was 16.5 cm behind
+/// its face, refused, and 15 of the run's 22 targets with it). A target
+/// behind the face is moved out onto it however little: the model there owns
+/// the face's voxels, which a model 6 cm deeper had left to the cage as
+/// foreign (10 of 22 refused). In front of the face it is unchanged within
+/// `band` (the map's own misfit); with no such voxel, unchanged.
 Target onMapSurface(const octomap::OcTree& tree, const Target& t, double err, double band) {
   if (!(err > 0.0)) return t;
   const double res = tree.getResolution();
+  const double reach = err + res;
   const Vector3d n = t.normal.normalized();
-  const Vector3d o = t.position + (err + res) * n;
+  const Vector3d o = t.position + (reach + res) * n;
   octomap::point3d hit;
   if (!tree.castRay(octomap::point3d(float(o.x()), float(o.y()), float(o.z())),
                     octomap::point3d(float(-n.x()), float(-n.y()), float(-n.z())), hit, true,
-                    2.0 * (err + res))) {
+                    2.0 * (reach + res))) {
     return t;
   }
   // The voxel's face toward the ray: half its extent along the normal.
   const double face = 0.5 * res * n.cwiseAbs().sum();
   const double along = n.dot(Vector3d(hit.x(), hit.y(), hit.z()) - t.position) + face;
-  if (std::abs(along) <= band || std::abs(along) > err) return t;
+  if (std::abs(along) > reach || (along <= 0.0 && -along <= band)) return t;
   Target m = t;
   m.position += along * n;
   return m;
