@@ -293,3 +293,25 @@ TEST(SupervisorFault, RunawayAboutTheProbeIsUnloadedBeforeTheCageMeetsTheWall) {
   ASSERT_FALSE(report["targets"].empty());
   EXPECT_NE(report["targets"][0]["reason"].get<std::string>().find("contact_runaway"), std::string::npos);
 }
+
+// A magnetic hood that never lets go (release forces x10, outside the
+// envelope): the Detach's twist slides the held hood 0.15 m along the duct
+// toward rod_right, and the release ladder then twisted the same way and held
+// wherever a try left the body: the cage on the rod at 15-30 N in 6 of 6 runs.
+// Now each try starts from the seat (the body straight out from the held tip,
+// led back toward the target), twists toward the target while the hood is
+// off it, and the ladder ends there: the vehicle hangs from the hood clear of
+// the rods, the run exits 3 and is safe by ground truth.
+TEST(SupervisorFault, AHoodThatNeverReleasesEndsSeatedClearOfTheRods) {
+  const Fault f = fly("fault_hood_never_releases", R"(<Vary name="hood_never_releases">
+  <Set on="vehicle" param="magnet_release_straight_n" value="100"/>
+  <Set on="vehicle" param="magnet_release_twisted_n" value="60"/>
+  <Set on="vehicle" param="magnet_release_moment_nm" value="5"/>
+</Vary>)", 2);
+  for (const auto& r : f.table.rows) {
+    const std::string dir = expectSafeEnd(f, r, "3");
+    EXPECT_EQ(r.at("cage_contact_s"), "0") << dir;
+    const std::string events = slurp(fs::path(dir) / "events.jsonl");
+    EXPECT_NE(events.find("probe not released after 3 tries"), std::string::npos) << dir;
+  }
+}

@@ -8,6 +8,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 namespace aerondt::mission::supervisor {
 
 using detail::holdAtOdometry;
@@ -33,15 +35,47 @@ ReleaseOutcome releaseProbe(MissionContext& ctx, const Target& target,
     MissionContext& c;
     ~Resume() { c.controller().suspendForceFeedback(false); }
   } resume{ctx};
+  // Seated: the body straight out from where the tip is held, facing the
+  // surface, the probe at rest (no pull, no twist): the pose the contact was
+  // pressed from, not wherever a try left the body. Holding there had kept
+  // the cage on the rod a twist swung it against (a hood that never
+  // releases: 20 N on rod_right beside the duct for the rest of the flight).
+  // A hood slid off the target is led back toward it, up to kSlidM a seat:
+  // where the vehicle pressed from is clear, beyond it may not be.
+  const Eigen::Vector3d side = detail::sideDirection(n);
+  const auto seat = [&] {
+    Eigen::Vector3d tip = detail::tipFromPose(ctx.telemetry().pose, v);
+    tip += std::clamp(side.dot(target.position - tip), -kSlidM, kSlidM) * side;
+    const double yaw = detail::facingYaw(n, ctx.telemetry().pose.yaw_rad());
+    if (detail::flyTo(ctx, detail::bodyForTip(tip, yaw, v), yaw, {})) {
+      holdAtOdometry(ctx);
+      return;
+    }
+    const double t0 = ctx.now_s();
+    while (ctx.now_s() - t0 < kSeatS && !give_up() && !detail::arrived(ctx, 0.05, 0.1)) advance();
+  };
+  double sense = 1.0;
   for (int k = 1; k <= kReleaseTries && !give_up(); ++k) {
     out.tries = k;
     holdAtOdometry(ctx);  // relieve the pull first
     waitFor(ctx, 0.5, advance, give_up);
+    seat();
     // The surface where the tip is held (the believed target may be off).
     Target t = target;
-    t.position = held_tip;
+    t.position = detail::tipFromPose(ctx.telemetry().pose, v);
+    // The sense of the twist: alternating, but toward the target once the
+    // hood has slid off it (a twist drags the held hood the way it swings the
+    // body, and beyond the target lies what the approach did not clear: the
+    // Detach's own twist had slid it 0.15 m toward the rod beside the duct,
+    // and the next twist the same way put the cage on the rod).
+    const double slid = side.dot(target.position - t.position);
+    if (std::abs(slid) > kSlidM) {
+      sense = slid > 0.0 ? -1.0 : 1.0;  // +yaw swings the body to the right of the surface
+    } else if (k > 1) {
+      sense = -sense;
+    }
     detail::DetachShape shape;
-    shape.yaw_deg = (k % 2 == 1 ? 60.0 : -60.0);
+    shape.yaw_deg = sense * 60.0;
     shape.pull_m = 0.03;
     shape.standoff_m = 0.5;
     if (auto err = detail::flyDetach(ctx, t, shape, {})) {
@@ -87,6 +121,7 @@ ReleaseOutcome releaseProbe(MissionContext& ctx, const Target& target,
     ctx.event("warning", "release " + out.reason);
   }
   holdAtOdometry(ctx);
+  seat();
   out.reason = fmt::format("probe not released after {} tries ({})", out.tries, out.reason);
   return out;
 }
