@@ -315,3 +315,28 @@ TEST(SupervisorFault, AHoodThatNeverReleasesEndsSeatedClearOfTheRods) {
     EXPECT_NE(events.find("probe not released after 3 tries"), std::string::npos) << dir;
   }
 }
+
+// A pipe in front of its target (tests/campaign/data/pipe_in_front: the
+// plant's 200 mm pipe 0.5 m in front of a target 5 cm above its crest line,
+// beyond max_correction_m): PrepareContact took it for another pipe and kept
+// the target as planned, MoveForward met the pipe 0.5 m early and 5 cm above
+// its crest, the probe slid over it and the cage struck the pipe at 52 N.
+// A pipe fitted in front of the target beyond the correction is refused
+// (obstructed) before anything is pressed: exit 1, no cage contact.
+TEST(SupervisorFault, APipeInFrontOfItsTargetIsNotPressedBlind) {
+  const fs::path data = kSource + "/tests/campaign/data/pipe_in_front";
+  const fs::path out = freshDir("fault_pipe_in_front");
+  const auto o = runAerondt({"run", (data / "mission.xml").string(), "--seed", "1", "--quiet",
+                             "--no-plots", "--out", out.string()},
+                            out.string() + ".log");
+  EXPECT_EQ(o.exit_code, 1) << slurp(out.string() + ".log");
+  const auto report = nlohmann::json::parse(slurp(out / "report.json"));
+  ASSERT_EQ(report["targets"].size(), 1u);
+  EXPECT_NE(report["targets"][0]["reason"].get<std::string>().find("obstructed: a pipe"),
+            std::string::npos)
+      << report["targets"][0]["reason"];
+  const aerondt::mission::TruthSafety s = aerondt::mission::judgeTruthSafety(out.string());
+  ASSERT_TRUE(s.ok) << s.reason;
+  EXPECT_FALSE(s.unsafe()) << s.violations.front();
+  EXPECT_EQ(s.peak_cage_force_n, 0.0);
+}

@@ -206,6 +206,16 @@ class PrepareContact final : public StepBase {
     const double along = f.shift.dot(n);        // toward the vehicle: the pipe is nearer
     const double across = (f.shift - along * n).norm();
     if (f.shift.norm() > params().real("max_correction_m")) {
+      // In front of the target: MoveForward would meet it with the probe
+      // wherever the plan puts it across the pipe, not on its crest (plant
+      // campaign seed 119: a pipe 0.30 m nearer than its target, met 0.28 m
+      // early on the flank, the cage on it at 10.7 N). Behind it, MoveForward
+      // finds no contact and backs off.
+      if (along > 0.5 * f.shift.norm()) {
+        return fmt::format("obstructed: a pipe {:.3f} m off target {} and in front of it (more than "
+                           "max_correction_m {} m: not its pipe, and not pressed blind)",
+                           f.shift.norm(), t.id, params().real("max_correction_m"));
+      }
       ctx.event("surface", fmt::format("the sensed pipe is {:.3f} m off target {} (more than {} m): not its pipe, the target is kept as planned",
                                        f.shift.norm(), t.id, params().real("max_correction_m")));
       return std::nullopt;
@@ -334,7 +344,7 @@ std::vector<ParamDecl> prepareContactParams() {
       ParamDecl::real("max_surface_rms_m", 0.025, "m", "a plane fit rougher than this (residual rms, sensor noise included: ~1 cm at 0.8 m for a VL53L5CX) is no plane: the target is kept", 0.001, 0.2),
       ParamDecl::real("min_correction_m", 0.01, "m", "a sensed surface within this of the target along the normal (and min_correction_deg) confirms it: the target is kept (the fit's own accuracy is a few mm and tenths of a degree)", 0.0, 0.5),
       ParamDecl::real("min_correction_deg", 2.0, "deg", "... and a normal within this of the plan", 0.0, 30.0),
-      ParamDecl::real("max_correction_m", 0.3, "m", "a sensed surface farther than this along the normal is not the target's: the target is kept", 0.0, 2.0),
+      ParamDecl::real("max_correction_m", 0.4, "m", "a sensed surface farther than this along the normal is not the target's: the target is kept, or refused (obstructed) for a pipe in front of it (the robustness envelope's map errors reach 0.35 m: 0.15 along the normal, 0.05 across, 0.15 from a tilted surface)", 0.0, 2.0),
       ParamDecl::real("max_correction_deg", 35.0, "deg", "... or with a normal this far off", 0.0, 90.0),
       ParamDecl::real("max_misalignment_deg", 13.0, "deg", "refused (misaligned) when the probe, level but for the pressing pitch, would meet the sensed surface more than this off square (and more than planned): the probe's gimbal aligns within ~10 deg and the couplant still carries the echo a few degrees beyond (the simulated probe: coupling 1/e at 3 deg past its gimbal; 10 here refused 50 of the 200 paper runs of seeds 1-200, 13 refuses 28)", 0.0, 90.0),
       ParamDecl::real("sweep_m", 0.06, "m", "a pipe that only one row of the range sensor's zones sees (its position across unknown) is sensed again from this far either side across it, then fitted with all the rows (0: no sweep, the depth only)", 0.0, 0.3),
