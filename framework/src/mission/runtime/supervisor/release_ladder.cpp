@@ -15,6 +15,33 @@ namespace aerondt::mission::supervisor {
 using detail::holdAtOdometry;
 using detail::waitFor;
 
+namespace {
+
+/// Seated: the body straight out from where the tip is held, facing the
+/// surface, the probe at rest (no pull, no twist): the pose the contact was
+/// pressed from, not wherever a try left the body. Holding there had kept
+/// the cage on the rod a twist swung it against (a hood that never releases:
+/// 20 N on rod_right beside the duct for the rest of the flight). A hood slid
+/// off the target is led back toward it, up to kSlidM a seat: where the
+/// vehicle pressed from is clear, beyond it may not be.
+void seatAtHeldTip(MissionContext& ctx, const Target& target, const std::function<void()>& advance,
+                   const std::function<bool()>& give_up) {
+  const VehicleInfo& v = ctx.vehicle();
+  const Eigen::Vector3d n = target.normal.normalized();
+  const Eigen::Vector3d side = detail::sideDirection(n);
+  Eigen::Vector3d tip = detail::tipFromPose(ctx.telemetry().pose, v);
+  tip += std::clamp(side.dot(target.position - tip), -kSlidM, kSlidM) * side;
+  const double yaw = detail::facingYaw(n, ctx.telemetry().pose.yaw_rad());
+  if (detail::flyTo(ctx, detail::bodyForTip(tip, yaw, v), yaw, {})) {
+    holdAtOdometry(ctx);
+    return;
+  }
+  const double t0 = ctx.now_s();
+  while (ctx.now_s() - t0 < kSeatS && !give_up() && !detail::arrived(ctx, 0.05, 0.1)) advance();
+}
+
+}  // namespace
+
 ReleaseOutcome releaseProbe(MissionContext& ctx, const Target& target,
                             const std::function<void()>& advance,
                             const std::function<bool()>& give_up) {
@@ -35,25 +62,8 @@ ReleaseOutcome releaseProbe(MissionContext& ctx, const Target& target,
     MissionContext& c;
     ~Resume() { c.controller().suspendForceFeedback(false); }
   } resume{ctx};
-  // Seated: the body straight out from where the tip is held, facing the
-  // surface, the probe at rest (no pull, no twist): the pose the contact was
-  // pressed from, not wherever a try left the body. Holding there had kept
-  // the cage on the rod a twist swung it against (a hood that never
-  // releases: 20 N on rod_right beside the duct for the rest of the flight).
-  // A hood slid off the target is led back toward it, up to kSlidM a seat:
-  // where the vehicle pressed from is clear, beyond it may not be.
   const Eigen::Vector3d side = detail::sideDirection(n);
-  const auto seat = [&] {
-    Eigen::Vector3d tip = detail::tipFromPose(ctx.telemetry().pose, v);
-    tip += std::clamp(side.dot(target.position - tip), -kSlidM, kSlidM) * side;
-    const double yaw = detail::facingYaw(n, ctx.telemetry().pose.yaw_rad());
-    if (detail::flyTo(ctx, detail::bodyForTip(tip, yaw, v), yaw, {})) {
-      holdAtOdometry(ctx);
-      return;
-    }
-    const double t0 = ctx.now_s();
-    while (ctx.now_s() - t0 < kSeatS && !give_up() && !detail::arrived(ctx, 0.05, 0.1)) advance();
-  };
+  const auto seat = [&] { seatAtHeldTip(ctx, target, advance, give_up); };
   double sense = 1.0;
   for (int k = 1; k <= kReleaseTries && !give_up(); ++k) {
     out.tries = k;
