@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include <utility>
+
 namespace {
 
 using namespace aerondt::test;  // NOLINT(google-build-using-namespace): test helpers
@@ -33,6 +35,17 @@ Fault fly(const std::string& name, const std::string& vary, int runs) {
   f.table = readCsv(f.out / "campaign.csv");
   EXPECT_EQ(f.table.rows.size(), static_cast<std::size_t>(runs));
   return f;
+}
+
+/// Flies the mission of tests/campaign/data/`name` alone with `seed`;
+/// returns its exit code and output folder.
+std::pair<int, fs::path> flyData(const std::string& name, const std::string& seed) {
+  const fs::path data = kSource + "/tests/campaign/data/" + name;
+  const fs::path out = freshDir("fault_" + name);
+  const auto o = runAerondt({"run", (data / "mission.xml").string(), "--seed", seed, "--quiet",
+                             "--no-plots", "--out", out.string()},
+                            out.string() + ".log");
+  return {o.exit_code, out};
 }
 
 std::string runDir(const Fault& f, const std::map<std::string, std::string>& row) {
@@ -276,12 +289,8 @@ TEST(SupervisorFault, WallNearerThanItsTargetIsPressedAtTheDesiredForce) {
 // survey goes on (a runaway is a fault of that contact, not of the vehicle):
 // exit 1, the one target failed.
 TEST(SupervisorFault, RunawayAboutTheProbeIsUnloadedBeforeTheCageMeetsTheWall) {
-  const fs::path data = kSource + "/tests/campaign/data/runaway_about_the_probe";
-  const fs::path out = freshDir("fault_runaway_about_the_probe");
-  const auto o = runAerondt({"run", (data / "mission.xml").string(), "--seed", "43", "--quiet",
-                             "--no-plots", "--out", out.string()},
-                            out.string() + ".log");
-  EXPECT_EQ(o.exit_code, 1) << slurp(out.string() + ".log");
+  const auto [exit_code, out] = flyData("runaway_about_the_probe", "43");
+  EXPECT_EQ(exit_code, 1) << slurp(out.string() + ".log");
   const std::string events = slurp(out / "events.jsonl");
   EXPECT_NE(events.find("\"message\":\"contact_runaway: tilt"), std::string::npos) << out;
   EXPECT_NE(events.find("target failed, the survey goes on (contact fault 1 of 2)"), std::string::npos) << out;
@@ -324,12 +333,8 @@ TEST(SupervisorFault, AHoodThatNeverReleasesEndsSeatedClearOfTheRods) {
 // A pipe fitted in front of the target beyond the correction is refused
 // (obstructed) before anything is pressed: exit 1, no cage contact.
 TEST(SupervisorFault, APipeInFrontOfItsTargetIsNotPressedBlind) {
-  const fs::path data = kSource + "/tests/campaign/data/pipe_in_front";
-  const fs::path out = freshDir("fault_pipe_in_front");
-  const auto o = runAerondt({"run", (data / "mission.xml").string(), "--seed", "1", "--quiet",
-                             "--no-plots", "--out", out.string()},
-                            out.string() + ".log");
-  EXPECT_EQ(o.exit_code, 1) << slurp(out.string() + ".log");
+  const auto [exit_code, out] = flyData("pipe_in_front", "1");
+  EXPECT_EQ(exit_code, 1) << slurp(out.string() + ".log");
   const auto report = nlohmann::json::parse(slurp(out / "report.json"));
   ASSERT_EQ(report["targets"].size(), 1u);
   EXPECT_NE(report["targets"][0]["reason"].get<std::string>().find("obstructed: a pipe"),
