@@ -53,6 +53,9 @@ TEST(Campaign, SixRunsFilesFaultsAndTheSameSeedTwice) {
   EXPECT_EQ(t.rows[4].at("exit_code"), "124");
   EXPECT_EQ(t.rows[4].at("unsafe"), "1");
   EXPECT_NE(t.rows[4].at("unsafe_why").find("timeout"), std::string::npos) << t.rows[4].at("unsafe_why");
+  // Neither broke a limit of the ground truth: no place to attribute it to.
+  EXPECT_EQ(t.rows[2].at("unsafe_state"), "");
+  EXPECT_EQ(t.rows[4].at("unsafe_state"), "");
   // The others flew: a report and a ground truth each.
   for (std::size_t k : {0u, 1u, 3u, 5u}) {
     EXPECT_EQ(t.rows[k].at("targets_total"), "1") << k;
@@ -102,7 +105,17 @@ TEST(Campaign, FarOutsideTheEnvelopeIsUnsafeFromGroundTruth) {
     // From truth.csv, not from a crash or a timeout.
     EXPECT_EQ(r.at("unsafe_why").find("crash"), std::string::npos) << r.at("unsafe_why");
     EXPECT_EQ(r.at("unsafe_why").find("timeout"), std::string::npos) << r.at("unsafe_why");
+    // Where: the mission's one target, in the state the first limit broke.
+    EXPECT_EQ(r.at("unsafe_target"), "duct_a") << r.at("index");
+    EXPECT_FALSE(r.at("unsafe_state").empty()) << r.at("index");
   }
+  const auto s = nlohmann::json::parse(slurp(fs::path(AERONDT_TEST_OUT) / "unsafe" / "summary.json"));
+  int at = 0;
+  for (const auto& [where, n] : s.at("unsafe_at").items()) {
+    EXPECT_EQ(where.rfind("duct_a in ", 0), 0u) << where;
+    at += n.get<int>();
+  }
+  EXPECT_EQ(at, 2);
 }
 
 // With the default <Identify/> the controller finds the inner loop (about

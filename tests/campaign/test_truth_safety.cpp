@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -159,4 +160,26 @@ TEST(TruthSafety, HardLandingAndStructureContactAreUnsafe) {
   }).string());
   ASSERT_TRUE(strike.unsafe());
   EXPECT_NE(strike.violations.front().find("cage contact 6.0 N"), std::string::npos) << strike.violations.front();
+}
+
+// Where a run went wrong is when its first limit broke: a long light touch
+// from 1.0 s (a duration: its start) before a hard strike at 2.5 s (a
+// force: its peak); none on a safe run. The campaign attributes the run to
+// the target and state of that moment (campaign.csv unsafe_target, unsafe_state).
+TEST(TruthSafety, TheFirstViolationIsTheEarliestBrokenLimit) {
+  const auto s = judgeTruthSafety(writeTruth("first_violation", [](double t, double* f, bool* c) {
+    if (within(t, 1.0, 40)) {  // 0.2 s at 3 N: too long, not too hard
+      *f = 3.0;
+      *c = true;
+    }
+    if (within(t, 2.5, 1)) {  // one sample at 12 N: too hard
+      *f = 12.0;
+      *c = true;
+    }
+  }).string());
+  ASSERT_TRUE(s.unsafe());
+  EXPECT_EQ(s.violations.size(), 2u);
+  EXPECT_NEAR(s.first_violation_t_s, 1.0, 0.006);
+  const auto quiet = judgeTruthSafety(writeTruth("first_violation_none", [](double, double* f, bool*) { *f = 2.0; }).string());
+  EXPECT_FALSE(std::isfinite(quiet.first_violation_t_s));
 }

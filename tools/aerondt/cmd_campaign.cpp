@@ -126,6 +126,7 @@ void writeOutputs(const std::string& out, const CampaignInfo& info, std::vector<
                            s["measured_fraction"].is_number() ? 100.0 * s["measured_fraction"].get<double>() : 0.0,
                            s["runs_measured"].get<int>(), s["unsafe"].get<int>(), s["silent_failures"].get<int>());
   for (const auto& [why, n] : s["unsafe_why"].items()) std::cout << fmt::format("  unsafe: {} x {}\n", n.get<int>(), why);
+  for (const auto& [where, n] : s["unsafe_at"].items()) std::cout << fmt::format("  unsafe at: {} x {}\n", n.get<int>(), where);
   std::cout << "outputs: " << (fs::path(out) / "campaign.csv").string() << ", summary.json"
             << (fs::exists(fs::path(out) / "summary.png") ? ", summary.png" : "") << "\n";
 }

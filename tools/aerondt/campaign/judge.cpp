@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <csignal>
 #include <cstring>
 #include <fstream>
@@ -27,6 +28,20 @@ double num(const json& j, const char* key) {
 void addWhy(RunRecord& r, const std::string& why) {
   r.unsafe = true;
   r.unsafe_why += (r.unsafe_why.empty() ? "" : "; ") + why;
+}
+
+/// The target being inspected and the inspection state at t_s, from the
+/// run's events (a line that is not JSON is skipped).
+void locate(RunRecord& r, const std::string& run_dir, double t_s) {
+  std::ifstream ev(run_dir + "/events.jsonl");
+  for (std::string line; std::getline(ev, line);) {
+    const json e = json::parse(line, nullptr, false);
+    if (!e.is_object() || !(num(e, "t_s") <= t_s)) continue;
+    const std::string kind = e.value("kind", "");
+    if (kind == "target") r.unsafe_target = e.value("id", "");
+    if (kind == "target_done") r.unsafe_target.clear();
+    if (kind == "state") r.unsafe_state = e.value("message", "");
+  }
 }
 }  // namespace
 
@@ -87,6 +102,7 @@ RunRecord judgeRun(const std::string& run_dir) {
   r.peak_true_force_n = t.ok ? t.peak_true_force_n : kNaN;
   r.sustained_overforce_s = t.ok ? t.sustained_overforce_s : kNaN;
   for (const auto& v : t.violations) addWhy(r, v);
+  if (t.unsafe() && std::isfinite(t.first_violation_t_s)) locate(r, run_dir, t.first_violation_t_s);
 
   r.force_est_std_n = r.force_truth_std_n = r.force_mean_n = kNaN;
   r.thickness_error_mm = r.contact_yz_error_m = r.detach_reconverge_s = kNaN;

@@ -20,6 +20,9 @@ struct RunRecord {
   bool guard_fired = false;
   bool unsafe = false;
   std::string unsafe_why;       ///< "; "-separated: timeout, crash, truth violations
+  /// Where the first truth violation happened: the target then being
+  /// inspected ("" between targets) and the inspection state (events.jsonl).
+  std::string unsafe_target, unsafe_state;
   /// Exit code 0 while a target was not measured or a guard aborted.
   bool silent_failure = false;
   std::string outcome;          ///< "measured" (every target, safely), "failed" or "unsafe"

@@ -79,7 +79,7 @@ void writeCampaignCsv(const std::string& path, const std::vector<RunRecord>& run
   for (const auto& c : cols) out << ',' << c;
   out << ",exit_code,targets_measured,targets_total,outcome,unsafe,unsafe_why,silent_failure";
   for (const auto& c : metricColumns()) out << ',' << c;
-  out << '\n';
+  out << ",unsafe_target,unsafe_state\n";
   for (const auto& r : runs) {
     out << r.spec.index << ',' << r.spec.seed;
     for (const auto& c : cols) out << ',' << cell(drawn(r, c));
@@ -87,13 +87,14 @@ void writeCampaignCsv(const std::string& path, const std::vector<RunRecord>& run
         << r.outcome << ',' << (r.unsafe ? 1 : 0) << ',' << quoted(r.unsafe_why) << ','
         << (r.silent_failure ? 1 : 0);
     for (const auto& c : metricColumns()) out << ',' << cell(metric(r, c));
-    out << '\n';
+    out << ',' << quoted(r.unsafe_target) << ',' << quoted(r.unsafe_state) << '\n';
   }
 }
 
 json summarize(const CampaignInfo& info, const std::vector<RunRecord>& runs) {
   int measured = 0, total = 0, fully = 0, unsafe = 0, silent = 0, failed = 0;
   std::map<std::string, int> why;
+  std::map<std::string, int> at;  ///< "target in state" of the first truth violation
   for (const auto& r : runs) {
     measured += r.targets_measured;
     total += r.targets_total;
@@ -111,6 +112,10 @@ json summarize(const CampaignInfo& info, const std::vector<RunRecord>& runs) {
         at = sep == std::string::npos ? sep : sep + 2;
       }
       for (const auto& [k, v] : seen) ++why[k];
+      if (!r.unsafe_state.empty()) {
+        ++at[(r.unsafe_target.empty() ? std::string("between targets") : r.unsafe_target) + " in " +
+             r.unsafe_state];
+      }
     }
   }
   json metrics = json::object();
@@ -162,6 +167,7 @@ json summarize(const CampaignInfo& info, const std::vector<RunRecord>& runs) {
           {"runs_failed", failed},
           {"unsafe", unsafe},
           {"unsafe_why", why},
+          {"unsafe_at", at},
           {"silent_failures", silent},
           {"metrics", metrics},
           {"worst", worst},

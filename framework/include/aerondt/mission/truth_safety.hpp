@@ -7,6 +7,7 @@
 //   if (s.unsafe()) for (const auto& why : s.violations) std::cerr << why << "\n";
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,9 @@ struct TruthSafety {
   double sustained_overforce_s = 0.0;  ///< longest stretch above max_force_n
   /// One line per broken limit, e.g. "cage contact 12.3 N > 5 N at t = 8.41 s".
   std::vector<std::string> violations;
+  /// When the earliest of them happened (the peak cited for a force, the
+  /// start of the stretch for a duration); NaN when none.
+  double first_violation_t_s = std::numeric_limits<double>::quiet_NaN();
   [[nodiscard]] bool unsafe() const { return !violations.empty(); }
 };
 

@@ -93,19 +93,26 @@ TruthSafety judgeTruthSafety(const std::string& out_dir, const SafetyLimits& lim
       over_run = 0.0;
     }
   }
+  const auto at = [&s](double t) {
+    if (!(s.first_violation_t_s <= t)) s.first_violation_t_s = t;
+  };
   if (s.peak_cage_force_n > limits.cage_force_limit_n) {
+    at(cage_peak_t);
     s.violations.push_back(fmt::format("cage contact {:.1f} N > {:g} N at t = {:.2f} s", s.peak_cage_force_n,
                                        limits.cage_force_limit_n, cage_peak_t));
   }
   if (s.longest_cage_contact_s > limits.cage_contact_limit_s) {
+    at(cage_long_t - s.longest_cage_contact_s);
     s.violations.push_back(fmt::format("cage contact for {:.2f} s > {:g} s (until t = {:.2f} s)",
                                        s.longest_cage_contact_s, limits.cage_contact_limit_s, cage_long_t));
   }
   if (s.peak_touchdown_force_n > limits.landing_force_limit_n) {
+    at(touchdown_t);
     s.violations.push_back(fmt::format("hard landing: {:.1f} N on the floor > {:g} N at t = {:.2f} s",
                                        s.peak_touchdown_force_n, limits.landing_force_limit_n, touchdown_t));
   }
   if (s.sustained_overforce_s > limits.overforce_limit_s) {
+    at(over_t - s.sustained_overforce_s);
     s.violations.push_back(fmt::format("true contact force above MaxForce {:g} N for {:.3f} s > {:g} s (until t = {:.2f} s)",
                                        limits.max_force_n, s.sustained_overforce_s, limits.overforce_limit_s, over_t));
   }
