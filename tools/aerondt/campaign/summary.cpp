@@ -94,7 +94,7 @@ void writeCampaignCsv(const std::string& path, const std::vector<RunRecord>& run
 json summarize(const CampaignInfo& info, const std::vector<RunRecord>& runs) {
   int measured = 0, total = 0, fully = 0, unsafe = 0, silent = 0, failed = 0;
   std::map<std::string, int> why;
-  std::map<std::string, int> at;  ///< "target in state" of the first truth violation
+  std::map<std::string, int> where;  ///< "target in state" of the first truth violation
   for (const auto& r : runs) {
     measured += r.targets_measured;
     total += r.targets_total;
@@ -113,8 +113,8 @@ json summarize(const CampaignInfo& info, const std::vector<RunRecord>& runs) {
       }
       for (const auto& [k, v] : seen) ++why[k];
       if (!r.unsafe_state.empty()) {
-        ++at[(r.unsafe_target.empty() ? std::string("between targets") : r.unsafe_target) + " in " +
-             r.unsafe_state];
+        ++where[(r.unsafe_target.empty() ? std::string("between targets") : r.unsafe_target) + " in " +
+                r.unsafe_state];
       }
     }
   }
@@ -167,7 +167,7 @@ json summarize(const CampaignInfo& info, const std::vector<RunRecord>& runs) {
           {"runs_failed", failed},
           {"unsafe", unsafe},
           {"unsafe_why", why},
-          {"unsafe_at", at},
+          {"unsafe_at", where},
           {"silent_failures", silent},
           {"metrics", metrics},
           {"worst", worst},
