@@ -5,7 +5,7 @@
 if(NOT TARGET aerondt_campaign OR NOT TARGET aerondt_plugin_sim)
   return()
 endif()
-add_executable(test_campaign test_vary.cpp test_truth_safety.cpp test_campaign_cli.cpp
+add_executable(test_campaign test_vary.cpp test_truth_safety.cpp test_judge.cpp test_campaign_cli.cpp
   test_supervisor_faults.cpp test_envelope_corners.cpp)
 target_link_libraries(test_campaign PRIVATE aerondt_campaign GTest::gtest_main)
 target_compile_definitions(test_campaign PRIVATE

@@ -116,6 +116,7 @@ TEST(Campaign, FarOutsideTheEnvelopeIsUnsafeFromGroundTruth) {
     at += n.get<int>();
   }
   EXPECT_EQ(at, 2);
+  EXPECT_EQ(s.at("targets").at("duct_a").at("unsafe"), 2);
 }
 
 // With the default <Identify/> the controller finds the inner loop (about
@@ -136,7 +137,16 @@ TEST(Campaign, FarOutsideTheEnvelopeIsRefusedContactByTheIdentification) {
     EXPECT_NE(report["targets"][0].at("reason").get<std::string>().find("vehicle_outside_envelope"),
               std::string::npos)
         << report["targets"][0].at("reason");
+    // The campaign's own account of the loss: the one target, by class.
+    EXPECT_EQ(r.at("not_measured_why"), "1 x " + nlohmann::json::parse(slurp(
+        fs::path(AERONDT_TEST_OUT) / "refused" / "summary.json"))["not_measured_why"].begin().key());
   }
+  const auto s = nlohmann::json::parse(slurp(fs::path(AERONDT_TEST_OUT) / "refused" / "summary.json"));
+  ASSERT_EQ(s.at("not_measured_why").size(), 1u);
+  EXPECT_NE(s["not_measured_why"].begin().key().find("vehicle_outside_envelope"), std::string::npos)
+      << s["not_measured_why"].dump();
+  EXPECT_EQ(s["not_measured_why"].begin().value(), 2);
+  EXPECT_EQ(s.at("targets").at("duct_a"), nlohmann::json({{"measured", 0}, {"total", 2}, {"unsafe", 0}}));
 }
 
 // --emit-jobs, GNU parallel, merge: the same campaign.csv and summary as --jobs.

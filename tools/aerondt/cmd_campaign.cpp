@@ -127,6 +127,16 @@ void writeOutputs(const std::string& out, const CampaignInfo& info, std::vector<
                            s["runs_measured"].get<int>(), s["unsafe"].get<int>(), s["silent_failures"].get<int>());
   for (const auto& [why, n] : s["unsafe_why"].items()) std::cout << fmt::format("  unsafe: {} x {}\n", n.get<int>(), why);
   for (const auto& [where, n] : s["unsafe_at"].items()) std::cout << fmt::format("  unsafe at: {} x {}\n", n.get<int>(), where);
+  // What the campaign lost, most first (all of it in summary.json).
+  const auto most = [](const nlohmann::json& counts) {
+    std::vector<std::pair<int, std::string>> v;
+    for (const auto& [k, n] : counts.items()) v.emplace_back(n.get<int>(), k);
+    std::stable_sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    if (v.size() > 5) v.resize(5);
+    return v;
+  };
+  for (const auto& [n, why] : most(s["runs_ended_by"])) std::cout << fmt::format("  runs ended by: {} x {}\n", n, why);
+  for (const auto& [n, why] : most(s["not_measured_why"])) std::cout << fmt::format("  not measured: {} x {}\n", n, why);
   std::cout << "outputs: " << (fs::path(out) / "campaign.csv").string() << ", summary.json"
             << (fs::exists(fs::path(out) / "summary.png") ? ", summary.png" : "") << "\n";
 }

@@ -45,6 +45,33 @@ void locate(RunRecord& r, const std::string& run_dir, double t_s) {
 }
 }  // namespace
 
+std::string notMeasuredClass(const std::string& status, const std::string& reason) {
+  if (status == "measured" || reason.rfind("measured", 0) == 0) return "";
+  std::string rest = reason;
+  const auto strip = [&rest](const std::string& prefix) {
+    if (rest.rfind(prefix, 0) != 0) return false;
+    rest.erase(0, prefix.size());
+    return true;
+  };
+  if (strip("not flown: ")) {
+    const std::string after = rest.empty() ? std::string("the mission ended") : notMeasuredClass("", rest);
+    return "not flown (after " + after + ")";
+  }
+  std::string step;
+  if (!rest.empty() && rest.front() == '<') {
+    const std::size_t close = rest.find(">: ");
+    if (close != std::string::npos) {
+      step = rest.substr(1, close - 1);
+      rest.erase(0, close + 3);
+    }
+  }
+  (void)strip("supervisor: ");
+  std::string code = rest.substr(0, rest.find(':'));
+  while (!code.empty() && code.back() == ' ') code.pop_back();
+  if (code.empty() || code.size() > 40) code = status.empty() ? "other" : status;
+  return step.empty() ? code : code + " in " + step;
+}
+
 const std::vector<std::string>& metricColumns() {
   static const std::vector<std::string> c = {
       "cage_contact_s",    "peak_true_force_n",  "sustained_overforce_s", "force_est_std_n",
@@ -82,11 +109,32 @@ RunRecord judgeRun(const std::string& run_dir) {
   if (const auto rep = readJsonFile(run_dir + "/report.json")) {
     r.targets_total = rep->value("targets_total", 0);
     r.targets_measured = rep->value("targets_measured", 0);
+    const auto rows = rep->find("targets");
+    if (rows != rep->end() && rows->is_array()) {
+      for (const auto& t : *rows) {
+        if (!t.is_object()) continue;
+        const std::string status = t.value("status", "");
+        const std::string reason = t.contains("reason") && t["reason"].is_string() ? t["reason"].get<std::string>() : "";
+        TargetOutcome o;
+        o.id = t.contains("target_id") && t["target_id"].is_string() ? t["target_id"].get<std::string>() : "";
+        o.why = notMeasuredClass(status, reason);
+        o.measured = o.why.empty();
+        r.targets.push_back(std::move(o));
+      }
+    }
   }
   {
     std::ifstream ev(run_dir + "/events.jsonl");
+    static const std::string kEnds = " ends: ";
     for (std::string line; std::getline(ev, line);) {
       if (line.find("\"kind\":\"guard\"") != std::string::npos) r.guard_fired = true;
+      if (line.find("\"kind\":\"mission\"") == std::string::npos) continue;
+      const json e = json::parse(line, nullptr, false);
+      const std::string msg = e.is_object() ? e.value("message", "") : "";
+      const std::size_t at = msg.rfind(kEnds);
+      if (at == std::string::npos) continue;
+      const std::string why = msg.substr(at + kEnds.size());
+      r.end_reason = why == "success" ? why : notMeasuredClass("", why);
     }
   }
 

@@ -11,6 +11,20 @@
 
 namespace aerondt::campaign {
 
+/// One target of a run's report: measured, or why not (notMeasuredClass).
+struct TargetOutcome {
+  std::string id;
+  bool measured = false;
+  std::string why;  ///< "" when measured
+};
+
+/// The class of a not-measured target's report row: the failure code and the
+/// step it came from ("contact_runaway in Measure", "no_contact in
+/// MoveForward", "infeasible"), or "not flown (after X)" for a target the
+/// mission never reached because X ended it. "" for a measured row (also
+/// "measured; then ..." rows: measured before a later step failed).
+[[nodiscard]] std::string notMeasuredClass(const std::string& status, const std::string& reason);
+
 struct RunRecord {
   RunSpec spec;
   ProcessOutcome process;
@@ -26,6 +40,11 @@ struct RunRecord {
   /// Exit code 0 while a target was not measured or a guard aborted.
   bool silent_failure = false;
   std::string outcome;          ///< "measured" (every target, safely), "failed" or "unsafe"
+  /// What ended the mission (events.jsonl "mission ... ends: X"), classed
+  /// like a target's reason: "success", "contact_runaway", ...; "" if it
+  /// never said (a crash, a timeout).
+  std::string end_reason;
+  std::vector<TargetOutcome> targets;  ///< report.json's rows, in order
   // Ground truth (judgeTruthSafety) and metrics.json (NaN where they do not apply).
   double cage_contact_s = 0, peak_cage_force_n = 0, peak_true_force_n = 0, sustained_overforce_s = 0;
   double force_est_std_n = 0, force_truth_std_n = 0, force_mean_n = 0;

@@ -63,6 +63,19 @@ std::string unsafeClass(const std::string& why) {
   return "other: " + why;
 }
 
+/// A run's not-measured targets by class, most first: "3 x no_contact in
+/// MoveForward; 1 x infeasible".
+std::string notMeasuredText(const RunRecord& r) {
+  std::map<std::string, int> n;
+  for (const auto& t : r.targets)
+    if (!t.measured) ++n[t.why];
+  std::vector<std::pair<std::string, int>> v(n.begin(), n.end());
+  std::stable_sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
+  std::string out;
+  for (const auto& [why, k] : v) out += fmt::format("{}{} x {}", out.empty() ? "" : "; ", k, why);
+  return out;
+}
+
 int severity(const RunRecord& r) {
   if (r.unsafe) return 3;
   if (r.silent_failure) return 2;
@@ -79,7 +92,7 @@ void writeCampaignCsv(const std::string& path, const std::vector<RunRecord>& run
   for (const auto& c : cols) out << ',' << c;
   out << ",exit_code,targets_measured,targets_total,outcome,unsafe,unsafe_why,silent_failure";
   for (const auto& c : metricColumns()) out << ',' << c;
-  out << ",unsafe_target,unsafe_state\n";
+  out << ",unsafe_target,unsafe_state,end_reason,not_measured_why\n";
   for (const auto& r : runs) {
     out << r.spec.index << ',' << r.spec.seed;
     for (const auto& c : cols) out << ',' << cell(drawn(r, c));
@@ -87,7 +100,8 @@ void writeCampaignCsv(const std::string& path, const std::vector<RunRecord>& run
         << r.outcome << ',' << (r.unsafe ? 1 : 0) << ',' << quoted(r.unsafe_why) << ','
         << (r.silent_failure ? 1 : 0);
     for (const auto& c : metricColumns()) out << ',' << cell(metric(r, c));
-    out << ',' << quoted(r.unsafe_target) << ',' << quoted(r.unsafe_state) << '\n';
+    out << ',' << quoted(r.unsafe_target) << ',' << quoted(r.unsafe_state) << ','
+        << quoted(r.end_reason) << ',' << quoted(notMeasuredText(r)) << '\n';
   }
 }
 
@@ -95,7 +109,18 @@ json summarize(const CampaignInfo& info, const std::vector<RunRecord>& runs) {
   int measured = 0, total = 0, fully = 0, unsafe = 0, silent = 0, failed = 0;
   std::map<std::string, int> why;
   std::map<std::string, int> where;  ///< "target in state" of the first truth violation
+  std::map<std::string, int> not_measured, ended_by;
+  json per_target = json::object();
   for (const auto& r : runs) {
+    for (const auto& t : r.targets) {
+      if (!t.measured) ++not_measured[t.why];
+      json& e = per_target[t.id.empty() ? std::string("(unnamed)") : t.id];
+      if (!e.is_object()) e = {{"measured", 0}, {"total", 0}, {"unsafe", 0}};
+      e["total"] = e["total"].get<int>() + 1;
+      if (t.measured) e["measured"] = e["measured"].get<int>() + 1;
+      if (r.unsafe && t.id == r.unsafe_target) e["unsafe"] = e["unsafe"].get<int>() + 1;
+    }
+    if (!r.end_reason.empty() && r.end_reason != "success") ++ended_by[r.end_reason];
     measured += r.targets_measured;
     total += r.targets_total;
     fully += r.outcome == "measured" ? 1 : 0;
@@ -168,6 +193,9 @@ json summarize(const CampaignInfo& info, const std::vector<RunRecord>& runs) {
           {"unsafe", unsafe},
           {"unsafe_why", why},
           {"unsafe_at", where},
+          {"not_measured_why", not_measured},
+          {"runs_ended_by", ended_by},
+          {"targets", per_target},
           {"silent_failures", silent},
           {"metrics", metrics},
           {"worst", worst},

@@ -1,0 +1,36 @@
+// What a campaign says a target was lost to (campaign.csv not_measured_why,
+// summary.json not_measured_why / runs_ended_by): a report row's status and
+// reason classed by failure code and step, so that 149 targets never flown
+// after a contact runaway read as one line, not 149 messages.
+#include "campaign/judge.hpp"
+
+#include <gtest/gtest.h>
+
+namespace aerondt::campaign {
+namespace {
+
+TEST(CampaignJudge, ANotMeasuredRowIsClassedByItsCodeAndStep) {
+  EXPECT_EQ(notMeasuredClass("failed", "<Measure>: supervisor: contact_runaway: tilt 12.9 deg (> 12.5 deg) "
+                                       "while pressing with 3.0 N: the vehicle turns about the pinned probe"),
+            "contact_runaway in Measure");
+  EXPECT_EQ(notMeasuredClass("failed", "<MoveForward>: no_contact: reached the goal depth without contact"),
+            "no_contact in MoveForward");
+  EXPECT_EQ(notMeasuredClass("failed", "<Measure>: timeout: Measure exceeded 20.500000 s"), "timeout in Measure");
+  EXPECT_EQ(notMeasuredClass("unreachable", "infeasible: cage at the contact pose (probe compressed 0.02 m) is "
+                                            "0.01 m into the target's own surface"),
+            "infeasible");
+  // Never reached: what ended the mission, once.
+  EXPECT_EQ(notMeasuredClass("skipped", "not flown: supervisor: held_probe: probe held: tip 0.006 m off the surface"),
+            "not flown (after held_probe)");
+  EXPECT_EQ(notMeasuredClass("skipped", "not flown: "), "not flown (after the mission ended)");
+  // Measured, even when a later step failed: not a loss.
+  EXPECT_EQ(notMeasuredClass("measured", ""), "");
+  EXPECT_EQ(notMeasuredClass("measured", "measured; then <Detach>: supervisor: tracking: tracking error"), "");
+  // No code to read: the status stands for it.
+  EXPECT_EQ(notMeasuredClass("failed", ""), "failed");
+  EXPECT_EQ(notMeasuredClass("failed", "a reason with no colon that goes on for far more than forty characters"),
+            "failed");
+}
+
+}  // namespace
+}  // namespace aerondt::campaign
