@@ -66,6 +66,14 @@ TEST(Campaign, SixRunsFilesFaultsAndTheSameSeedTwice) {
   EXPECT_GE(s["unsafe"].get<int>(), 2);
   EXPECT_EQ(s["unsafe_why"]["crash"], 1);
   EXPECT_EQ(s["unsafe_why"]["timeout"], 1);
+  // Each metric's spread over the runs it applies to (issue 17 judges the
+  // force mean from p5 to p95).
+  for (const auto& [name, m] : s.at("metrics").items()) {
+    if (m.at("n").get<int>() == 0) continue;
+    EXPECT_LE(m.at("p5").get<double>(), m.at("p50").get<double>()) << name;
+    EXPECT_LE(m.at("p50").get<double>(), m.at("p95").get<double>()) << name;
+    EXPECT_LE(m.at("p95").get<double>(), m.at("max").get<double>()) << name;
+  }
 
   // Same seed, same campaign.
   EXPECT_EQ(withoutWallTime(t), withoutWallTime(readCsv(outs.back() / "campaign.csv")));

@@ -150,6 +150,7 @@ json summarize(const CampaignInfo& info, const std::vector<RunRecord>& runs) {
     for (const auto& r : runs)
       if (std::isfinite(metric(r, c))) v.push_back(metric(r, c));
     metrics[c] = {{"n", v.size()},
+                  {"p5", jnum(percentile(v, 0.05))},
                   {"p50", jnum(percentile(v, 0.5))},
                   {"p95", jnum(percentile(v, 0.95))},
                   {"max", jnum(v.empty() ? std::nan("") : *std::max_element(v.begin(), v.end()))}};

@@ -1,6 +1,6 @@
 // The outputs of a campaign from its judged runs: campaign.csv (a row per
 // run) and summary.json (runs, measured fraction, unsafe count and why,
-// silent failures, p50/p95/max of each metric, the worst runs with the
+// silent failures, p5/p50/p95/max of each metric, the worst runs with the
 // command that re-flies each).
 #pragma once
 
