@@ -146,8 +146,9 @@ TEST(Campaign, FarOutsideTheEnvelopeIsRefusedContactByTheIdentification) {
               std::string::npos)
         << report["targets"][0].at("reason");
     // The campaign's own account of the loss: the one target, by class.
-    EXPECT_EQ(r.at("not_measured_why"), "1 x " + nlohmann::json::parse(slurp(
-        fs::path(AERONDT_TEST_OUT) / "refused" / "summary.json"))["not_measured_why"].begin().key());
+    EXPECT_EQ(r.at("not_measured_why").rfind("1 x not flown (after vehicle_outside_envelope", 0), 0u)
+        << r.at("not_measured_why");
+    EXPECT_EQ(r.at("end_reason").rfind("vehicle_outside_envelope", 0), 0u) << r.at("end_reason");
   }
   const auto s = nlohmann::json::parse(slurp(fs::path(AERONDT_TEST_OUT) / "refused" / "summary.json"));
   ASSERT_EQ(s.at("not_measured_why").size(), 1u);

@@ -1,7 +1,8 @@
 // The outputs of a campaign from its judged runs: campaign.csv (a row per
-// run) and summary.json (runs, measured fraction, unsafe count and why,
-// silent failures, p5/p50/p95/max of each metric, the worst runs with the
-// command that re-flies each).
+// run) and summary.json (runs, measured fraction, unsafe count, why and
+// where, what the runs lost by class (not_measured_why, runs_ended_by) and
+// per target, silent failures, p5/p50/p95/max of each metric, the worst
+// runs with the command that re-flies each).
 #pragma once
 
 #include "campaign/judge.hpp"
