@@ -25,6 +25,13 @@ double num(const json& j, const char* key) {
   return it != j.end() && it->is_number() ? it->get<double>() : kNaN;
 }
 
+/// A string member of a JSON object, "" when it is absent or not a string
+/// (json::value would throw on another type).
+std::string str(const json& j, const char* key) {
+  const auto it = j.find(key);
+  return it != j.end() && it->is_string() ? it->get<std::string>() : std::string();
+}
+
 void addWhy(RunRecord& r, const std::string& why) {
   r.unsafe = true;
   r.unsafe_why += (r.unsafe_why.empty() ? "" : "; ") + why;
@@ -37,10 +44,10 @@ void locate(RunRecord& r, const std::string& run_dir, double t_s) {
   for (std::string line; std::getline(ev, line);) {
     const json e = json::parse(line, nullptr, false);
     if (!e.is_object() || !(num(e, "t_s") <= t_s)) continue;
-    const std::string kind = e.value("kind", "");
-    if (kind == "target") r.unsafe_target = e.value("id", "");
+    const std::string kind = str(e, "kind");
+    if (kind == "target") r.unsafe_target = str(e, "id");
     if (kind == "target_done") r.unsafe_target.clear();
-    if (kind == "state") r.unsafe_state = e.value("message", "");
+    if (kind == "state") r.unsafe_state = str(e, "message");
   }
 }
 }  // namespace
@@ -113,11 +120,9 @@ RunRecord judgeRun(const std::string& run_dir) {
     if (rows != rep->end() && rows->is_array()) {
       for (const auto& t : *rows) {
         if (!t.is_object()) continue;
-        const std::string status = t.value("status", "");
-        const std::string reason = t.contains("reason") && t["reason"].is_string() ? t["reason"].get<std::string>() : "";
         TargetOutcome o;
-        o.id = t.contains("target_id") && t["target_id"].is_string() ? t["target_id"].get<std::string>() : "";
-        o.why = notMeasuredClass(status, reason);
+        o.id = str(t, "target_id");
+        o.why = notMeasuredClass(str(t, "status"), str(t, "reason"));
         o.measured = o.why.empty();
         r.targets.push_back(std::move(o));
       }
@@ -130,7 +135,7 @@ RunRecord judgeRun(const std::string& run_dir) {
       if (line.find("\"kind\":\"guard\"") != std::string::npos) r.guard_fired = true;
       if (line.find("\"kind\":\"mission\"") == std::string::npos) continue;
       const json e = json::parse(line, nullptr, false);
-      const std::string msg = e.is_object() ? e.value("message", "") : "";
+      const std::string msg = e.is_object() ? str(e, "message") : "";
       const std::size_t at = msg.rfind(kEnds);
       if (at == std::string::npos) continue;
       const std::string why = msg.substr(at + kEnds.size());
