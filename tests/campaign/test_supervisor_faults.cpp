@@ -218,8 +218,12 @@ TEST(SupervisorFault, WallFartherAndTiltedIsSensedAndMeasured) {
 // reference tangent: negative faces down). Pressing at 2 N pitches the
 // probe 5 deg nose-down, so 6 deg down meets it 11 deg off square: past
 // the gimbal's 10 deg, within the couplant's reach (max_misalignment_deg
-// 13), measured within the paper's 0.04 mm. 12 deg down is 17 deg off:
-// refused as misaligned in PrepareContact, before any contact, exit 1.
+// 13), measured within the paper's 0.04 mm. 9 deg down is 14 deg off at
+// 2 N: PrepareContact presses lighter instead (the pitch falls with the
+// force: ~1.15 N, 2.9 deg, 12 deg off square), and it is measured at that
+// force. 12 deg down is 17 deg off, 14.5 even at the lightest press
+// (min_press_force_n 1 N): refused as misaligned in PrepareContact, before
+// any contact, exit 1.
 namespace {
 
 /// The paper experiment twice with its duct face tilted to face down by `deg`.
@@ -232,12 +236,29 @@ Fault flyFacingDown(int deg) {
 
 }  // namespace
 
-TEST(SupervisorFault, WallFacingDownIsMeasuredWithinTheProbesReachAndRefusedBeyond) {
+TEST(SupervisorFault, WallFacingDownIsMeasuredWithinTheProbesReachPressedLighterAndRefusedBeyond) {
   const Fault near = flyFacingDown(6);
   for (const auto& r : near.table.rows) {
     const std::string dir = expectSafeEnd(near, r, "0");
     EXPECT_EQ(r.at("targets_measured"), "1") << dir;
     EXPECT_LT(std::abs(std::stod(r.at("thickness_error_mm"))), 0.04) << dir;
+  }
+  const Fault mid = flyFacingDown(9);
+  for (const auto& r : mid.table.rows) {
+    const std::string dir = expectSafeEnd(mid, r, "0");
+    EXPECT_EQ(r.at("targets_measured"), "1") << dir;
+    EXPECT_LT(std::abs(std::stod(r.at("thickness_error_mm"))), 0.04) << dir;
+    const std::string events = slurp(fs::path(dir) / "events.jsonl");
+    const auto at = events.find("pressed at ");
+    ASSERT_NE(at, std::string::npos) << dir;
+    // The pitch that meets it 12 deg off square (13 less the 1 deg margin):
+    // 3 deg, F = 2.3 kg g tan 3 deg = 1.18 N; the fitted normal is good to
+    // ~0.5 deg (0.1 N).
+    const double press = std::stod(events.substr(at + 11));
+    EXPECT_NEAR(press, 1.18, 0.12) << dir;
+    // Regulated at it, judged on the true force: well under the nominal 2 N
+    // (the true force's own std here is ~0.5 N).
+    EXPECT_NEAR(std::stod(r.at("force_mean_n")), press, 0.4) << dir;
   }
   const Fault far = flyFacingDown(12);
   for (const auto& r : far.table.rows) {

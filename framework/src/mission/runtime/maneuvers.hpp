@@ -183,6 +183,17 @@ class ForceTrim {
 inline constexpr const char* kBbContactForce = "contact.force_n";
 /// The contact force MoveForward last regulated (kBbContactForce), if any.
 [[nodiscard]] std::optional<double> regulatedContactForceN(MissionContext& ctx);
+/// Blackboard key: the force the mission's MoveForward asks for (its
+/// force_n, double, N), whatever it regulated for the last target; the
+/// pressing pitch PrepareContact plans with.
+inline constexpr const char* kBbNominalForce = "contact.nominal_force_n";
+/// Blackboard key: the force PrepareContact chose for this target's press
+/// (double, N) when the sensed surface is tilted more than the probe meets
+/// at the nominal force: MoveForward regulates it instead of its force_n.
+/// Erased at every PrepareContact's start.
+inline constexpr const char* kBbPressForce = "contact.press_force_n";
+/// A double on the blackboard, if it holds one under `key`.
+[[nodiscard]] std::optional<double> blackboardReal(MissionContext& ctx, const char* key);
 
 [[nodiscard]] constexpr double deg2rad(double d) { return d * 3.14159265358979323846 / 180.0; }
 /// Angle between two unit vectors, degrees.

@@ -44,7 +44,11 @@ class MoveForward final : public StepBase {
     rebased_ = false;
     const Eigen::Vector3d n = t->normal.normalized();
     const double k = ctx.controller().stiffnessAlong(n);
-    const double force = params().real("force_n");
+    // The force to regulate: force_n, or what PrepareContact chose for a
+    // surface tilted beyond what the probe meets at force_n (kBbPressForce).
+    ctx.blackboard()[kBbNominalForce] = params().real("force_n");
+    force_ = blackboardReal(ctx, kBbPressForce).value_or(params().real("force_n"));
+    const double force = force_;
     // Without a stiffness (a controller that cannot say) aim at the surface
     // plus rigid_depth_m: the probe mount's stroke takes it up.
     // The probe's compliant mount is in series with the admittance: a goal
@@ -150,12 +154,12 @@ class MoveForward final : public StepBase {
       // In contact: done once the goal depth is reached and the force had
       // settle_s to settle, so Measure starts at the regulated force.
       if (contact_ && !trim_.active()) {
-        trim_.start(ctx, params().real("force_n"), params().real("force_trim_mpns"),
+        trim_.start(ctx, force_, params().real("force_trim_mpns"),
                     params().real("max_trim_m"));
       }
       trim_.update(ctx, t);
       if (contact_ && waited >= params().real("settle_s")) {
-        ctx.blackboard()[kBbContactForce] = params().real("force_n");
+        ctx.blackboard()[kBbContactForce] = force_;
         return StepResult::success();
       }
       if (!contact_ && waited > params().real("no_contact_wait_s")) {
@@ -234,6 +238,7 @@ class MoveForward final : public StepBase {
   Eigen::Vector3d goal_ = Eigen::Vector3d::Zero();
   double yaw_ = 0.0;
   double depth_ = 0.0;
+  double force_ = 0.0;  ///< regulated: force_n, or PrepareContact's choice (kBbPressForce)
   bool rebased_ = false;
   double start_tip_dist_ = 0.0;
   SlipWatch slip_;

@@ -38,6 +38,7 @@ class PrepareContact final : public StepBase {
   std::optional<std::string> onStart(MissionContext& ctx) override {
     phase_ = Phase::Settle;
     phase_t0_ = ctx.now_s();
+    ctx.blackboard().erase(kBbPressForce);  // chosen per target, below
     sensing_.reset();
     sensed_ = false;
     sweep_ = Sweep{};
@@ -144,19 +145,7 @@ class PrepareContact final : public StepBase {
                                        t.id, -along, angle));
       return std::nullopt;
     }
-    // Pressing pitches the vehicle nose-down (pressPitchRad), which tilts the
-    // probe down: it meets a surface facing up by that much square; a surface
-    // facing down is that much worse.
-    const double pitch = pressPitchRad(regulatedContactForceN(ctx).value_or(2.0), ctx.vehicle()) * 180.0 / M_PI;
-    const auto elevation_deg = [](const Eigen::Vector3d& n) {
-      return std::asin(std::clamp(n.z(), -1.0, 1.0)) * 180.0 / M_PI;
-    };
-    const double mis = std::abs(elevation_deg(f.normal) - pitch);
-    const double planned_mis = std::abs(elevation_deg(n0) - pitch);
-    if (mis > std::max(params().real("max_misalignment_deg"), planned_mis + 1.0)) {
-      return fmt::format("misaligned: the probe would meet the sensed surface {:.1f} deg off square (normal {:.1f} deg from horizontal, pressing pitch {:.1f} deg; the probe measures up to {} deg off square)",
-                         mis, elevation_deg(f.normal), pitch, params().real("max_misalignment_deg"));
-    }
+    if (auto why = choosePress(ctx, n0, f.normal)) return why;
     // A target moved along the sensed normal onto the sensed plane, facing it.
     const auto onSurface = [&f](Target x) {
       x.position -= (x.position - f.point).dot(f.normal) * f.normal;
@@ -183,6 +172,51 @@ class PrepareContact final : public StepBase {
       }
     }
     return std::nullopt;
+  }
+
+  /// Pressing pitches the vehicle nose-down by atan(F / m g)
+  /// (pressPitchRad), which tilts the probe down: it meets a surface facing
+  /// up by that much squarer, a surface facing down by that much worse. The
+  /// press force is the one lever a probe fixed to the body has: a surface
+  /// the nominal force presses more than max_misalignment_deg off square is
+  /// pressed lighter (facing down) or firmer (facing up), within
+  /// [min_press_force_n, max_press_force_n], just enough to bring it
+  /// within the limit (kBbPressForce; MoveForward regulates it); a reason
+  /// to fail (misaligned) when no force in that range does.
+  std::optional<std::string> choosePress(MissionContext& ctx, const Eigen::Vector3d& planned,
+                                         const Eigen::Vector3d& sensed) {
+    const VehicleInfo& v = ctx.vehicle();
+    const double nominal = blackboardReal(ctx, kBbNominalForce).value_or(2.0);
+    const double pitch = pitchForDeg(nominal, v);
+    const auto elevation_deg = [](const Eigen::Vector3d& n) {
+      return std::asin(std::clamp(n.z(), -1.0, 1.0)) * 180.0 / M_PI;
+    };
+    const double elev = elevation_deg(sensed);
+    const double mis = std::abs(elev - pitch);
+    const double limit = std::max(params().real("max_misalignment_deg"),
+                                  std::abs(elevation_deg(planned) - pitch) + 1.0);
+    if (mis <= limit) return std::nullopt;
+    // The pitch nearest the nominal one that meets the surface within the
+    // limit (a margin inside it for the pitch the loop actually holds).
+    const double margin = std::min(1.0, 0.5 * limit);
+    const double want = std::clamp(pitch, elev - limit + margin, elev + limit - margin);
+    const double lo = params().real("min_press_force_n"), hi = params().real("max_press_force_n");
+    const double force = v.mass_kg * kGravity * std::tan(want * M_PI / 180.0);
+    if (!(v.mass_kg > 0.0) || !(force >= lo) || !(force <= hi)) {
+      const double bound = force < lo ? lo : hi;
+      return fmt::format("misaligned: the probe would meet the sensed surface {:.1f} deg off square (normal {:.1f} deg from horizontal, pressing pitch {:.1f} deg at {:g} N); no press force in [{:g}, {:g}] N brings it within {:.0f} deg ({:.1f} deg at {:g} N)",
+                         mis, elev, pitch, nominal, lo, hi, limit,
+                         std::abs(elev - pitchForDeg(bound, v)), bound);
+    }
+    ctx.blackboard()[kBbPressForce] = force;
+    ctx.event("surface", fmt::format("the sensed surface faces {} {:.1f} deg: pressed at {:.2f} N instead of {:g} N (pitch {:.1f} instead of {:.1f} deg), the probe meets it {:.1f} deg off square instead of {:.1f}",
+                                     elev < 0.0 ? "down" : "up", std::abs(elev), force, nominal,
+                                     want, pitch, std::abs(elev - want), mis));
+    return std::nullopt;
+  }
+
+  [[nodiscard]] static double pitchForDeg(double force_n, const VehicleInfo& v) {
+    return pressPitchRad(force_n, v) * 180.0 / M_PI;
   }
 
   /// A pipe: its radius and axis direction are the target's; where its axis
@@ -346,6 +380,8 @@ std::vector<ParamDecl> prepareContactParams() {
       ParamDecl::real("min_correction_deg", 2.0, "deg", "... and a normal within this of the plan", 0.0, 30.0),
       ParamDecl::real("max_correction_m", 0.4, "m", "a sensed surface farther than this along the normal is not the target's: the target is kept, or refused (obstructed) for a pipe in front of it (the robustness envelope's map errors reach 0.35 m: 0.15 along the normal, 0.05 across, 0.15 from a tilted surface)", 0.0, 2.0),
       ParamDecl::real("max_correction_deg", 35.0, "deg", "... or with a normal this far off", 0.0, 90.0),
+      ParamDecl::real("min_press_force_n", 1.0, "N", "a surface facing down more than the probe meets at the nominal force is pressed lighter, down to this (the pressing pitch atan(F / m g) falls with the force); refused (misaligned) when even this is too much", 0.1, 20.0),
+      ParamDecl::real("max_press_force_n", 4.0, "N", "... and one facing up more is pressed firmer, up to this", 0.1, 20.0),
       ParamDecl::real("max_misalignment_deg", 13.0, "deg", "refused (misaligned) when the probe, level but for the pressing pitch, would meet the sensed surface more than this off square (and more than planned): the probe's gimbal aligns within ~10 deg and the couplant still carries the echo a few degrees beyond (the simulated probe: coupling 1/e at 3 deg past its gimbal; 10 here refused 50 of the 200 paper runs of seeds 1-200, 13 refuses 28)", 0.0, 90.0),
       ParamDecl::real("sweep_m", 0.06, "m", "a pipe that only one row of the range sensor's zones sees (its position across unknown) is sensed again from this far either side across it, then fitted with all the rows (0: no sweep, the depth only)", 0.0, 0.3),
       ParamDecl::real("sweep_max_radius_m", 0.15, "m", "... on pipes up to this radius (on a thicker pipe 5 cm across is under 20 deg round its face, where the probe holds)", 0.0, 5.0),

@@ -25,8 +25,10 @@ void StepBase::start(MissionContext& ctx) {
   if (const Target* t = ctx.currentTarget()) {
     // Seat the probe where its pressing pitch meets the surface square (on
     // cylinders), for the force MoveForward regulates (the paper's 2 N
-    // before it has run).
-    const double force_n = regulatedContactForceN(ctx).value_or(2.0);
+    // before it has run; PrepareContact's choice for a tilted surface).
+    const double force_n = blackboardReal(ctx, kBbPressForce)
+                               .value_or(blackboardReal(ctx, kBbNominalForce)
+                                             .value_or(regulatedContactForceN(ctx).value_or(2.0)));
     target_ = seatedTarget(*t, pressPitchRad(force_n, ctx.vehicle()));
   }
   ctx.event("state", name_);
