@@ -12,6 +12,15 @@
     <PrepareContact/>
     <MoveForward force_n="2"/>
     <Measure hold_s="3" couplant_ml="0.3"/>
-    <Detach yaw_deg="60" back_m="0.25" side_m="0.0"/>
+    <!-- A release is judged at 6 cm from where the tip sat (or touched,
+         if farther out), not 3: the probe mount's 3 cm stroke and the
+         odometry's drift over the survey had most surveys that ended on a
+         held probe judged released at 3.0-3.6 cm with the hood still on
+         (the pull that followed, the estimate forgotten, set off the
+         release ladder). Over the envelope, plant seed sets 1 and 601: 208
+         and 254 of 440 targets against 170 and 228 at 3 cm. The twist
+         swings on a little longer after the hood lets go; the rack leaves
+         it room (the paper's duct, with rods beside it, does not). -->
+    <Detach yaw_deg="60" back_m="0.25" side_m="0.0" release_distance_m="0.06"/>
   </Procedure>
 </MissionPart>

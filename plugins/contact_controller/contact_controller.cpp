@@ -293,6 +293,37 @@ void ContactController::compose(double t_s) {
       state_.reference.acceleration += admittance_.offsetAcceleration();
     }
   }
+  keepOut(state_.reference);
+}
+
+bool ContactController::setKeepOut(const std::optional<KeepOutPlane>& plane) {
+  keep_out_.reset();
+  if (plane && plane->point.allFinite() && plane->normal.allFinite() && plane->normal.norm() > 1e-9) {
+    keep_out_ = KeepOutPlane{plane->point, plane->normal.normalized()};
+  }
+  compose(t_ref_s_);
+  return true;
+}
+
+double ContactController::keepOutMargin(const Telemetry* tel) const {
+  if (!keep_out_ || !tel) return 0.0;
+  // Only a body that would reach the plane within kKeepOutBrakeS: by how much
+  // it would be beyond it then.
+  const double closing = -keep_out_->normal.dot(tel->twist.linear_world);
+  const double room = keep_out_->normal.dot(tel->pose.position - keep_out_->point);
+  const double deficit = kKeepOutBrakeS * closing - std::max(0.0, room);
+  return std::isfinite(deficit) ? std::max(0.0, deficit) : 0.0;
+}
+
+void ContactController::keepOut(ReferenceState& ref, const Telemetry* tel) const {
+  if (!keep_out_) return;
+  const Eigen::Vector3d& n = keep_out_->normal;
+  const double beyond = n.dot(keep_out_->point - ref.position) + keepOutMargin(tel);
+  if (!(beyond > 0.0)) return;
+  ref.position += beyond * n;
+  // No motion further across it; motion back out is kept.
+  if (const double v = n.dot(ref.velocity); v < 0.0) ref.velocity -= v * n;
+  if (const double a = n.dot(ref.acceleration); a < 0.0) ref.acceleration -= a * n;
 }
 
 Setpoint ContactController::computeSetpoint(const Telemetry& tel) {
@@ -308,12 +339,24 @@ Setpoint ContactController::computeSetpoint(const Telemetry& tel) {
       ref.yaw_rad += tau * ref.yaw_rate_radps;
     }
   }
+  keepOut(ref, &tel);
   Eigen::Vector3d ff = params_.force_feedback && !feedback_suspended_ ? observer_.estimate()
                                                                      : Eigen::Vector3d::Zero();
   if (params_.force_feedback && params_.bias_feedforward) {
     ff += observer_.bias();
   } else if (params_.force_feedback && params_.vertical_bias_feedforward) {
     ff.z() += observer_.bias().z();
+  }
+  // The body beyond the keep-out plane (or closing on it faster than it
+  // can brake, keepOutMargin): whatever the estimate still says
+  // pushes back from the surface is gone (the probe slipped off; the
+  // observer lags it by 1/L), and compensating it thrusts the body on.
+  if (keep_out_) {
+    const Eigen::Vector3d& n = keep_out_->normal;
+    const double along = ff.dot(n);
+    if (n.dot(tel.pose.position - keep_out_->point) < 0.0 && along > 0.0) {
+      ff -= along * n;
+    }
   }
   // Integral action, kept as the acceleration it adds (Ki integrated in), so
   // switching gains (robust in transit, Table I in contact) is bumpless: in

@@ -41,6 +41,16 @@
 
 namespace aerondt::contact_controller {
 
+/// Look-ahead of the keep-out plane (setKeepOut): a body that would reach it
+/// within this time at its closing speed has the plane moved out by what it
+/// would be beyond it then, so it brakes before it (a probe that slips off a
+/// 200 mm pipe sends the body on at ~0.2 m/s: the PD, kv ~3 1/s, overshoots
+/// a plain bound by ~2.5 cm, most of the room to the cage). Moving the plane
+/// out by the closing speed times this whatever the room (4 cm while
+/// pressing) pulled pressing bodies back: 106 instead of 127 targets of the
+/// paper's 200 envelope runs.
+inline constexpr double kKeepOutBrakeS = 0.5;
+
 class ContactController final : public InteractionController {
  public:
   explicit ContactController(const ControllerParams& params);
@@ -57,6 +67,7 @@ class ContactController final : public InteractionController {
   void suspendForceFeedback(bool on) override { feedback_suspended_ = on; }
   bool setRobustMode(bool on) override;
   bool setTransitMode(bool on) override;
+  bool setKeepOut(const std::optional<KeepOutPlane>& plane) override;
   /// Records the commanded and measured tilt (at most kMaxIdentifySamples,
   /// preallocated here) while flying the robust gains; end fits it
   /// (calibration/inner_loop.hpp) and schedules the gains (gain_schedule.hpp).
@@ -92,6 +103,11 @@ class ContactController final : public InteractionController {
   void recordTilt(const Telemetry& tel, const Setpoint& sp);
   /// Nominal at t, then p_r = p_d + admittance offset (no filter step).
   void compose(double t_s);
+  /// The reference put back onto the keep-out plane if beyond it
+  /// (setKeepOut); with the body's state, a plane moved out by what the body
+  /// closes on it in kKeepOutBrakeS, so it brakes before it, not after.
+  void keepOut(ReferenceState& ref, const Telemetry* tel = nullptr) const;
+  [[nodiscard]] double keepOutMargin(const Telemetry* tel) const;
 
   ControllerParams params_;
   ForceObserver observer_;  // control: contact_observer_gain in contact
@@ -106,6 +122,7 @@ class ContactController final : public InteractionController {
   SampledTrajectory traj_;
   double t0_s_ = 0.0;
   bool has_traj_ = false;
+  std::optional<KeepOutPlane> keep_out_;  // setKeepOut
   bool initialized_ = false;  // a nominal exists (command or first telemetry)
   ReferenceState hold_;
   double t_ref_s_ = 0.0;      // time the reference was composed for

@@ -34,7 +34,8 @@ if(TARGET aerondt_sim AND TARGET aerondt_contact_controller_static)
     get_filename_component(_s ${_f} NAME_WE)
     string(REPLACE "test_scenario_" "" _s ${_s})
     add_executable(test_scenario_${_s} ${_f})
-    target_link_libraries(test_scenario_${_s} PRIVATE mission_runtime_scenario GTest::gtest_main)
+    target_link_libraries(test_scenario_${_s} PRIVATE mission_runtime_scenario GTest::gtest_main
+      nlohmann_json::nlohmann_json)
     aerondt_warnings(test_scenario_${_s})
     gtest_discover_tests(test_scenario_${_s} DISCOVERY_TIMEOUT 120
       PROPERTIES LABELS mission_runtime TIMEOUT 60)

@@ -100,6 +100,11 @@ class FakePlatform final : public Platform {
   /// following the reference below it; `z_noise_m` jitters its odometry.
   std::optional<double> floor_z;
   double z_noise_m = 0.0;
+  /// The body this long behind its reference's vertical motion (a vehicle
+  /// lagging a descent: the reference's vertical speed times this) ...
+  double lag_s = 0.0;
+  /// ... and, between these times, stopped where it was (a pause mid-air).
+  std::optional<std::pair<double, double>> pause_s;
   bool armed = true;
   /// When set, the reading at a time (nullopt: a lost A-scan) in place of thickness_mm.
   std::function<std::optional<double>(double t_s)> reading_at;
@@ -116,8 +121,12 @@ class FakePlatform final : public Platform {
     tel_.t_s = t_s;
     if (started_) {
       const ReferenceState& r = ctrl_->state().reference;
-      Eigen::Vector3d p = pinned_at.value_or(r.position);
+      Eigen::Vector3d p = pinned_at.value_or(r.position - Eigen::Vector3d(0, 0, lag_s * r.velocity.z()));
       Eigen::Vector3d v = pinned_at ? Eigen::Vector3d::Zero() : r.velocity;
+      if (pause_s && t_s >= pause_s->first && t_s < pause_s->second) {
+        p = tel_.pose.position;
+        v.setZero();
+      }
       if (floor_z && p.z() < *floor_z) {
         p.z() = *floor_z;
         v.z() = 0.0;

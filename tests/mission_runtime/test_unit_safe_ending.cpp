@@ -77,10 +77,37 @@ TEST(SafeEnding, LandsInPlaceOnAFloorWithWanderingOdometry) {
     EXPECT_EQ(r.rfind("landed in place", 0), 0u) << r;
     EXPECT_FALSE(ctx.plat().armed) << r;
     ASSERT_GT(t_floor, 0.0);
-    // Touched down within a second of reaching the floor (then the motors'
-    // spin-down watch).
-    EXPECT_LT(ctx.now_s() - mission::supervisor::kDisarmedWatchS - t_floor, 1.5) << r;
+    // Touched down within 1.5 s of the reference reaching the floor, plus
+    // the kTouchdownHoldS the offset must last (then the motors' spin-down
+    // watch).
+    EXPECT_LT(ctx.now_s() - mission::supervisor::kDisarmedWatchS - t_floor,
+              1.5 + mission::supervisor::kTouchdownHoldS) << r;
   }
+}
+
+// A slow vehicle lagging its descent by 10 cm (the reference at 0.3 m/s)
+// that pauses for 0.2 s on the way down (its vertical loop rocking) is
+// still in the air: the stop must last before an offset from the reference
+// counts as a touchdown. Taken as one at once, the motors went off at
+// 0.5 m and the vehicle fell (plant campaign seed 208: 364 N on the floor).
+TEST(SafeEnding, APauseInTheAirIsNoTouchdown) {
+  Ctx ctx;
+  ctx.plat().floor_z = 0.2;
+  // The lag once the descent runs at its speed, the pause 0.5 s later.
+  double z_at_touchdown = -1.0;  // the body's height when the motors went off
+  const auto advance = [&] {
+    ctx.advance();
+    if (z_at_touchdown < 0.0 && !ctx.plat().armed) z_at_touchdown = ctx.telemetry().pose.position.z();
+    if (!ctx.plat().pause_s && ctx.controller().state().nominal.velocity.z() < -0.9 * mission::supervisor::kDescentMps) {
+      ctx.plat().lag_s = 0.35;  // 10 cm behind at 0.3 m/s
+      ctx.plat().pause_s = std::pair{ctx.now_s() + 0.5, ctx.now_s() + 0.7};
+    }
+  };
+  const std::string r = mission::supervisor::landInPlace(ctx, advance, [] { return false; });
+  EXPECT_EQ(r.rfind("landed in place", 0), 0u) << r;
+  // On the floor, not at the pause.
+  EXPECT_NEAR(z_at_touchdown, 0.2, 0.02) << r;
+  EXPECT_FALSE(ctx.plat().armed) << r;
 }
 
 }  // namespace

@@ -548,5 +548,81 @@ TEST(ContactController, ClosedLoopContactForceMatchesStiffness) {
   }
 }
 
+// setKeepOut: a reference beyond the plane is put back onto it, with its
+// motion across it removed (motion back out kept); none again: as it was.
+TEST(ContactController, KeepOutPlaneBoundsTheReference) {
+  auto c = make("admittance");
+  ReferenceState r = refAt(Eigen::Vector3d(1.0, 0.2, 1.5));
+  r.velocity = Eigen::Vector3d(0.3, 0.1, 0.0);
+  r.acceleration = Eigen::Vector3d(-0.5, 0.0, 0.2);
+  SampledTrajectory moving;  // a trajectory held at one moving state
+  moving.samples = {r, r};
+  c->setTrajectory(moving, 0.0);
+  c->updateReference(0.0);
+  ASSERT_TRUE(c->setKeepOut(KeepOutPlane{Eigen::Vector3d(0.8, 0, 0), Eigen::Vector3d(-2, 0, 0)}));
+  const ReferenceState& k = c->state().reference;
+  EXPECT_NEAR((k.position - Eigen::Vector3d(0.8, 0.2, 1.5)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((k.velocity - Eigen::Vector3d(0.0, 0.1, 0.0)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((k.acceleration - Eigen::Vector3d(-0.5, 0.0, 0.2)).norm(), 0.0, 1e-12);
+  // The PD sees the bounded reference: at the plane with the body at 0.8 m,
+  // no push further on than the feedforward of the kept motion.
+  const Setpoint sp = c->computeSetpoint(at(Eigen::Vector3d(0.8, 0.2, 1.5)));
+  EXPECT_LT(sp.thrust_acceleration_world.x(), 0.0);
+  // A reference on the allowed side is left alone.
+  ASSERT_TRUE(c->setKeepOut(KeepOutPlane{Eigen::Vector3d(1.2, 0, 0), Eigen::Vector3d(-1, 0, 0)}));
+  EXPECT_EQ(c->state().reference.position, r.position);
+  ASSERT_TRUE(c->setKeepOut(std::nullopt));
+  EXPECT_EQ(c->state().reference.position, r.position);
+  EXPECT_EQ(c->state().reference.velocity, r.velocity);
+  // A plane without a direction is none.
+  ASSERT_TRUE(c->setKeepOut(KeepOutPlane{Eigen::Vector3d(0.8, 0, 0), Eigen::Vector3d::Zero()}));
+  EXPECT_EQ(c->state().reference.position, r.position);
+}
+
+// The probe slips off (the wall is gone) while pressing at 2 N: the
+// admittance had the goal F (1/K + 1/k) beyond the wall, and runs the body
+// there (7 cm); with a keep-out plane 1 cm beyond where it touched, the body
+// stops there (within the loop's overshoot).
+TEST(ContactController, KeepOutPlaneStopsTheBodyWhenTheSurfaceIsGone) {
+  const double F = 2.0;
+  const auto slip = [F](bool keep_out) {
+    ParamSet no_tip;
+    no_tip.set("tip_tracking", false);
+    auto c = make("admittance", no_tip);
+    WallWorld w;
+    c->enableAdmittance(true);
+    const double K = c->stiffnessAlong(Eigen::Vector3d::UnitX());
+    if (keep_out) {
+      (void)c->setKeepOut(KeepOutPlane{Eigen::Vector3d(w.wall_x + 0.01, 0, 1), -Eigen::Vector3d::UnitX()});
+    }
+    const double goal = w.wall_x + F * (1.0 / K + 1.0 / w.k_probe);
+    const PushResult r = pushAgainstWall(*c, w, goal, 12.0);
+    EXPECT_NEAR(r.mean_force_n, F, 0.05);  // the plane does not bind while pressing
+    w.wall_x = 100.0;                       // slipped off
+    double furthest = w.p.x();
+    Setpoint sp;
+    for (int k = 0; k < 4000; ++k) {
+      const Telemetry tel = w.telemetry();
+      if (k % 10 == 0) c->updateEstimator(tel);
+      if (k % 20 == 0) c->updateReference(w.t);
+      if (k % 5 == 0) sp = c->computeSetpoint(tel);
+      w.step(sp, 0.001);
+      furthest = std::max(furthest, w.p.x());
+    }
+    return std::pair{furthest - 1.0, goal - 1.0};
+  };
+  const auto [free_run, goal_depth] = slip(false);
+  EXPECT_GT(free_run, 0.8 * goal_depth);
+  // Kept: the plane's 1 cm and some 5 mm. The look-ahead (kKeepOutBrakeS)
+  // starts braking the body once it would reach the plane within 0.5 s; a
+  // plain bound on the reference let it overshoot by 2.3 cm (the force
+  // feedforward of the lagging estimate and the PD's kv 3-4 1/s against
+  // ~0.2 m/s).
+  const auto [kept, unused] = slip(true);
+  (void)unused;
+  EXPECT_LT(kept, 0.018);
+  EXPECT_GT(free_run, 5.0 * kept);
+}
+
 }  // namespace
 }  // namespace aerondt::contact_controller

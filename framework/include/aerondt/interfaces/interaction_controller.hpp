@@ -9,6 +9,8 @@
 #include "aerondt/interfaces/component.hpp"
 #include "aerondt/trajectory/reference.hpp"
 
+#include <optional>
+
 namespace aerondt {
 
 struct ControllerRates {
@@ -40,6 +42,12 @@ struct InnerLoopIdentification {
   /// the vehicle is outside what it can fly in contact; `refusal` says why.
   bool contact_allowed = true;
   std::string refusal;
+};
+
+/// A half-space boundary for the body reference (setKeepOut).
+struct KeepOutPlane {
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitX();  ///< unit, towards the allowed side
 };
 
 class InteractionController : public Component {
@@ -79,6 +87,15 @@ class InteractionController : public Component {
   /// transit; returns true if it does (then the runtime checks, on the first
   /// free flight on the contact gains, that they do not ring). Default: no.
   virtual bool setTransitMode(bool /*on*/) { return false; }
+  /// While a probe presses on a surface: a plane the body reference must stay
+  /// on the near side of (`point` on it, `normal` the unit normal pointing to
+  /// the side the vehicle may be on), so that the cage is kept off the
+  /// surface when the probe slips off it (a probe sliding round a 200 mm pipe
+  /// let the admittance run the body 7 cm on towards the goal depth behind
+  /// the surface, and the cage met the pipe). A reference beyond it is put
+  /// back onto it and its motion across it removed. std::nullopt: none.
+  /// Returns true if the controller keeps it (the default: false).
+  virtual bool setKeepOut(const std::optional<KeepOutPlane>& /*plane*/) { return false; }
 
   /// Inner-loop identification. begin: record the commanded and the
   /// measured tilt from now on (in free flight; the controller may fly its

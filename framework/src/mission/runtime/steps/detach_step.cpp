@@ -16,6 +16,7 @@
 #include "step_base.hpp"
 #include "steps.hpp"
 
+#include "aerondt/mission/builtin_steps.hpp"
 #include "aerondt/trajectory/min_snap.hpp"
 
 #include <algorithm>
@@ -42,6 +43,15 @@ class Detach final : public StepBase {
     // has moved from there (the odometry may be centimetres off the target
     // plane after a long flight).
     dist0_ = tipDistance(*target(), tipFromPose(ctx.telemetry().pose, ctx.vehicle()));
+    // ... or from where it touched, if that is farther out: the press
+    // compressed the mount (its whole 3 cm stroke at 4 N on a mount half as
+    // stiff as the nominal), and unloading lets it extend while the hood
+    // still holds the tip, which moves the odometry tip (the uncompressed
+    // one) out by as much with no force left.
+    auto cp = ctx.blackboard().find(bb::kContactPoint);
+    if (cp != ctx.blackboard().end() && std::holds_alternative<Eigen::Vector3d>(cp->second)) {
+      dist0_ = std::max(dist0_, tipDistance(*target(), std::get<Eigen::Vector3d>(cp->second)));
+    }
     max_pull_n_ = 0.0;
     yaw0_ = ctx.controller().state().nominal.yaw_rad;
     DetachShape shape;
@@ -189,7 +199,7 @@ std::vector<ParamDecl> detachParams() {
       ParamDecl::real("max_vel_mps", 0.1, "m/s", "trajectory speed limit (slow: the pull builds up gently)", 0.02, 3.0),
       ParamDecl::real("max_acc_mps2", 0.25, "m/s^2", "trajectory acceleration limit (Table I)", 0.05, 5.0),
       ParamDecl::real("release_n", 1.0, "N", "released when the force estimate norm is below this", 0.05, 20.0),
-      ParamDecl::real("release_distance_m", 0.03, "m", "... and the probe tip this far from where it sat (odometry)", 0.0, 1.0),
+      ParamDecl::real("release_distance_m", 0.03, "m", "... and the probe tip this far from where it sat (odometry; from where it touched, if that is farther out, for the mount's compression). Larger is fewer false releases where odometry drifts, later ones where the twist swings on after the hood let go (the paper's duct, rods beside it: 0.045 and 0.06 each put the cage on a rod in 1 of 200 envelope runs; procedures/inspect_plant.xml flies 0.06: see there)", 0.0, 1.0),
       ParamDecl::real("min_hold_pull_n", 4.0, "N", "a pull above this is a magnetic hold, released once it falls below half its maximum (well above the twist's gentle pull and the wall turbulence; below it the release shows as distance)", 0.1, 20.0),
       ParamDecl::flag("replan_at_release", true, "re-plan the return from the actual state at the release (false: finish the twist first)"),
       ParamDecl::flag("admittance_off_at_release", true, "switch the admittance off at the release (the probe is free)"),

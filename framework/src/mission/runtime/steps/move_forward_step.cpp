@@ -28,6 +28,9 @@ namespace {
 
 /// Travel allowed past the goal's depth before no_contact (m).
 constexpr double kTravelMarginM = 0.05;
+/// What the keep-out plane leaves the probe to press: its mount's stroke
+/// and then some.
+constexpr double kStrokeRoomM = 0.04;
 
 class MoveForward final : public StepBase {
  public:
@@ -128,6 +131,7 @@ class MoveForward final : public StepBase {
           ctx.blackboard()[bb::kContactPoint] = tip;
           slip_.start(tip, t.normal, ctx.now_s());
           slip_.seatAt(t.position);
+          keepCageOff(ctx, tip, t.normal);
           ctx.event("contact", "contact at " + std::to_string(f) + " N, tip " +
                                    std::to_string(tipDistance(t, tip)) + " m from the target plane");
           if (auto err = rebaseGoal(ctx, t, f)) return fail(ctx, *err, true);
@@ -171,6 +175,23 @@ class MoveForward final : public StepBase {
       }
     }
     return StepResult::running();
+  }
+
+  /// The body reference kept keep_out_m (at most the probe's reach less
+  /// its stroke) out from the surface the tip touched, along the normal:
+  /// when the probe slides off a pipe, the admittance, which had the body
+  /// goal behind the surface, runs the body on, and the cage meets the pipe
+  /// (plant campaign, 200 mm pipe: 4 of 4 unsafe runs of seeds 601-620 -- the
+  /// body 7 cm on in 0.4 s).
+  void keepCageOff(MissionContext& ctx, const Eigen::Vector3d& tip, const Eigen::Vector3d& normal) {
+    const VehicleInfo& v = ctx.vehicle();
+    const double reach = v.probe_tip_body.x() - kStrokeRoomM;
+    const double d = std::min(v.cage_radius_m + params().real("keep_out_margin_m"), reach);
+    if (!(params().real("keep_out_margin_m") >= 0.0) || !(d > 0.0)) return;
+    const Eigen::Vector3d n = normal.normalized();
+    if (ctx.controller().setKeepOut(KeepOutPlane{tip + d * n, n})) {
+      ctx.event("keep_out", fmt::format("body reference kept {:.3f} m out from the touched surface (cage {:.2f} m)", d, v.cage_radius_m));
+    }
   }
 
   [[nodiscard]] std::string timeoutReason() const override { return "no_contact: timeout"; }
@@ -264,6 +285,7 @@ std::vector<ParamDecl> moveForwardParams() {
       ParamDecl::real("lost_debounce_s", 0.3, "s", "... for this long", 0.0, 5.0),
       ParamDecl::real("lost_travel_m", 0.02, "m", "... with the probe this far beyond the contact point", 0.0, 0.5),
       ParamDecl::real("max_slip_m", 0.04, "m", "after contact: slipped when the probe tip (odometry, 0.5 s low-pass) has slid this far along the surface from where it touched", 0.005, 1.0),
+      ParamDecl::real("keep_out_margin_m", 0.02, "m", "from contact to the end of Measure the body reference stays this much more than the cage radius out from the touched surface along the normal (at most the probe's reach less 4 cm of stroke), so a probe that slips off does not let the body run on into the surface; negative: no keep-out", -1.0, 0.5),
       ParamDecl::real("max_force_n", 8.0, "N", "force_limit above this force along the normal", 0.5, 50.0),
       ParamDecl::real("settle_s", 1.0, "s", "in contact: force settling time after the move ended", 0.0, 10.0),
       ParamDecl::real("no_contact_wait_s", 1.5, "s", "no_contact this long after the move ended", 0.0, 10.0),

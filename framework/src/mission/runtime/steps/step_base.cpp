@@ -31,6 +31,9 @@ void StepBase::start(MissionContext& ctx) {
                                              .value_or(regulatedContactForceN(ctx).value_or(2.0)));
     target_ = seatedTarget(*t, pressPitchRad(force_n, ctx.vehicle()));
   }
+  // The keep-out plane MoveForward sets at contact holds while the probe
+  // presses (MoveForward, Measure); any other step flies without it.
+  if (!contact_) (void)ctx.controller().setKeepOut(std::nullopt);
   ctx.event("state", name_);
   try {
     start_failure_ = onStart(ctx);

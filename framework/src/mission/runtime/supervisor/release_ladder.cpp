@@ -46,6 +46,9 @@ ReleaseOutcome releaseProbe(MissionContext& ctx, const Target& target,
                             const std::function<void()>& advance,
                             const std::function<bool()>& give_up) {
   ReleaseOutcome out;
+  // The twist swings the body about the held tip, towards the surface: no
+  // keep-out plane in front of it (MoveForward's, for a probe that slips).
+  (void)ctx.controller().setKeepOut(std::nullopt);
   const Eigen::Vector3d n = target.normal.normalized();
   const VehicleInfo& v = ctx.vehicle();
   const Eigen::Vector3d held_tip = detail::tipFromPose(ctx.telemetry().pose, v);

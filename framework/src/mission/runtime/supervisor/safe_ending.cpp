@@ -44,6 +44,7 @@ std::string landInPlace(MissionContext& ctx, const std::function<void()>& advanc
     double z = 0.0;      ///< where it stopped
     double ref_z = 0.0;  ///< where its reference was then
   } stop;
+  double offset_since = -1.0;  ///< not descending, kTouchdownGapM above the reference, since
   // The odometry low-passed over kTouchdownFilterS: its noise (1 cm per
   // sample on a noisy vehicle of the envelope) otherwise reset the stop
   // over and over while the vehicle sat on the floor, thrusting, until it
@@ -60,6 +61,11 @@ std::string landInPlace(MissionContext& ctx, const std::function<void()>& advanc
     if (std::isfinite(ctx.telemetry().pose.position.z())) z += a * (ctx.telemetry().pose.position.z() - z);
     if (std::isfinite(ctx.telemetry().twist.linear_world.z())) vz += a * (ctx.telemetry().twist.linear_world.z() - vz);
     const double ref_z = ctx.controller().state().nominal.position.z();
+    if (std::abs(vz) >= kTouchdownMps || !(z - ref_z > kTouchdownGapM)) {
+      offset_since = -1.0;
+    } else if (offset_since < 0.0) {
+      offset_since = ctx.now_s();
+    }
     if (std::abs(vz) >= kTouchdownMps || (stop.on && std::abs(z - stop.z) > kTouchdownStillM)) {
       stop.on = false;
       continue;
@@ -71,7 +77,12 @@ std::string landInPlace(MissionContext& ctx, const std::function<void()>& advanc
     // goal, and the gap since the stop never grew to kTouchdownGapM while
     // the vehicle sat on the floor 2.5 s thrusting less and less, until its
     // cage struck it at 62 N (plant campaign seed 105).
-    if (stop.ref_z - ref_z > kTouchdownGapM || z - ref_z > kTouchdownGapM) {
+    // The latter only once it has held for kTouchdownHoldS: a slow vehicle
+    // lagging its descent by more than the gap that paused for a moment was
+    // taken as landed and disarmed at 0.5 m (plant campaign seed 208: 364 N
+    // on the floor).
+    if (stop.ref_z - ref_z > kTouchdownGapM ||
+        (offset_since >= 0.0 && ctx.now_s() - offset_since >= kTouchdownHoldS)) {
       touched = true;
       break;
     }
