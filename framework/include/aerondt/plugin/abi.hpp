@@ -27,8 +27,9 @@ class Registry;
 /// (InnerLoopIdentification, calibration/inner_loop.hpp). 8:
 /// MissionContext::unloading (the slots of blackboard, reportMeasurement and
 /// event moved). 9: InteractionController::suspendForceFeedback (the slots
-/// after forgetForceEstimate moved).
-#define AERONDT_PLUGIN_ABI_VERSION 9u
+/// after forgetForceEstimate moved). 10: InteractionController::setKeepOut
+/// (the slots after setTransitMode moved).
+#define AERONDT_PLUGIN_ABI_VERSION 10u
 #define AERONDT_PLUGIN_ENTRY_SYMBOL "aerondt_plugin_entry"
 
 extern "C" {

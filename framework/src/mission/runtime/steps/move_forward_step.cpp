@@ -28,8 +28,8 @@ namespace {
 
 /// Travel allowed past the goal's depth before no_contact (m).
 constexpr double kTravelMarginM = 0.05;
-/// What the keep-out plane leaves the probe to press: its mount's stroke
-/// and then some.
+/// What the keep-out plane leaves the probe to press: its mount's 3 cm
+/// stroke and 1 cm more.
 constexpr double kStrokeRoomM = 0.04;
 
 class MoveForward final : public StepBase {
@@ -285,7 +285,7 @@ std::vector<ParamDecl> moveForwardParams() {
       ParamDecl::real("lost_debounce_s", 0.3, "s", "... for this long", 0.0, 5.0),
       ParamDecl::real("lost_travel_m", 0.02, "m", "... with the probe this far beyond the contact point", 0.0, 0.5),
       ParamDecl::real("max_slip_m", 0.04, "m", "after contact: slipped when the probe tip (odometry, 0.5 s low-pass) has slid this far along the surface from where it touched", 0.005, 1.0),
-      ParamDecl::real("keep_out_margin_m", 0.02, "m", "from contact to the end of Measure the body reference stays this much more than the cage radius out from the touched surface along the normal (at most the probe's reach less 4 cm of stroke), so a probe that slips off does not let the body run on into the surface; negative: no keep-out", -1.0, 0.5),
+      ParamDecl::real("keep_out_margin_m", 0.02, "m", "from contact to the end of Measure the body reference stays this much more than the cage radius out from the touched surface along the normal (at most the probe's reach less 4 cm of stroke), so a probe that slips off does not let the body run on into the surface (on the 200 mm pipe the cage meets it 6 cm on from where the body presses); 0.035 bound pressing bodies too (paper envelope, seeds 1-200: 109 instead of 127 targets); negative: no keep-out", -1.0, 0.5),
       ParamDecl::real("max_force_n", 8.0, "N", "force_limit above this force along the normal", 0.5, 50.0),
       ParamDecl::real("settle_s", 1.0, "s", "in contact: force settling time after the move ended", 0.0, 10.0),
       ParamDecl::real("no_contact_wait_s", 1.5, "s", "no_contact this long after the move ended", 0.0, 10.0),
