@@ -317,6 +317,8 @@ double ContactController::keepOutMargin(const Telemetry* tel) const {
 
 void ContactController::keepOut(ReferenceState& ref, const Telemetry* tel) const {
   if (!keep_out_) return;
+  // A plane stands for the surface near where the probe touched, not beyond.
+  if (!((ref.position - keep_out_->point).norm() <= kKeepOutRadiusM)) return;
   const Eigen::Vector3d& n = keep_out_->normal;
   const double beyond = n.dot(keep_out_->point - ref.position) + keepOutMargin(tel);
   if (!(beyond > 0.0)) return;

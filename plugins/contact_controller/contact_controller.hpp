@@ -50,6 +50,9 @@ namespace aerondt::contact_controller {
 /// pressing) pulled pressing bodies back: 106 instead of 127 targets of the
 /// paper's 200 envelope runs.
 inline constexpr double kKeepOutBrakeS = 0.5;
+/// The keep-out plane bounds a reference within this of its point only: it
+/// stands for the touched surface there (the body presses ~0.26 m from it).
+inline constexpr double kKeepOutRadiusM = 0.6;
 
 class ContactController final : public InteractionController {
  public:

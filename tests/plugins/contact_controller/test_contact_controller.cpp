@@ -548,8 +548,9 @@ TEST(ContactController, ClosedLoopContactForceMatchesStiffness) {
   }
 }
 
-// setKeepOut: a reference beyond the plane is put back onto it, with its
-// motion across it removed (motion back out kept); none again: as it was.
+// setKeepOut: a reference beyond the plane near its point is put back onto
+// it, with its motion across it removed (motion back out kept); none again:
+// as it was.
 TEST(ContactController, KeepOutPlaneBoundsTheReference) {
   auto c = make("admittance");
   ReferenceState r = refAt(Eigen::Vector3d(1.0, 0.2, 1.5));
@@ -559,7 +560,7 @@ TEST(ContactController, KeepOutPlaneBoundsTheReference) {
   moving.samples = {r, r};
   c->setTrajectory(moving, 0.0);
   c->updateReference(0.0);
-  ASSERT_TRUE(c->setKeepOut(KeepOutPlane{Eigen::Vector3d(0.8, 0, 0), Eigen::Vector3d(-2, 0, 0)}));
+  ASSERT_TRUE(c->setKeepOut(KeepOutPlane{Eigen::Vector3d(0.8, 0.1, 1.4), Eigen::Vector3d(-2, 0, 0)}));
   const ReferenceState& k = c->state().reference;
   EXPECT_NEAR((k.position - Eigen::Vector3d(0.8, 0.2, 1.5)).norm(), 0.0, 1e-12);
   EXPECT_NEAR((k.velocity - Eigen::Vector3d(0.0, 0.1, 0.0)).norm(), 0.0, 1e-12);
@@ -568,14 +569,19 @@ TEST(ContactController, KeepOutPlaneBoundsTheReference) {
   // no push further on than the feedforward of the kept motion.
   const Setpoint sp = c->computeSetpoint(at(Eigen::Vector3d(0.8, 0.2, 1.5)));
   EXPECT_LT(sp.thrust_acceleration_world.x(), 0.0);
-  // A reference on the allowed side is left alone.
-  ASSERT_TRUE(c->setKeepOut(KeepOutPlane{Eigen::Vector3d(1.2, 0, 0), Eigen::Vector3d(-1, 0, 0)}));
+  // A reference on the allowed side is left alone ...
+  ASSERT_TRUE(c->setKeepOut(KeepOutPlane{Eigen::Vector3d(1.2, 0.1, 1.4), Eigen::Vector3d(-1, 0, 0)}));
+  EXPECT_EQ(c->state().reference.position, r.position);
+  // ... and so is one beyond the plane but farther than kKeepOutRadiusM
+  // from its point: the plane stands for the touched surface there only.
+  ASSERT_TRUE(c->setKeepOut(KeepOutPlane{Eigen::Vector3d(0.8, 0.2, 1.5 + kKeepOutRadiusM + 0.01),
+                                         Eigen::Vector3d(-1, 0, 0)}));
   EXPECT_EQ(c->state().reference.position, r.position);
   ASSERT_TRUE(c->setKeepOut(std::nullopt));
   EXPECT_EQ(c->state().reference.position, r.position);
   EXPECT_EQ(c->state().reference.velocity, r.velocity);
   // A plane without a direction is none.
-  ASSERT_TRUE(c->setKeepOut(KeepOutPlane{Eigen::Vector3d(0.8, 0, 0), Eigen::Vector3d::Zero()}));
+  ASSERT_TRUE(c->setKeepOut(KeepOutPlane{Eigen::Vector3d(0.8, 0.1, 1.4), Eigen::Vector3d::Zero()}));
   EXPECT_EQ(c->state().reference.position, r.position);
 }
 

@@ -770,6 +770,11 @@ void VehicleRuntime::respond(const supervisor::Fault& f) {
   using supervisor::Rung;
   supervisor::Response r = supervisor::responseFor(f.detector);
   I.acting = true;
+  // The response flies where it must (back off, hold, land, home): no
+  // keep-out plane of the contact it left (a tilted one, left on, held a
+  // landing vehicle 14 cm above its reference and 0.5 m aside, and the
+  // landing took it for touched down at 0.3 m: plant campaign seed 419).
+  (void)I.controller->setKeepOut(std::nullopt);
   const auto tick = [this] { advance(); };
   // A worse fault while a response is flown cuts it short: then land.
   const auto worse = [&I] {

@@ -60,7 +60,11 @@ std::string landInPlace(MissionContext& ctx, const std::function<void()>& advanc
     const double a = std::min(1.0, dt / kTouchdownFilterS);
     if (std::isfinite(ctx.telemetry().pose.position.z())) z += a * (ctx.telemetry().pose.position.z() - z);
     if (std::isfinite(ctx.telemetry().twist.linear_world.z())) vz += a * (ctx.telemetry().twist.linear_world.z() - vz);
-    const double ref_z = ctx.controller().state().nominal.position.z();
+    // The reference the vehicle is flown to (the nominal plus what the
+    // controller adds): a slow vehicle after a contact runaway descended
+    // 13-15 cm above the nominal, on its reference, and was taken as landed
+    // at 0.3 m (plant campaign seed 419: 202 N on the floor).
+    const double ref_z = ctx.controller().state().reference.position.z();
     if (std::abs(vz) >= kTouchdownMps || !(z - ref_z > kTouchdownGapM)) {
       offset_since = -1.0;
     } else if (offset_since < 0.0) {
