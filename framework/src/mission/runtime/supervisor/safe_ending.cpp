@@ -84,8 +84,8 @@ std::string landInPlace(MissionContext& ctx, const std::function<void()>& advanc
     // The latter only once it has held for kTouchdownHoldS: a slow vehicle
     // lagging its descent by more than the gap that paused for a moment was
     // taken as landed and disarmed at 0.5 m (plant campaign seed 208: 364 N
-    // on the floor), and one that hung 10 cm above the floor for 0.3 s at
-    // 0.3 m (196 N).
+    // on the floor). Longer is no safer: at 0.6 s a vehicle sliding on the
+    // floor, still thrusting, tipped over (seed 219).
     if (stop.ref_z - ref_z > kTouchdownGapM ||
         (offset_since >= 0.0 && ctx.now_s() - offset_since >= kTouchdownHoldS)) {
       touched = true;

@@ -29,7 +29,7 @@ inline constexpr double kTouchdownGapM = 0.08;
 inline constexpr double kTouchdownMps = 0.1;
 inline constexpr double kTouchdownStillM = 0.02;
 /// ... or stopped descending this long, its reference that far below it.
-inline constexpr double kTouchdownHoldS = 0.6;
+inline constexpr double kTouchdownHoldS = 0.3;
 /// Time constant of the low-pass on the odometry's z and vz the touchdown test reads.
 inline constexpr double kTouchdownFilterS = 0.1;
 inline constexpr double kBelowFloorM = 0.15;
