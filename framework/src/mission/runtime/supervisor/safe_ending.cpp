@@ -24,7 +24,11 @@ std::string landInPlace(MissionContext& ctx, const std::function<void()>& advanc
   const Pose& p = ctx.telemetry().pose;
   Eigen::Vector3d goal = p.position;
   // Aim kBelowFloorM below the cage resting on the ground, so the descent
-  // surely ends on it (or on whatever is below) and the reference passes it.
+  // surely ends on it (or on whatever is below) and the reference passes it
+  // at the descent speed, not slowing to its goal: at 0.15 m below, with the
+  // odometry 6 cm low, the reference crept the last 8 cm in 2.5 s while the
+  // vehicle sat on the floor, thrusting and sliding, until it tipped over
+  // (plant campaign seed 219).
   goal.z() = ctx.vehicle().cage_radius_m - kBelowFloorM;
   holdAtOdometry(ctx);
   if (auto err = detail::flyTo(ctx, goal, p.yaw_rad(), {kDescentMps, 0.25})) {

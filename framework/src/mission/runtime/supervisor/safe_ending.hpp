@@ -32,7 +32,7 @@ inline constexpr double kTouchdownStillM = 0.02;
 inline constexpr double kTouchdownHoldS = 0.3;
 /// Time constant of the low-pass on the odometry's z and vz the touchdown test reads.
 inline constexpr double kTouchdownFilterS = 0.1;
-inline constexpr double kBelowFloorM = 0.15;
+inline constexpr double kBelowFloorM = 0.5;
 inline constexpr double kReturnHomeS = 300.0;  ///< bound on the planned flight home
 inline constexpr double kLandS = 60.0;
 
