@@ -349,10 +349,11 @@ Setpoint ContactController::computeSetpoint(const Telemetry& tel) {
   } else if (params_.force_feedback && params_.vertical_bias_feedforward) {
     ff.z() += observer_.bias().z();
   }
-  // The body beyond the keep-out plane (or closing on it faster than it
-  // can brake, keepOutMargin): whatever the estimate still says
+  // The body beyond the keep-out plane: whatever the estimate still says
   // pushes back from the surface is gone (the probe slipped off; the
-  // observer lags it by 1/L), and compensating it thrusts the body on.
+  // observer lags it by 1/L), and compensating it thrusts the body on. (Cut
+  // already when the body closes on the plane faster than it can brake,
+  // keepOutMargin, it cost 3 paper targets and saved no plant run.)
   if (keep_out_) {
     const Eigen::Vector3d& n = keep_out_->normal;
     const double along = ff.dot(n);

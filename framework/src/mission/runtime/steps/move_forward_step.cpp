@@ -177,8 +177,9 @@ class MoveForward final : public StepBase {
     return StepResult::running();
   }
 
-  /// The body reference kept keep_out_m (at most the probe's reach less
-  /// its stroke) out from the surface the tip touched, along the normal:
+  /// The body reference kept keep_out_margin_m more than the cage radius
+  /// (at most the probe's reach less kStrokeRoomM) out from the surface the
+  /// tip touched, along the normal:
   /// when the probe slides off a pipe, the admittance, which had the body
   /// goal behind the surface, runs the body on, and the cage meets the pipe
   /// (plant campaign, 200 mm pipe: 4 of 4 unsafe runs of seeds 601-620 -- the

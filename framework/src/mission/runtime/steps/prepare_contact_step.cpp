@@ -187,7 +187,7 @@ class PrepareContact final : public StepBase {
                                          const Eigen::Vector3d& sensed) {
     const VehicleInfo& v = ctx.vehicle();
     const double nominal = blackboardReal(ctx, kBbNominalForce).value_or(2.0);
-    const double pitch = pitchForDeg(nominal, v);
+    const double pitch = pressPitchDeg(nominal, v);
     const auto elevation_deg = [](const Eigen::Vector3d& n) {
       return std::asin(std::clamp(n.z(), -1.0, 1.0)) * 180.0 / M_PI;
     };
@@ -206,7 +206,7 @@ class PrepareContact final : public StepBase {
       const double bound = force < lo ? lo : hi;
       return fmt::format("misaligned: the probe would meet the sensed surface {:.1f} deg off square (normal {:.1f} deg from horizontal, pressing pitch {:.1f} deg at {:g} N); no press force in [{:g}, {:g}] N brings it within {:.0f} deg ({:.1f} deg at {:g} N)",
                          mis, elev, pitch, nominal, lo, hi, limit,
-                         std::abs(elev - pitchForDeg(bound, v)), bound);
+                         std::abs(elev - pressPitchDeg(bound, v)), bound);
     }
     ctx.blackboard()[kBbPressForce] = force;
     ctx.event("surface", fmt::format("the sensed surface faces {} {:.1f} deg: pressed at {:.2f} N instead of {:g} N (pitch {:.1f} instead of {:.1f} deg), the probe meets it {:.1f} deg off square instead of {:.1f}",
@@ -215,7 +215,7 @@ class PrepareContact final : public StepBase {
     return std::nullopt;
   }
 
-  [[nodiscard]] static double pitchForDeg(double force_n, const VehicleInfo& v) {
+  [[nodiscard]] static double pressPitchDeg(double force_n, const VehicleInfo& v) {
     return pressPitchRad(force_n, v) * 180.0 / M_PI;
   }
 
