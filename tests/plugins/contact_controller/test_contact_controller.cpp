@@ -473,6 +473,28 @@ struct WallWorld {
   }
 };
 
+/// One 1 kHz tick of the closed loop: the controller at its rates (k counts
+/// the ticks), then the world.
+void tickLoop(InteractionController& c, WallWorld& w, Setpoint& sp, int k) {
+  const Telemetry tel = w.telemetry();
+  if (k % 10 == 0) c.updateEstimator(tel);
+  if (k % 20 == 0) c.updateReference(w.t);
+  if (k % 5 == 0) sp = c.computeSetpoint(tel);
+  w.step(sp, 0.001);
+}
+
+/// The admittance controller, admittance on, for the point mass of
+/// WallWorld: it touches the wall with its centre, not with a probe tip
+/// ahead of it, so tip tracking (on by default, which would move it by the
+/// tip's L (1 - cos pitch) ~ 1 mm) is off.
+std::unique_ptr<InteractionController> pointMassAdmittance() {
+  ParamSet no_tip;
+  no_tip.set("tip_tracking", false);
+  auto c = make("admittance", no_tip);
+  c->enableAdmittance(true);
+  return c;
+}
+
 struct PushResult {
   double mean_force_n = 0.0, std_force_n = 0.0, max_force_n = 0.0;
 };
@@ -494,11 +516,7 @@ PushResult pushAgainstWall(InteractionController& c, WallWorld& w, double goal_x
   PushResult r;
   Setpoint sp;
   for (int k = 0; k < static_cast<int>(seconds * 1000); ++k) {
-    const Telemetry tel = w.telemetry();
-    if (k % 10 == 0) c.updateEstimator(tel);
-    if (k % 20 == 0) c.updateReference(w.t);
-    if (k % 5 == 0) sp = c.computeSetpoint(tel);
-    w.step(sp, 0.001);
+    tickLoop(c, w, sp, k);
     r.max_force_n = std::max(r.max_force_n, -w.f_wall.x());
     if (w.t > seconds - 2.0) {
       sum += -w.f_wall.x();
@@ -521,14 +539,8 @@ TEST(ContactController, ClosedLoopContactForceMatchesStiffness) {
   // with the virtual stiffness (mission steps may add 1/k_probe to the depth).
   const double F = 2.0;
   {
-    // The point mass touches the wall with its centre, not with a probe tip
-    // ahead of it: tip tracking (on by default) would move it by the tip's
-    // L (1 - cos pitch) ~ 1 mm.
-    ParamSet no_tip;
-    no_tip.set("tip_tracking", false);
-    auto c = make("admittance", no_tip);
+    auto c = pointMassAdmittance();
     WallWorld w;
-    c->enableAdmittance(true);
     const double K = c->stiffnessAlong(Eigen::Vector3d::UnitX());
     const PushResult r = pushAgainstWall(*c, w, w.wall_x + F / K, 12.0);
     const double expected = F * w.k_probe / (K + w.k_probe);
@@ -592,11 +604,8 @@ TEST(ContactController, KeepOutPlaneBoundsTheReference) {
 TEST(ContactController, KeepOutPlaneStopsTheBodyWhenTheSurfaceIsGone) {
   const double F = 2.0;
   const auto slip = [F](bool keep_out) {
-    ParamSet no_tip;
-    no_tip.set("tip_tracking", false);
-    auto c = make("admittance", no_tip);
+    auto c = pointMassAdmittance();
     WallWorld w;
-    c->enableAdmittance(true);
     const double K = c->stiffnessAlong(Eigen::Vector3d::UnitX());
     if (keep_out) {
       (void)c->setKeepOut(KeepOutPlane{Eigen::Vector3d(w.wall_x + 0.01, 0, 1), -Eigen::Vector3d::UnitX()});
@@ -608,11 +617,7 @@ TEST(ContactController, KeepOutPlaneStopsTheBodyWhenTheSurfaceIsGone) {
     double furthest = w.p.x();
     Setpoint sp;
     for (int k = 0; k < 4000; ++k) {
-      const Telemetry tel = w.telemetry();
-      if (k % 10 == 0) c->updateEstimator(tel);
-      if (k % 20 == 0) c->updateReference(w.t);
-      if (k % 5 == 0) sp = c->computeSetpoint(tel);
-      w.step(sp, 0.001);
+      tickLoop(*c, w, sp, k);
       furthest = std::max(furthest, w.p.x());
     }
     return std::pair{furthest - 1.0, goal - 1.0};

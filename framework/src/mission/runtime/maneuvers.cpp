@@ -226,14 +226,6 @@ Target seatedTarget(const Target& t, double pitch_rad) {
   return s;
 }
 
-std::optional<double> blackboardReal(MissionContext& ctx, const char* key) {
-  auto it = ctx.blackboard().find(key);
-  if (it != ctx.blackboard().end() && std::holds_alternative<double>(it->second)) {
-    return std::get<double>(it->second);
-  }
-  return std::nullopt;
-}
-
 std::optional<double> regulatedContactForceN(MissionContext& ctx) {
   return blackboardReal(ctx, kBbContactForce);
 }

@@ -17,6 +17,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <variant>
 
 namespace aerondt::mission::detail {
 
@@ -192,8 +193,19 @@ inline constexpr const char* kBbNominalForce = "contact.nominal_force_n";
 /// at the nominal force: MoveForward regulates it instead of its force_n.
 /// Erased at every PrepareContact's start.
 inline constexpr const char* kBbPressForce = "contact.press_force_n";
+/// The value under `key` on the blackboard, if it holds a T there.
+template <class T>
+[[nodiscard]] std::optional<T> blackboardValue(MissionContext& ctx, const char* key) {
+  auto it = ctx.blackboard().find(key);
+  if (it != ctx.blackboard().end() && std::holds_alternative<T>(it->second)) {
+    return std::get<T>(it->second);
+  }
+  return std::nullopt;
+}
 /// A double on the blackboard, if it holds one under `key`.
-[[nodiscard]] std::optional<double> blackboardReal(MissionContext& ctx, const char* key);
+[[nodiscard]] inline std::optional<double> blackboardReal(MissionContext& ctx, const char* key) {
+  return blackboardValue<double>(ctx, key);
+}
 
 [[nodiscard]] constexpr double deg2rad(double d) { return d * 3.14159265358979323846 / 180.0; }
 /// Angle between two unit vectors, degrees.

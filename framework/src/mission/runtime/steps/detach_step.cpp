@@ -48,9 +48,8 @@ class Detach final : public StepBase {
     // stiff as the nominal), and unloading lets it extend while the hood
     // still holds the tip, which moves the odometry tip (the uncompressed
     // one) out by as much with no force left.
-    auto cp = ctx.blackboard().find(bb::kContactPoint);
-    if (cp != ctx.blackboard().end() && std::holds_alternative<Eigen::Vector3d>(cp->second)) {
-      dist0_ = std::max(dist0_, tipDistance(*target(), std::get<Eigen::Vector3d>(cp->second)));
+    if (auto cp = blackboardValue<Eigen::Vector3d>(ctx, bb::kContactPoint)) {
+      dist0_ = std::max(dist0_, tipDistance(*target(), *cp));
     }
     max_pull_n_ = 0.0;
     yaw0_ = ctx.controller().state().nominal.yaw_rad;

@@ -40,10 +40,9 @@ class Measure final : public StepBase {
     gaps_ = 0;
     gap_s_ = 0.0;
     contact_dist_ = 0.0;
-    auto cp = ctx.blackboard().find(bb::kContactPoint);
-    if (cp != ctx.blackboard().end() && std::holds_alternative<Eigen::Vector3d>(cp->second)) {
-      contact_dist_ = tipDistance(*target(), std::get<Eigen::Vector3d>(cp->second));
-      slip_.start(std::get<Eigen::Vector3d>(cp->second), target()->normal, ctx.now_s());
+    if (auto cp = blackboardValue<Eigen::Vector3d>(ctx, bb::kContactPoint)) {
+      contact_dist_ = tipDistance(*target(), *cp);
+      slip_.start(*cp, target()->normal, ctx.now_s());
     } else {
       slip_.start(tipFromPose(ctx.telemetry().pose, ctx.vehicle()), target()->normal, ctx.now_s());
     }
