@@ -5,13 +5,16 @@
      default 0.5 ml a contact it ran dry after 20 of the 22 contacts, and the
      last two tank points timed out in Measure (too few echoes). 0.3 ml is
      still 6x the 0.05 ml film that gives 63 % coupling, and leaves 11
-     dispenses for retries. -->
+     dispenses for retries. Doses again when a pressed probe reads no good
+     echo (Measure recouple_*): 0.2 ml, at most twice a contact here, so the
+     tank lasts the survey (the default 0.35 ml x 5 ran it dry: plant seed
+     sets 1 and 101, 203 and 293 of 440 targets against 209 and 312). -->
 <MissionPart>
   <Procedure name="inspect_plant">
     <Approach standoff_m="0.5"/>
     <PrepareContact/>
     <MoveForward force_n="2"/>
-    <Measure hold_s="3" couplant_ml="0.3"/>
+    <Measure hold_s="3" couplant_ml="0.3" recouple_ml="0.2" max_recouples="2"/>
     <!-- A release is judged at 6 cm from where the tip sat (or touched,
          if farther out), not 3: the probe mount's 3 cm stroke and the
          odometry's drift over the survey had most surveys that ended on a

@@ -58,8 +58,9 @@ class Measure final : public StepBase {
     }
     last_reason_ = "no reading";
     readings_ = 0;
-    const double ml = params().real("couplant_ml");
-    if (ml > 0.0) {
+    recouples_ = 0;
+    poor_since_.reset();
+    if (const double ml = params().real("couplant_ml"); ml > 0.0) {
       if (const Status s = ctx.platform().dispenseCouplant(ml); s.ok()) {
         ctx.event("couplant", "dispensed " + std::to_string(ml) + " ml");
       } else {
@@ -67,6 +68,32 @@ class Measure final : public StepBase {
       }
     }
     return std::nullopt;
+  }
+
+  /// Couplant again when the probe is pressed but reads no good echo train
+  /// for recouple_after_s: every lift-off leaves part of the film on the
+  /// wall, so a contact that bounces in turbulence runs the probe dry.
+  void recouple(MissionContext& ctx, double force_n, const NdtMeasurement& m) {
+    const double ml = params().real("recouple_ml");
+    const int most = static_cast<int>(params().integer("max_recouples"));
+    if (m.good_and_stable || !(ml > 0.0) || recouples_ >= most) {
+      poor_since_.reset();
+      return;
+    }
+    if (force_n < params().real("lost_threshold_n")) return;  // not pressed: the clock waits
+    if (!poor_since_) poor_since_ = ctx.now_s();
+    const double poor_s = ctx.now_s() - *poor_since_;
+    if (poor_s < params().real("recouple_after_s")) return;
+    poor_since_.reset();
+    ++recouples_;
+    const std::string why =
+        fmt::format("{:.1f} s pressed without a good reading ({})", poor_s, m.reason.empty() ? "not stable" : m.reason);
+    if (const Status s = ctx.platform().dispenseCouplant(ml); s.ok()) {
+      ctx.event("couplant", fmt::format("dispensed {:g} ml again ({} of {}): {}", ml, recouples_, most, why));
+    } else {
+      ctx.event("warning", "couplant_failed: " + s.toString() + " (again after " + why + ")");
+      recouples_ = most;  // an empty tank stays empty
+    }
   }
 
   StepResult onTick(MissionContext& ctx) override {
@@ -97,6 +124,7 @@ class Measure final : public StepBase {
     if (auto raw = ctx.platform().takeNdtReading()) {
       const NdtMeasurement m = ctx.ndtSensor()->process(*raw);
       publish(ctx, m);
+      recouple(ctx, f, m);
       if (m.good_and_stable) {
         if (!stable_since_ || !agreesWithRun(m)) {
           stable_since_ = ctx.now_s();
@@ -176,6 +204,8 @@ class Measure final : public StepBase {
   std::optional<double> stable_since_;
   std::optional<double> low_since_;
   std::optional<double> gap_since_;  ///< first not-good reading of the current gap
+  std::optional<double> poor_since_;  ///< pressed without a good reading since
+  int recouples_ = 0;
   int gaps_ = 0;                     ///< dropouts bridged in the current run
   double gap_s_ = 0.0;
   ForceTrim trim_;
@@ -194,6 +224,9 @@ std::vector<ParamDecl> measureParams() {
       ParamDecl::real("max_gap_s", 0.4, "s", "a stable run goes on across a dropout of good-and-stable readings this short (a single lost A-scan costs the sensor's window to refill: 0.3 s at 20 Hz; 0: no dropout at all)", 0.0, 5.0),
       ParamDecl::real("max_spread_mm", 0.04, "mm", "the readings of one stable run agree within this (else the run restarts at the reading that disagrees)", 0.0, 10.0),
       ParamDecl::real("couplant_ml", 0.5, "ml", "couplant dispensed at the start (0: none)", 0.0, 10.0),
+      ParamDecl::real("recouple_ml", 0.35, "ml", "couplant dispensed again when the probe has been pressed for recouple_after_s without a good-and-stable reading (each lift-off leaves part of the film on the wall; 0: never again)", 0.0, 10.0),
+      ParamDecl::real("recouple_after_s", 1.0, "s", "... that long (the pressed time counts; time off the surface pauses it)", 0.1, 60.0),
+      ParamDecl::integer("max_recouples", 5, "at most this many extra doses per contact", 0, 100),
       ParamDecl::real("force_n", 0.0, "N", "contact force regulated while measuring (0: the one MoveForward regulated)", 0.0, 20.0),
       ParamDecl::real("force_trim_mpns", 0.03, "m/(N s)", "outer force loop: nominal depth trim rate per N of force error (0: off)", 0.0, 1.0),
       ParamDecl::real("max_trim_m", 0.04, "m", "bound of that depth trim", 0.0, 0.2),
