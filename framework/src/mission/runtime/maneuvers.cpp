@@ -60,6 +60,23 @@ Eigen::Vector3d tipFromPose(const Pose& pose, const VehicleInfo& v) {
   return pose.transform(v.probe_tip_body);
 }
 
+std::optional<double> rangeGapAhead(const RangeFrame& f, const VehicleInfo& v, double now_s,
+                                    double max_age_s) {
+  const double tn = v.probe_tip_body.norm();
+  if (f.zones <= 0 || f.t_s < 0.0 || !(now_s - f.t_s <= max_age_s) || !(tn > 1e-6)) return std::nullopt;
+  const Eigen::Vector3d axis = v.probe_tip_body / tn;
+  std::optional<double> gap;
+  const int n = std::min(f.zones, RangeFrame::kMaxZones);
+  for (int i = 0; i < n; ++i) {
+    const double r = f.range_m[static_cast<std::size_t>(i)];
+    if (!std::isfinite(r)) continue;
+    const Eigen::Vector3d hit = f.origin_body + r * f.direction_body[static_cast<std::size_t>(i)];
+    const double d = (hit - v.probe_tip_body).dot(axis);
+    if (std::isfinite(d) && (!gap || d < *gap)) gap = d;
+  }
+  return gap;
+}
+
 Eigen::Vector3d nominalTip(MissionContext& ctx) {
   const ReferenceState& nom = ctx.controller().state().nominal;
   return tipFromPose(Pose::fromYaw(nom.position, nom.yaw_rad), ctx.vehicle());

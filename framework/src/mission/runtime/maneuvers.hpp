@@ -34,6 +34,14 @@ namespace aerondt::mission::detail {
 /// Where the probe tip would be at the controller's nominal reference (p_d, yaw_d).
 [[nodiscard]] Eigen::Vector3d nominalTip(MissionContext& ctx);
 
+/// How far ahead of the probe tip, along the probe, the nearest return of the
+/// range sensor along the probe lies (body frame only, so odometry errors do
+/// not enter; negative: a surface nearer than the tip, a compressed mount).
+/// Empty without a frame newer than `max_age_s` at `now_s` or with no zone
+/// returning.
+[[nodiscard]] std::optional<double> rangeGapAhead(const RangeFrame& f, const VehicleInfo& v,
+                                                  double now_s, double max_age_s);
+
 /// Pose of the body with the probe tip `standoff_m` off the target along its
 /// normal, facing it.
 [[nodiscard]] Pose standoffPose(const Target& t, double standoff_m, const VehicleInfo& v,

@@ -9,7 +9,8 @@
 // so the estimated normal force converges to force_n despite friction and
 // pitch; Measure keeps it running. Contact is detected
 // when the estimated force along the normal exceeds threshold_n for
-// debounce_s; the step succeeds once in contact the move has ended and the
+// debounce_s (and, with a range sensor along the probe, its nearest return
+// is within range_confirm_m of the tip); the step succeeds once in contact the move has ended and the
 // force had settle_s to settle, so Measure starts at the regulated force.
 #include "../slip_watch.hpp"
 #include "step_base.hpp"
@@ -28,6 +29,8 @@ namespace {
 
 /// Travel allowed past the goal's depth before no_contact (m).
 constexpr double kTravelMarginM = 0.05;
+/// Oldest range frame that may refute a contact (30 Hz frames: two missed).
+constexpr double kRangeMaxAgeS = 0.1;
 /// What the keep-out plane leaves the probe to press: its mount's 3 cm
 /// stroke and 1 cm more.
 constexpr double kStrokeRoomM = 0.04;
@@ -44,6 +47,7 @@ class MoveForward final : public StepBase {
     finished_since_.reset();
     low_since_.reset();
     contact_ = false;
+    refuted_ = false;
     rebased_ = false;
     const Eigen::Vector3d n = t->normal.normalized();
     const double k = ctx.controller().stiffnessAlong(n);
@@ -80,6 +84,25 @@ class MoveForward final : public StepBase {
     }
     phase_ = Phase::Slow;
     return flyTo(ctx, goal_, yaw_, {params().real("speed_mps"), params().real("max_acc_mps2")});
+  }
+
+  /// A force the range sensor along the probe says is no contact: every
+  /// zone's return lies more than range_confirm_m ahead of the tip (a gust
+  /// or near-wall turbulence lifts the estimate over threshold_n; taken as
+  /// contact, the target was re-based up to 0.24 m short of the wall).
+  bool refutedByRange(MissionContext& ctx, double f) {
+    const double confirm = params().real("range_confirm_m");
+    if (!(confirm > 0.0)) return false;
+    const auto gap = rangeGapAhead(ctx.telemetry().range, ctx.vehicle(), ctx.telemetry().t_s, kRangeMaxAgeS);
+    if (!gap || !(*gap > confirm)) return false;
+    if (!refuted_) {
+      refuted_ = true;
+      ctx.event("contact_refuted",
+                fmt::format("{:.2f} N along the normal, but the range sensor sees the nearest surface {:.3f} m "
+                            "ahead of the probe tip (more than range_confirm_m {:.3f} m): no contact yet",
+                            f, *gap, confirm));
+    }
+    return true;
   }
 
   StepResult onTick(MissionContext& ctx) override {
@@ -122,7 +145,9 @@ class MoveForward final : public StepBase {
         low_since_.reset();
       }
     } else {
-      if (f > params().real("threshold_n")) {
+      if (f > params().real("threshold_n") && refutedByRange(ctx, f)) {
+        above_since_.reset();
+      } else if (f > params().real("threshold_n")) {
         if (!above_since_) above_since_ = ctx.now_s();
         if (ctx.now_s() - *above_since_ >= params().real("debounce_s")) {
           contact_ = true;
@@ -257,6 +282,7 @@ class MoveForward final : public StepBase {
   Phase phase_ = Phase::Brisk;
   ForceTrim trim_;
   bool contact_ = false;
+  bool refuted_ = false;  ///< a refuted contact was logged this step
   Eigen::Vector3d goal_ = Eigen::Vector3d::Zero();
   double yaw_ = 0.0;
   double depth_ = 0.0;
@@ -277,6 +303,7 @@ std::vector<ParamDecl> moveForwardParams() {
       ParamDecl::real("force_n", 2.0, "N", "desired contact force (paper: 2 N); depth = force_n (1/K_n + 1/k_mount)", 0.1, 20.0),
       ParamDecl::real("threshold_n", 1.0, "N", "contact when the force along the normal exceeds this", 0.1, 20.0),
       ParamDecl::real("debounce_s", 0.1, "s", "... for this long", 0.0, 2.0),
+      ParamDecl::real("range_confirm_m", 0.03, "m", "not in the paper: with a range sensor along the probe (VehicleInfo::range_zones), a force over threshold_n is contact only if some zone's return lies within this of the probe tip along the probe (0: the force alone)", 0.0, 1.0),
       ParamDecl::real("approach_speed_mps", 0.25, "m/s", "speed limit down to slow_distance_m", 0.02, 0.5),
       ParamDecl::real("slow_distance_m", 0.05, "m", "probe distance from the surface where the slow move starts", 0.0, 1.0),
       ParamDecl::real("speed_mps", 0.03, "m/s", "speed limit of the slow move through contact", 0.005, 0.5),

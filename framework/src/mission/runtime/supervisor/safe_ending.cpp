@@ -30,8 +30,17 @@ std::string landInPlace(MissionContext& ctx, const std::function<void()>& advanc
   // vehicle sat on the floor, thrusting and sliding, until it tipped over
   // (plant campaign seed 219).
   goal.z() = ctx.vehicle().cage_radius_m - kBelowFloorM;
+  const double yaw = p.yaw_rad();
   holdAtOdometry(ctx);
-  if (auto err = detail::flyTo(ctx, goal, p.yaw_rad(), {kDescentMps, 0.25})) {
+  // Down to kFlareM above the cage resting on a floor at z = 0 at
+  // kDescentMps, the rest at kTouchdownDescentMps: a slow vehicle lagging
+  // a 0.3 m/s descent met the floor at 0.32 m/s, 60.7 N (paper campaign
+  // seed 1119). Whatever stands higher is still met at kDescentMps.
+  Eigen::Vector3d flare = goal;
+  flare.z() = ctx.vehicle().cage_radius_m + kFlareM;
+  bool flaring = p.position.z() > flare.z() + 0.02;
+  if (auto err = detail::flyTo(ctx, flaring ? flare : goal, yaw,
+                               {flaring ? kDescentMps : kTouchdownDescentMps, 0.25})) {
     return "land in place failed: " + *err;
   }
   const double t0 = ctx.now_s();
@@ -59,6 +68,13 @@ std::string landInPlace(MissionContext& ctx, const std::function<void()>& advanc
   bool touched = false;
   while (ctx.now_s() - t0 < kLandS && !give_up()) {
     advance();
+    if (flaring && ctx.controller().state().trajectory_finished) {
+      flaring = false;
+      if (auto err = detail::flyTo(ctx, goal, yaw, {kTouchdownDescentMps, 0.25})) {
+        holdAtOdometry(ctx);
+        return "land in place failed: " + *err;
+      }
+    }
     const double dt = std::max(0.0, ctx.now_s() - t_prev);
     t_prev = ctx.now_s();
     const double a = std::min(1.0, dt / kTouchdownFilterS);

@@ -3,7 +3,8 @@
 // mission's ApproachPlanner, from where the vehicle is to the home pose; no
 // planner or no plan: hold kHoldBeforeLandS, then land in place, since a
 // straight line home is what struck the plant); Land in place (descend at
-// kDescentMps until the descent stops: on the ground or on whatever is below).
+// kDescentMps, below kFlareM above the floor at kTouchdownDescentMps, until the
+// descent stops: on the ground or on whatever is below).
 #pragma once
 
 #include "response_table.hpp"
@@ -18,6 +19,9 @@ namespace aerondt::mission::supervisor {
 
 inline constexpr double kHoldBeforeLandS = 2.0;
 inline constexpr double kDescentMps = 0.3;
+/// From kFlareM above the cage resting on a floor at z = 0: this slower.
+inline constexpr double kFlareM = 0.3;
+inline constexpr double kTouchdownDescentMps = 0.15;
 /// Time flown (logged) after disarming, while the rotors spin down.
 inline constexpr double kDisarmedWatchS = 2.0;
 /// Landed: the vehicle stopped descending (|vz| < kTouchdownMps, staying
