@@ -106,6 +106,9 @@ class FakePlatform final : public Platform {
   /// ... and, between these times, stopped where it was (a pause mid-air).
   std::optional<std::pair<double, double>> pause_s;
   bool armed = true;
+  /// When set, a one-zone range sensor along the probe (body x, from 0.1 m
+  /// ahead of the body) sees a wall at this x (yaw 0 assumed).
+  std::optional<double> range_wall_x;
   /// When set, the reading at a time (nullopt: a lost A-scan) in place of thickness_mm.
   std::function<std::optional<double>(double t_s)> reading_at;
 
@@ -113,6 +116,10 @@ class FakePlatform final : public Platform {
     VehicleInfo v;
     v.name = "fake";
     v.simulated = true;
+    if (range_wall_x) {
+      v.range_zones = 1;
+      v.range_max_m = 4.0;
+    }
     return v;
   }
   [[nodiscard]] double update_rate_hz() const override { return 1000.0; }
@@ -135,6 +142,15 @@ class FakePlatform final : public Platform {
       if (z_noise_m > 0.0) p.z() += z_noise_m * (2.0 * (t_s / 0.4 - std::floor(t_s / 0.4)) - 1.0);
       tel_.pose = Pose::fromYaw(p, r.yaw_rad);
       tel_.twist.linear_world = v;
+      if (range_wall_x) {
+        RangeFrame& f = tel_.range;
+        f.t_s = t_s;
+        f.zones = 1;
+        f.origin_body = {0.1, 0.0, 0.0};
+        f.direction_body[0] = Eigen::Vector3d::UnitX();
+        const double d = *range_wall_x - (p.x() + 0.1);
+        f.range_m[0] = d >= 0.02 && d <= 4.0 ? d : std::nan("");
+      }
     }
     started_ = true;
   }

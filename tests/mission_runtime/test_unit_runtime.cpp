@@ -321,6 +321,65 @@ TEST(BuiltinSteps, ReturnHomeWithoutAPlanFliesOnlyAStraightLineTheMapShowsClear)
   }
 }
 
+// A force estimate over threshold_n that is no contact (a gust, near-wall
+// turbulence: the fake's estimate carries 1.5 N toward the vehicle from the
+// start, the tip 0.5 m off the wall): with a range sensor along the probe the
+// contact waits until the sensor sees the wall within range_confirm_m of the
+// tip; without one the force alone is taken as contact where it stands.
+TEST(BuiltinSteps, ARangeSensorRefutesAForceThatIsNoContact) {
+  for (const bool ranged : {true, false}) {
+    SCOPED_TRACE(ranged);
+    Rig rig(outDir(ranged ? "refute_ranged" : "refute_force_only"));
+    if (ranged) rig.plat->range_wall_x = 2.0;
+    rig.rt->setCurrentTarget(&rig.target);
+    ASSERT_EQ(rig.run("Approach").state, StepState::Success);
+    ASSERT_EQ(rig.run("PrepareContact").state, StepState::Success);
+    rig.ctrl->extra_force = {-1.5, 0.0, 0.0};
+    ParamSet p;
+    p.set("mount_stiffness_npm", 0.0);
+    p.set("rebase_on_contact", false);
+    (void)rig.run("MoveForward", p);
+    const auto cp = mission::detail::blackboardValue<Eigen::Vector3d>(*rig.rt, mission::bb::kContactPoint);
+    ASSERT_TRUE(cp.has_value());
+    rig.rt->flushLogs();
+    bool refuted = false;
+    for (const std::string& l : readLines(rig.rt->config().out_dir + "/events.jsonl")) {
+      refuted = refuted || l.find("\"contact_refuted\"") != std::string::npos;
+    }
+    EXPECT_EQ(refuted, ranged);
+    if (ranged) {
+      // Within range_confirm_m (3 cm) and a tick's travel of the wall.
+      EXPECT_GT(cp->x(), 2.0 - 0.03 - 0.005);
+    } else {
+      EXPECT_LT(cp->x(), 1.6);  // taken as contact about where it stood
+    }
+  }
+}
+
+// The nearest return ahead of the tip, along the probe, from the body frame
+// alone; nothing from a stale frame or one without returns.
+TEST(Maneuvers, RangeGapAheadOfTheTip) {
+  VehicleInfo v;  // tip at (0.25, 0, 0)
+  RangeFrame f;
+  f.t_s = 10.0;
+  f.zones = 2;
+  f.origin_body = {0.1, 0.0, 0.05};
+  f.direction_body[0] = Eigen::Vector3d::UnitX();
+  f.direction_body[1] = Eigen::Vector3d(1.0, 0.3, 0.0).normalized();
+  f.range_m[0] = 0.25;  // a wall 0.1 m ahead of the tip
+  f.range_m[1] = std::nan("");
+  auto g = mission::detail::rangeGapAhead(f, v, 10.05, 0.1);
+  ASSERT_TRUE(g.has_value());
+  EXPECT_NEAR(*g, 0.1, 1e-12);
+  f.range_m[1] = 0.12 * std::sqrt(1.09);  // a nearer return off axis: 0.03 m behind the tip
+  g = mission::detail::rangeGapAhead(f, v, 10.05, 0.1);
+  ASSERT_TRUE(g.has_value());
+  EXPECT_NEAR(*g, -0.03, 1e-12);
+  EXPECT_FALSE(mission::detail::rangeGapAhead(f, v, 10.2, 0.1).has_value());  // stale
+  f.range_m[0] = f.range_m[1] = std::nan("");
+  EXPECT_FALSE(mission::detail::rangeGapAhead(f, v, 10.05, 0.1).has_value());  // no return
+}
+
 TEST(BuiltinSteps, NoWallMeansNoContactAndABackOff) {
   Rig rig(outDir("nowall"), true, /*wall_x=*/1e9);
   rig.rt->setCurrentTarget(&rig.target);
