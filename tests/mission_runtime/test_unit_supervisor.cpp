@@ -108,6 +108,34 @@ TEST(SupervisorOscillation, ThreeGrowingPeaksOfABounceAreQuietAFourthTrips) {
   EXPECT_GT(fly({0.45, 0.52, 0.6, 0.68, 0.78, 0.6, 0.4, 0.3}), 0);
 }
 
+TEST(SupervisorOscillation, PressingOnTheWallAFourthGrowingPeakIsQuietAFifthTrips) {
+  // A stiff, fast vehicle bouncing on the wall in turbulence rang up four
+  // growing peaks by chance (paper campaign seeds 1 and 1001); the wall holds
+  // a pressing vehicle, so there it takes five. The probe pressed 1.5 N at
+  // first and leaves the wall for good from t = 0.6 s: the hold keeps the
+  // count at five for kPressingHoldS after the last press.
+  const auto fly = [](std::vector<double> peaks, bool contact_phase) {
+    OscillationDetector d(0.6);
+    Hover h(vehicle());
+    h.s.state = contact_phase ? InspectionState::Measure : InspectionState::Approach;
+    h.s.has_target = true;
+    h.s.target_normal = -Eigen::Vector3d::UnitX();
+    const double half = 1.0 / 6.0;  // 3 Hz
+    return ticksUntilTrip(d, h, static_cast<int>(peaks.size() * half / kDt) + 40, [&](Hover& x) {
+      const double t = x.k * kDt;
+      const auto i = std::min(peaks.size() - 1, static_cast<std::size_t>(t / half));
+      x.tel.twist.angular_body.y() = peaks[i] * std::sin(2 * M_PI * 3.0 * t);
+      x.s.force_est_world = t < 0.6 ? Eigen::Vector3d(-1.5, 0, 0) : Eigen::Vector3d::Zero();  // along the outward normal
+    });
+  };
+  const std::vector<double> four{0.45, 0.52, 0.6, 0.68, 0.78, 0.6, 0.4, 0.3};
+  const std::vector<double> five{0.45, 0.52, 0.6, 0.68, 0.78, 0.9, 0.6, 0.4};
+  EXPECT_EQ(fly(four, true), -1);
+  EXPECT_GT(fly(five, true), 0);
+  // The same force outside a contact phase counts four, as in free flight.
+  EXPECT_GT(fly(four, false), 0);
+}
+
 TEST(SupervisorOscillation, SlowRampIsNoOscillation) {
   // A rate rising steadily over 2 s (a manoeuvre) never closes a half-cycle.
   OscillationDetector d(0.6);

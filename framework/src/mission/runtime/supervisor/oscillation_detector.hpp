@@ -45,6 +45,17 @@ class OscillationDetector {
   /// from 1 to 0). A position loop the inner loop destabilises grows on
   /// (30 % a period: SupervisorOscillation.GrowingRollOscillationTrips).
   static constexpr int kGrowingHalfCycles = 4;
+  /// ... and one more while the probe presses (a contact phase, the force
+  /// along the target normal above kPressingN within kPressingHoldS): a stiff, fast vehicle bouncing
+  /// on the wall in turbulence x2 grew four peaks by chance (paper campaign,
+  /// seeds 1 and 1001: 4 and 9 targets ended by it, none unsafe with five).
+  /// The wall holds a pressing vehicle, and the contact runaway detector
+  /// watches its tilt and yaw. Five in free flight came too late: the
+  /// envelope's slowest corner struck the rods at 90 N
+  /// (SupervisorFault.SlowInnerLoopOscillationEndsLandedAndSafe).
+  static constexpr int kPressingExtraHalfCycles = 1;
+  static constexpr double kPressingN = 0.5;
+  static constexpr double kPressingHoldS = 1.0;
   static constexpr double kGrowthRatio = 1.1;
   /// Nominal flight and contact (campaign, nominal.xml) stay below 0.5 rad/s
   /// apart from release transients, which ring down.
@@ -60,6 +71,7 @@ class OscillationDetector {
     double hysteresis_radps = kHysteresisRadps;
     double growing_rate_radps = kGrowingRateRadps;
     int growing_half_cycles = kGrowingHalfCycles;
+    int pressing_extra_half_cycles = kPressingExtraHalfCycles;
     /// The early warning: half-cycles beyond 0.08 rad/s (4x the rate noise),
     /// 3 growing in a row, the newest above 0.2 rad/s (3-4 deg of swing at
     /// 0.7 Hz): the position loop has started to ring, long before the cage
@@ -69,13 +81,17 @@ class OscillationDetector {
       t.hysteresis_radps = 0.08;
       t.growing_rate_radps = 0.2;
       t.growing_half_cycles = 3;
+      t.pressing_extra_half_cycles = 0;
       return t;
     }
   };
 
   explicit OscillationDetector(double max_tilt_rad = 0.6) : max_tilt_rad_(max_tilt_rad) {}
   OscillationDetector(double max_tilt_rad, Thresholds th) : max_tilt_rad_(max_tilt_rad), th_(th) {}
-  void reset() { axes_ = {}; }
+  void reset() {
+    axes_ = {};
+    pressed_s_.reset();
+  }
 
   [[nodiscard]] std::optional<Fault> update(const Sample& s) {
     const Eigen::Vector3d& w = s.tel->twist.angular_body;
@@ -93,8 +109,10 @@ class OscillationDetector {
                                max_tilt_rad_ + kTiltMarginRad),
                    s.t_s};
     }
+    Thresholds th = th_;
+    if (pressing(s)) th.growing_half_cycles += th.pressing_extra_half_cycles;
     for (int a = 0; a < 2; ++a) {
-      if (auto f = axes_[static_cast<std::size_t>(a)].update(w[a], s.t_s, a == 0 ? "roll" : "pitch", th_))
+      if (auto f = axes_[static_cast<std::size_t>(a)].update(w[a], s.t_s, a == 0 ? "roll" : "pitch", th))
         return f;
     }
     return std::nullopt;
@@ -147,6 +165,17 @@ class OscillationDetector {
       return std::nullopt;
     }
   };
+  /// In a contact phase and pressed within kPressingHoldS (a bouncing probe
+  /// leaves the wall between the peaks it rings up).
+  [[nodiscard]] bool pressing(const Sample& s) {
+    if (!contactWanted(s) || !s.has_target) {
+      pressed_s_.reset();
+      return false;
+    }
+    if (s.target_normal.dot(s.force_est_world) > kPressingN) pressed_s_ = s.t_s;
+    return pressed_s_ && s.t_s - *pressed_s_ <= kPressingHoldS;
+  }
+  std::optional<double> pressed_s_;
   double max_tilt_rad_;
   Thresholds th_;
   std::array<Axis, 2> axes_{};
