@@ -319,23 +319,33 @@ std::function<void(Hover&)> pressing(double f) {
   return [f](Hover& x) { x.s.force_est_world = Eigen::Vector3d(-f, 0, 0); };
 }
 
-TEST(SupervisorContactLoss, LostWhileMeasuringTripsBounceDoesNot) {
+TEST(SupervisorContactLoss, LostWhileMeasuringTripsBounceAndHeldPullDoNot) {
   const VehicleInfo v = vehicle();
-  ContactLossDetector d;
+  ContactLossDetector d(v.probe_tip_body);
   Hover h(v);
   onWall(h, v);
   h.s.state = InspectionState::Measure;
+  const Eigen::Vector3d seat = h.tel.pose.position;
+  const auto off = [&seat](double f, double out_m) {  // the tip out_m off its seat (the wall is at +x)
+    return [&seat, f, out_m](Hover& x) {
+      x.tel.pose.position = seat - Eigen::Vector3d(out_m, 0, 0);
+      x.s.force_est_world = Eigen::Vector3d(-f, 0, 0);
+    };
+  };
   EXPECT_EQ(ticksUntilTrip(d, h, 100, pressing(2.0)), -1);
-  EXPECT_EQ(ticksUntilTrip(d, h, 200, pressing(0.0)), -1);  // a 1 s bounce
-  EXPECT_EQ(ticksUntilTrip(d, h, 100, pressing(2.0)), -1);
-  const int n = ticksUntilTrip(d, h, 800, pressing(0.0));
+  EXPECT_EQ(ticksUntilTrip(d, h, 200, off(0.0, 0.03)), -1);  // a 1 s bounce
+  EXPECT_EQ(ticksUntilTrip(d, h, 100, off(2.0, 0.0)), -1);
+  // The hood holds the probe on the wall while the vehicle pulls 2 N: 4 s, no loss.
+  EXPECT_EQ(ticksUntilTrip(d, h, 800, off(-2.0, 0.005)), -1);
+  EXPECT_EQ(ticksUntilTrip(d, h, 100, off(2.0, 0.0)), -1);
+  const int n = ticksUntilTrip(d, h, 800, off(0.0, 0.03));
   EXPECT_NEAR(n * kDt, ContactLossDetector::kSustainS, 2 * kDt);
 }
 
 TEST(SupervisorContactLoss, MeasuresOwnBackOffIsNoLoss) {
   // Measure failed (slipped) and backs off: the force falls as it should.
   const VehicleInfo v = vehicle();
-  ContactLossDetector d;
+  ContactLossDetector d(v.probe_tip_body);
   Hover h(v);
   onWall(h, v);
   h.s.state = InspectionState::Measure;
