@@ -80,7 +80,7 @@ class Measure final : public StepBase {
       poor_since_.reset();
       return;
     }
-    if (force_n < params().real("lost_threshold_n")) return;  // not pressed: the clock waits
+    if (force_n < params().real("lost_threshold_n")) return;  // not pressed: no start, no restart
     if (!poor_since_) poor_since_ = ctx.now_s();
     const double poor_s = ctx.now_s() - *poor_since_;
     if (poor_s < params().real("recouple_after_s")) return;
@@ -225,7 +225,7 @@ std::vector<ParamDecl> measureParams() {
       ParamDecl::real("max_spread_mm", 0.04, "mm", "the readings of one stable run agree within this (else the run restarts at the reading that disagrees)", 0.0, 10.0),
       ParamDecl::real("couplant_ml", 0.5, "ml", "couplant dispensed at the start (0: none)", 0.0, 10.0),
       ParamDecl::real("recouple_ml", 0.35, "ml", "couplant dispensed again when the probe has been pressed for recouple_after_s without a good-and-stable reading (each lift-off leaves part of the film on the wall; 0: never again)", 0.0, 10.0),
-      ParamDecl::real("recouple_after_s", 1.0, "s", "... that long (the pressed time counts; time off the surface pauses it)", 0.1, 60.0),
+      ParamDecl::real("recouple_after_s", 1.0, "s", "... that long since the first reading taken pressed without a good one (a good reading restarts it; a reading off the surface neither starts nor restarts it)", 0.1, 60.0),
       ParamDecl::integer("max_recouples", 5, "at most this many extra doses per contact", 0, 100),
       ParamDecl::real("force_n", 0.0, "N", "contact force regulated while measuring (0: the one MoveForward regulated)", 0.0, 20.0),
       ParamDecl::real("force_trim_mpns", 0.03, "m/(N s)", "outer force loop: nominal depth trim rate per N of force error (0: off)", 0.0, 1.0),

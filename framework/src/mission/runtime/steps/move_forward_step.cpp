@@ -10,8 +10,9 @@
 // pitch; Measure keeps it running. Contact is detected
 // when the estimated force along the normal exceeds threshold_n for
 // debounce_s (and, with a range sensor along the probe, its nearest return
-// is within range_confirm_m of the tip); the step succeeds once in contact the move has ended and the
-// force had settle_s to settle, so Measure starts at the regulated force.
+// is within range_confirm_m of the tip); the step succeeds once in contact
+// the move has ended and the force had settle_s to settle, so Measure starts
+// at the regulated force.
 #include "../slip_watch.hpp"
 #include "step_base.hpp"
 #include "steps.hpp"

@@ -46,9 +46,10 @@ class OscillationDetector {
   /// (30 % a period: SupervisorOscillation.GrowingRollOscillationTrips).
   static constexpr int kGrowingHalfCycles = 4;
   /// ... and one more while the probe presses (a contact phase, the force
-  /// along the target normal above kPressingN within kPressingHoldS): a stiff, fast vehicle bouncing
-  /// on the wall in turbulence x2 grew four peaks by chance (paper campaign,
-  /// seeds 1 and 1001: 4 and 9 targets ended by it, none unsafe with five).
+  /// along the target normal above kPressingN within kPressingHoldS): a
+  /// stiff, fast vehicle bouncing on the wall in turbulence x2 grew four
+  /// peaks by chance (paper campaign, seeds 1 and 1001: 4 and 9 targets
+  /// ended by it, none unsafe with five).
   /// The wall holds a pressing vehicle, and the contact runaway detector
   /// watches its tilt and yaw. Five in free flight came too late: the
   /// envelope's slowest corner struck the rods at 90 N
