@@ -1,7 +1,6 @@
 // The supervisor's landing in place (supervisor/safe_ending.cpp) on the
 // kinematic fake vehicle of fakes.hpp, standing on a floor.
 #include "fakes.hpp"
-#include "steps/steps.hpp"
 #include "supervisor/safe_ending.hpp"
 
 #include <gtest/gtest.h>
@@ -111,49 +110,27 @@ TEST(SafeEnding, APauseInTheAirIsNoTouchdown) {
   EXPECT_FALSE(ctx.plat().armed) << r;
 }
 
-
-// The mission's Land step comes down at descent_mps to flare_m above the cage
-// touching the ground, then at touchdown_mps: a slow inner loop lagging a
-// descent at 0.3 m/s all the way struck the floor at 0.32 m/s (60.7 N, paper
-// campaign seed 1119). The reference's speed in the last 0.28 m above the
-// touching height (and above it) is what the step decides.
-struct Descent {
-  double low = 0.0;   ///< fastest descent of the reference below 0.28 m above touching
-  double high = 0.0;  ///< fastest above
-  bool landed = false;
-};
-
-Descent descent(double flare_m) {
+// Landing in place comes down at kDescentMps to kFlareM above the cage
+// resting on a floor at z = 0, then at kTouchdownDescentMps: a slow vehicle
+// lagging a 0.3 m/s descent all the way met the floor at 0.32 m/s (60.7 N,
+// paper campaign seed 1119). The reference's speed below and above is what
+// the landing decides.
+TEST(SafeEnding, LandingInPlaceSlowsBelowTheFlareHeight) {
   Ctx ctx;
   ctx.plat().floor_z = 0.2;  // the cage (0.2 m) resting on the ground at z = 0
-  ParamSet p = ParamSet::defaults(mission::detail::landParams());
-  p.set("flare_m", flare_m);
-  auto land = mission::detail::makeLand(p);
-  land->start(ctx);
-  Descent d;
-  for (int i = 0; i < 200 * 60; ++i) {
+  const double flare_z = 0.2 + mission::supervisor::kFlareM;
+  double low = 0.0, high = 0.0;
+  const auto advance = [&] {
     ctx.advance();
     const ReferenceState& r = ctx.controller().state().reference;
-    double& fastest = r.position.z() < 0.2 + 0.28 ? d.low : d.high;
+    double& fastest = r.position.z() < flare_z - 0.02 ? low : high;
     fastest = std::max(fastest, -r.velocity.z());
-    const StepResult s = land->tick(ctx);
-    if (s.state != StepState::Running) {
-      d.landed = s.state == StepState::Success;
-      break;
-    }
-  }
-  return d;
-}
-
-TEST(LandStep, ComesDownAtTouchdownSpeedBelowTheFlareHeight) {
-  const Descent flared = descent(0.3);
-  EXPECT_TRUE(flared.landed);
-  EXPECT_LE(flared.low, 0.15 + 1e-6);
-  EXPECT_GT(flared.high, 0.25);  // above it, still at ~0.3 m/s
-  // Without the flare the reference is still at 0.18 m/s in the last 0.28 m.
-  const Descent straight = descent(0.0);
-  EXPECT_TRUE(straight.landed);
-  EXPECT_GT(straight.low, 0.17);
+  };
+  const std::string r = mission::supervisor::landInPlace(ctx, advance, [] { return false; });
+  EXPECT_EQ(r.rfind("landed in place", 0), 0u) << r;
+  EXPECT_GT(high, 0.9 * mission::supervisor::kDescentMps);
+  EXPECT_GT(low, 0.9 * mission::supervisor::kTouchdownDescentMps);
+  EXPECT_LE(low, mission::supervisor::kTouchdownDescentMps + 1e-6);
 }
 
 }  // namespace

@@ -125,29 +125,14 @@ class Land final : public StepBase {
     // ground: aiming at the touching height, "arrived" within 5 cm of it
     // counted as landed while the vehicle still hovered there, and the
     // disarm after it dropped the vehicle (a sortie landing: 61 N).
-    const double touch_z = params().real("ground_z_m") + ctx.vehicle().cage_radius_m;
     goal_ = nom.position;
-    goal_.z() = touch_z - kBelowGroundM;
-    yaw_ = nom.yaw_rad;
+    goal_.z() = params().real("ground_z_m") + ctx.vehicle().cage_radius_m - kBelowGroundM;
     slow_since_.reset();
-    // Down to flare_m above the touching height at descent_mps, the rest at
-    // touchdown_mps: a slow inner loop lagging the descent struck the floor
-    // at 0.32 m/s, 60.7 N (paper campaign seed 1119).
-    Eigen::Vector3d flare = goal_;
-    flare.z() = touch_z + params().real("flare_m");
-    flaring_ = nom.position.z() > flare.z() + 0.02 && params().real("flare_m") > 0.0;
-    if (flaring_) return flyTo(ctx, flare, yaw_, {params().real("descent_mps"), 0.25});
-    const double v = params().real("flare_m") > 0.0 ? params().real("touchdown_mps") : params().real("descent_mps");
-    return flyTo(ctx, goal_, yaw_, {v, 0.25});
+    return flyTo(ctx, goal_, nom.yaw_rad, {params().real("descent_mps"), 0.25});
   }
   StepResult onTick(MissionContext& ctx) override {
     const Telemetry& tel = ctx.telemetry();
-    if (flaring_ && ctx.controller().state().trajectory_finished) {
-      flaring_ = false;
-      if (auto err = flyTo(ctx, goal_, yaw_, {params().real("touchdown_mps"), 0.25})) return fail(ctx, *err, false);
-      return StepResult::running();
-    }
-    if (!flaring_ && arrived(ctx, 0.05, 0.05)) return done(ctx);
+    if (arrived(ctx, 0.05, 0.05)) return done(ctx);
     // Touched down on something above the expected ground: stopped while the
     // nominal is still below the vehicle.
     const bool below = ctx.controller().state().nominal.position.z() < tel.pose.position.z() - 0.05;
@@ -169,8 +154,6 @@ class Land final : public StepBase {
   [[nodiscard]] std::string timeoutReason() const override { return "land_timeout"; }
   static constexpr double kBelowGroundM = 0.1;
   Eigen::Vector3d goal_ = Eigen::Vector3d::Zero();
-  double yaw_ = 0.0;
-  bool flaring_ = false;  ///< still on the way down to the flare height
   std::optional<double> slow_since_;
 };
 
@@ -206,9 +189,7 @@ std::unique_ptr<MissionStep> makeReturnHome(const ParamSet& p) {
 std::vector<ParamDecl> landParams() {
   return {
       ParamDecl::real("ground_z_m", 0.0, "m", "height of the ground below the vehicle", -100.0, 100.0),
-      ParamDecl::real("descent_mps", 0.3, "m/s", "descent speed limit down to flare_m above the ground", 0.05, 2.0),
-      ParamDecl::real("flare_m", 0.3, "m", "from this high above the cage touching the ground, descend at touchdown_mps (0: descent_mps all the way)", 0.0, 5.0),
-      ParamDecl::real("touchdown_mps", 0.15, "m/s", "descent speed limit below flare_m", 0.05, 2.0),
+      ParamDecl::real("descent_mps", 0.3, "m/s", "descent speed limit", 0.05, 2.0),
       ParamDecl::real("timeout_s", 120.0, "s", "fails with land_timeout after this", 1.0, 3600.0),
   };
 }
