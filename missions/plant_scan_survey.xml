@@ -79,12 +79,14 @@
 
   <!-- The procedure of procedures/inspect_plant.xml with 0.25 ml of couplant
        a contact instead of 0.3: the 10 ml reservoir is not refilled between
-       sorties, and 32 targets with retries need more than 33 dispenses. -->
+       sorties, and 32 targets with retries need more than 33 dispenses. A
+       probe pressed without a good echo is dosed again once (0.15 ml), not
+       up to five times at the default 0.35 ml, for the same reason. -->
   <Procedure name="inspect_plant">
     <Approach standoff_m="0.5"/>
     <PrepareContact/>
     <MoveForward force_n="2"/>
-    <Measure hold_s="3" couplant_ml="0.25"/>
+    <Measure hold_s="3" couplant_ml="0.25" recouple_ml="0.15" max_recouples="1"/>
     <Detach yaw_deg="60" back_m="0.25" side_m="0.0"/>
   </Procedure>
 
