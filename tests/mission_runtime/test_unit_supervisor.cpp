@@ -166,6 +166,27 @@ TEST(SupervisorCollision, StrikeSpikeTripsAndHoverIsQuiet) {
   EXPECT_EQ(n, CollisionDetector::kSamples);
 }
 
+TEST(SupervisorCollision, LandingTheGroundPushingUpIsNoStrikeASideStrikeIs) {
+  // A sortie landing read 9.9 m/s^2 upward as the cage met the floor (plant
+  // scan survey, seed 3) and ended the survey. Landing, the ground pushing up
+  // is the touchdown; a strike from the side still trips, and outside Land
+  // the same upward spike does.
+  const VehicleInfo v = vehicle();
+  const auto spike = [&](InspectionState st, const Eigen::Vector3d& f_n) {
+    CollisionDetector d(v);
+    Hover h(v);
+    h.s.state = st;
+    (void)ticksUntilTrip(d, h, 400, [](Hover&) {});
+    return ticksUntilTrip(d, h, 4, [&](Hover& x) {
+      x.tel.imu_specific_force_body = Eigen::Vector3d(0, 0, kGravity) + f_n / v.mass_kg;
+      x.s.force_est_world = f_n;
+    });
+  };
+  EXPECT_EQ(spike(InspectionState::Land, {0, 0, 30.0}), -1);
+  EXPECT_EQ(spike(InspectionState::Land, {-30.0, 0, 0}), CollisionDetector::kSamples);
+  EXPECT_EQ(spike(InspectionState::ReturnHome, {0, 0, 30.0}), CollisionDetector::kSamples);
+}
+
 TEST(SupervisorCollision, ThrustCoefficientErrorIsNoStrike) {
   // 10 % less thrust than the nominal c_f says: a constant residual of ~1 m/s^2
   // that the high-pass removes.

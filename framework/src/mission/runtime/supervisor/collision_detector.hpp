@@ -6,12 +6,14 @@
 // spike long before the 0.13 s force observer has moved. The slow part (a
 // thrust coefficient 10 % off, the probe's compliant push, the magnet, wind)
 // is removed by a high-pass (kHighPassS), so only what changes faster than
-// anything the vehicle is commanded to do remains.
+// anything the vehicle is commanded to do remains. Landing, the upward part
+// (the ground meeting the cage) is left to the landing's own touchdown test.
 #pragma once
 
 #include "fault.hpp"
 #include "sample.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
@@ -70,8 +72,12 @@ class CollisionDetector {
     last_t_ = s.t_s;
     std::optional<Fault> out;
     if (have_thrust) {
-      const Eigen::Vector3d hp = ext - lp_;
+      Eigen::Vector3d hp = ext - lp_;
       lp_ += (dt / (kHighPassS + dt)) * (ext - lp_);
+      // Landing, the ground pushing up is the touchdown, not a strike: a
+      // sortie landing at 0.15 m/s read 9.9 m/s^2 upward (plant scan survey,
+      // seed 3, no cage contact but the floor) and ended the survey.
+      if (s.state == InspectionState::Land) hp.z() = std::min(hp.z(), 0.0);
       const double r = hp.norm();
       count_ = r > kResidualMps2 ? count_ + 1 : 0;
       if (count_ >= kSamples) {
@@ -83,7 +89,9 @@ class CollisionDetector {
       }
     }
     if (s.t_s - f_ref_t_ >= kJumpWindowS) {
-      const double jump = (s.force_est_world - f_ref_).norm();
+      Eigen::Vector3d d = s.force_est_world - f_ref_;
+      if (s.state == InspectionState::Land) d.z() = std::min(d.z(), 0.0);
+      const double jump = d.norm();
       f_ref_ = s.force_est_world;
       f_ref_t_ = s.t_s;
       if (!out && jump > kJumpN) {
