@@ -342,7 +342,7 @@ std::function<void(Hover&)> pressing(double f) {
 
 TEST(SupervisorContactLoss, LostWhileMeasuringTripsBounceAndHeldPullDoNot) {
   const VehicleInfo v = vehicle();
-  ContactLossDetector d(v.probe_tip_body);
+  ContactLossDetector d(v);
   Hover h(v);
   onWall(h, v);
   h.s.state = InspectionState::Measure;
@@ -366,7 +366,7 @@ TEST(SupervisorContactLoss, LostWhileMeasuringTripsBounceAndHeldPullDoNot) {
 TEST(SupervisorContactLoss, MeasuresOwnBackOffIsNoLoss) {
   // Measure failed (slipped) and backs off: the force falls as it should.
   const VehicleInfo v = vehicle();
-  ContactLossDetector d(v.probe_tip_body);
+  ContactLossDetector d(v);
   Hover h(v);
   onWall(h, v);
   h.s.state = InspectionState::Measure;

@@ -13,7 +13,6 @@
 #include "sample.hpp"
 
 #include <optional>
-#include <utility>
 
 #include <fmt/format.h>
 
@@ -29,8 +28,7 @@ class ContactLossDetector {
   /// Measure's own lost_travel_m: the tip that far out from its seat is off.
   static constexpr double kAwayM = 0.02;
 
-  explicit ContactLossDetector(Eigen::Vector3d probe_tip_body = Eigen::Vector3d(0.25, 0, 0))
-      : tip_body_(std::move(probe_tip_body)) {}
+  explicit ContactLossDetector(const VehicleInfo& v) : tip_body_(v.probe_tip_body) {}
 
   void reset() {
     pressed_ = false;

@@ -20,7 +20,7 @@ const char* toString(Detector d) {
 }
 
 Supervisor::Supervisor(const VehicleInfo& v)
-    : oscillation_(v.max_tilt_rad), collision_(v), held_(v), contact_loss_(v.probe_tip_body) {}
+    : oscillation_(v.max_tilt_rad), collision_(v), held_(v), contact_loss_(v) {}
 
 void Supervisor::reset() {
   telemetry_.reset();
