@@ -380,6 +380,42 @@ TEST(Maneuvers, RangeGapAheadOfTheTip) {
   EXPECT_FALSE(mission::detail::rangeGapAhead(f, v, 10.05, 0.1).has_value());  // no return
 }
 
+// A tip slid off a pipe's crest: the range sensor looks past the pipe at
+// once. Two new frames in a row beyond the gap fire; a frame seen again is
+// not new, one at the surface starts the count over, none at all is a gap.
+TEST(Maneuvers, SurfaceWatchSeesTheProbeSlidOff) {
+  VehicleInfo v;  // tip at (0.25, 0, 0)
+  v.range_zones = 1;
+  RangeFrame f;
+  f.zones = 1;
+  f.origin_body = {0.1, 0.0, 0.0};
+  f.direction_body[0] = Eigen::Vector3d::UnitX();
+  mission::detail::SurfaceWatch w;
+  w.start();
+  auto frame = [&](double t, double gap) {
+    f.t_s = t;
+    f.range_m[0] = std::isfinite(gap) ? 0.15 + gap : std::nan("");
+    return w.update(f, v, t + 0.01, 0.03, 2);
+  };
+  EXPECT_FALSE(frame(1.0, 0.0));    // pressed
+  EXPECT_FALSE(frame(1.033, 0.05)); // one frame past the crest
+  EXPECT_FALSE(w.update(f, v, 1.05, 0.03, 2));  // the same frame again
+  EXPECT_NEAR(w.gap_m(), 0.05, 1e-12);
+  EXPECT_FALSE(frame(1.066, 0.01)); // back on the surface: the count starts over
+  EXPECT_FALSE(frame(1.1, 0.05));
+  EXPECT_TRUE(frame(1.133, std::nan("")));  // nothing at all: gone
+  EXPECT_FALSE(std::isfinite(w.gap_m()));
+  w.start();
+  EXPECT_FALSE(frame(1.166, 0.05));
+  f.t_s = 1.2;
+  EXPECT_FALSE(w.update(f, v, 1.5, 0.03, 2));  // a new frame, but 0.3 s old: neither counts nor resets
+  EXPECT_TRUE(frame(1.233, 0.05));             // the second gap seen
+  w.start();
+  v.range_zones = 0;  // no range sensor: never
+  EXPECT_FALSE(frame(1.3, 0.05));
+  EXPECT_FALSE(frame(1.333, 0.05));
+}
+
 TEST(BuiltinSteps, NoWallMeansNoContactAndABackOff) {
   Rig rig(outDir("nowall"), true, /*wall_x=*/1e9);
   rig.rt->setCurrentTarget(&rig.target);

@@ -3,8 +3,11 @@
 #include "aerondt/interfaces/interaction_controller.hpp"
 #include "aerondt/trajectory/min_snap.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace aerondt::mission::detail {
@@ -75,6 +78,26 @@ std::optional<double> rangeGapAhead(const RangeFrame& f, const VehicleInfo& v, d
     if (std::isfinite(d) && (!gap || d < *gap)) gap = d;
   }
   return gap;
+}
+
+bool SurfaceWatch::update(const RangeFrame& f, const VehicleInfo& v, double now_s, double gap_m,
+                          int frames) {
+  if (!(gap_m > 0.0) || v.range_zones <= 0 || f.zones <= 0 || !(f.t_s > last_t_s_) ||
+      !(now_s - f.t_s <= 0.1)) {
+    return false;
+  }
+  last_t_s_ = f.t_s;
+  const std::optional<double> gap = rangeGapAhead(f, v, now_s, 0.1);
+  gap_m_ = gap ? *gap : std::numeric_limits<double>::infinity();
+  count_ = gap_m_ > gap_m ? count_ + 1 : 0;
+  return count_ >= frames;
+}
+
+std::string surfaceGoneReason(double gap_m, double limit_m) {
+  const std::string seen = std::isfinite(gap_m) ? fmt::format("the nearest surface {:.3f} m ahead of the probe tip", gap_m)
+                                                : std::string("no surface at all");
+  return fmt::format("contact_lost: the range sensor sees {} ({} frames in a row more than range_lost_m {:.3f} m: "
+                     "the probe slid off)", seen, kRangeLostFrames, limit_m);
 }
 
 Eigen::Vector3d nominalTip(MissionContext& ctx) {

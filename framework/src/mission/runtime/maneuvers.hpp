@@ -42,6 +42,35 @@ namespace aerondt::mission::detail {
 [[nodiscard]] std::optional<double> rangeGapAhead(const RangeFrame& f, const VehicleInfo& v,
                                                   double now_s, double max_age_s);
 
+/// The surface gone from under a pressed probe, as the range sensor along it
+/// sees it: `frames` new frames in a row whose nearest return lies more than
+/// `gap_m` ahead of the tip (a tip that slid over a small pipe's crest looks
+/// past it at once, while the force estimate lags it by its 1/L and the
+/// contact-loss debounce by 0.3 s more; the body, pushed on by the stale
+/// estimate and the goal behind the surface, meets the pipe with its cage).
+/// A frame with no return at all counts as a gap; a stale one is not new.
+class SurfaceWatch {
+ public:
+  void start() {
+    count_ = 0;
+    last_t_s_ = -1.0;
+    gap_m_ = 0.0;
+  }
+  /// True once the surface has been seen gone for `frames` frames in a row.
+  bool update(const RangeFrame& f, const VehicleInfo& v, double now_s, double gap_m, int frames);
+  [[nodiscard]] double gap_m() const { return gap_m_; }  ///< the last frame's (inf: no return)
+
+ private:
+  int count_ = 0;
+  double last_t_s_ = -1.0;
+  double gap_m_ = 0.0;
+};
+
+/// SurfaceWatch frames in a row the steps take for a probe slid off.
+inline constexpr int kRangeLostFrames = 2;
+/// The contact_lost reason of a SurfaceWatch that fired.
+[[nodiscard]] std::string surfaceGoneReason(double gap_m, double limit_m);
+
 /// Pose of the body with the probe tip `standoff_m` off the target along its
 /// normal, facing it.
 [[nodiscard]] Pose standoffPose(const Target& t, double standoff_m, const VehicleInfo& v,

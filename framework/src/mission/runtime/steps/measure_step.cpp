@@ -47,6 +47,7 @@ class Measure final : public StepBase {
       slip_.start(tipFromPose(ctx.telemetry().pose, ctx.vehicle()), target()->normal, ctx.now_s());
     }
     slip_.seatAt(target()->position);
+    surface_.start();
     run_.clear();
     // Keep regulating the contact force (explicit force_n, else the one
     // MoveForward regulated).
@@ -107,6 +108,11 @@ class Measure final : public StepBase {
                                     2.0 * params().real("lost_threshold_n"));
     if (slip > params().real("max_slip_m")) {
       return fail(ctx, slippedReason(slip), false);  // a sliding tip is not held: straight back
+    }
+    if (t.surface == SurfaceType::Cylinder &&
+        surface_.update(ctx.telemetry().range, ctx.vehicle(), ctx.now_s(), params().real("range_lost_m"),
+                        kRangeLostFrames)) {
+      return fail(ctx, surfaceGoneReason(surface_.gap_m(), params().real("range_lost_m")), false);
     }
     // Lost: no force and the probe further in than where it touched (a magnet
     // holding the probe at zero push is still contact).
@@ -211,6 +217,7 @@ class Measure final : public StepBase {
   ForceTrim trim_;
   double contact_dist_ = 0.0;  ///< probe tip from the surface plane at contact
   SlipWatch slip_;
+  SurfaceWatch surface_;
   std::vector<NdtMeasurement> run_;
   std::string last_reason_;
   long readings_ = 0;
@@ -235,6 +242,7 @@ std::vector<ParamDecl> measureParams() {
       ParamDecl::real("lost_debounce_s", 0.3, "s", "... for this long", 0.0, 5.0),
       ParamDecl::real("lost_travel_m", 0.02, "m", "... with the probe this far beyond the contact point", 0.0, 0.5),
       ParamDecl::real("max_slip_m", 0.04, "m", "slipped when the probe tip (odometry, 0.5 s low-pass) has slid this far along the surface from where it touched", 0.005, 1.0),
+      ParamDecl::real("range_lost_m", 0.03, "m", "not in the paper: on a pipe (a cylinder target), with a range sensor along the probe (VehicleInfo::range_zones), contact_lost at once when two frames in a row see the nearest surface more than this ahead of the probe tip: the tip slid over the crest, and the body, pushed on by the stale force estimate and the goal behind the surface, would meet the pipe with its cage (plant envelope, seed sets 1-401: 1304 of 2200 targets instead of 1275). Not on a plane: there a probe bouncing in turbulence looks that far past the surface as often (paper envelope, seeds 1-200: 17 false losses, 136 instead of 146 targets); 0: off", 0.0, 1.0),
       ParamDecl::real("standoff_m", 0.5, "m", "back-off distance on failure", 0.1, 5.0),
       ParamDecl::real("timeout_s", 20.0, "s", "fails with unstable_measurement after this", 1.0, 600.0),
   };

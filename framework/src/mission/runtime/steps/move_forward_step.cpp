@@ -48,6 +48,7 @@ class MoveForward final : public StepBase {
     finished_since_.reset();
     low_since_.reset();
     contact_ = false;
+    surface_.start();
     refuted_ = false;
     rebased_ = false;
     const Eigen::Vector3d n = t->normal.normalized();
@@ -133,6 +134,11 @@ class MoveForward final : public StepBase {
       if (slip > params().real("max_slip_m")) {
         return fail(ctx, slippedReason(slip), false);  // a sliding tip is not held: straight back
       }
+      if (t.surface == SurfaceType::Cylinder &&
+          surface_.update(ctx.telemetry().range, ctx.vehicle(), ctx.now_s(), params().real("range_lost_m"),
+                          kRangeLostFrames)) {
+        return fail(ctx, surfaceGoneReason(surface_.gap_m(), params().real("range_lost_m")), false);
+      }
       // Contact made, then gone (the wall moved away, the probe slipped off):
       // no force and the probe further in than where it touched. A magnet
       // holding the probe at zero push is not a loss.
@@ -152,6 +158,7 @@ class MoveForward final : public StepBase {
         if (!above_since_) above_since_ = ctx.now_s();
         if (ctx.now_s() - *above_since_ >= params().real("debounce_s")) {
           contact_ = true;
+          surface_.start();
           const Eigen::Vector3d tip = tipFromPose(ctx.telemetry().pose, ctx.vehicle());
           contact_dist_ = tipDistance(t, tip);
           ctx.blackboard()[bb::kContactPoint] = tip;
@@ -287,6 +294,7 @@ class MoveForward final : public StepBase {
   Eigen::Vector3d goal_ = Eigen::Vector3d::Zero();
   double yaw_ = 0.0;
   double depth_ = 0.0;
+  SurfaceWatch surface_;  ///< after contact: the probe slid off (range_lost_m)
   double force_ = 0.0;  ///< regulated: force_n, or PrepareContact's choice (kBbPressForce)
   bool rebased_ = false;
   double start_tip_dist_ = 0.0;
@@ -305,6 +313,7 @@ std::vector<ParamDecl> moveForwardParams() {
       ParamDecl::real("threshold_n", 1.0, "N", "contact when the force along the normal exceeds this", 0.1, 20.0),
       ParamDecl::real("debounce_s", 0.1, "s", "... for this long", 0.0, 2.0),
       ParamDecl::real("range_confirm_m", 0.03, "m", "not in the paper: with a range sensor along the probe (VehicleInfo::range_zones), a force over threshold_n is contact only if some zone's return lies within this of the probe tip along the probe (0: the force alone)", 0.0, 1.0),
+      ParamDecl::real("range_lost_m", 0.03, "m", "not in the paper: on a pipe (a cylinder target), with a range sensor along the probe (VehicleInfo::range_zones), contact_lost at once when two frames in a row see the nearest surface more than this ahead of the probe tip: the tip slid over the crest, and the body, pushed on by the stale force estimate and the goal behind the surface, would meet the pipe with its cage (plant envelope, seed sets 1-401: 1304 of 2200 targets instead of 1275). Not on a plane: there a probe bouncing in turbulence looks that far past the surface as often (paper envelope, seeds 1-200: 17 false losses, 136 instead of 146 targets); 0: off", 0.0, 1.0),
       ParamDecl::real("approach_speed_mps", 0.25, "m/s", "speed limit down to slow_distance_m", 0.02, 0.5),
       ParamDecl::real("slow_distance_m", 0.05, "m", "probe distance from the surface where the slow move starts", 0.0, 1.0),
       ParamDecl::real("speed_mps", 0.03, "m/s", "speed limit of the slow move through contact", 0.005, 0.5),
