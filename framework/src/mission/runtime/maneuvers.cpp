@@ -83,11 +83,11 @@ std::optional<double> rangeGapAhead(const RangeFrame& f, const VehicleInfo& v, d
 bool SurfaceWatch::update(const RangeFrame& f, const VehicleInfo& v, double now_s, double gap_m,
                           int frames) {
   if (!(gap_m > 0.0) || v.range_zones <= 0 || f.zones <= 0 || !(f.t_s > last_t_s_) ||
-      !(now_s - f.t_s <= 0.1)) {
+      !(now_s - f.t_s <= kSurfaceWatchMaxAgeS)) {
     return false;
   }
   last_t_s_ = f.t_s;
-  const std::optional<double> gap = rangeGapAhead(f, v, now_s, 0.1);
+  const std::optional<double> gap = rangeGapAhead(f, v, now_s, kSurfaceWatchMaxAgeS);
   gap_m_ = gap ? *gap : std::numeric_limits<double>::infinity();
   count_ = gap_m_ > gap_m ? count_ + 1 : 0;
   return count_ >= frames;

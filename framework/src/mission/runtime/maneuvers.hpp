@@ -44,11 +44,15 @@ namespace aerondt::mission::detail {
 
 /// The surface gone from under a pressed probe, as the range sensor along it
 /// sees it: `frames` new frames in a row whose nearest return lies more than
-/// `gap_m` ahead of the tip (a tip that slid over a small pipe's crest looks
-/// past it at once, while the force estimate lags it by its 1/L and the
-/// contact-loss debounce by 0.3 s more; the body, pushed on by the stale
-/// estimate and the goal behind the surface, meets the pipe with its cage).
-/// A frame with no return at all counts as a gap; a stale one is not new.
+/// `gap_m` ahead of the tip. A tip that creeps up a small pipe's flank and
+/// over its crest, or lifts off in turbulence, ends the press as
+/// contact_lost (which a procedure may retry) instead of going on into a
+/// runaway or a cage strike, faults that end the flight. It sees the loss only once the pipe leaves the zones
+/// below the probe axis (plant seed 113: 0.24 s after the tip left the
+/// 200 mm pipe, too late for a body already lunging at 0.25 m/s), still
+/// ahead of the force's 0.3 s debounce. A frame with no return at all counts
+/// as a gap; one older than kSurfaceWatchMaxAgeS or seen before does not count.
+inline constexpr double kSurfaceWatchMaxAgeS = 0.1;
 class SurfaceWatch {
  public:
   void start() {
