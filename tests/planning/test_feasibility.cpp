@@ -167,6 +167,29 @@ TEST(Feasibility, PipeAlongTheWallJustAboveTheSeatPutsTheCageOnIt) {
   }
 }
 
+TEST(Feasibility, ACylinderTargetsNormalTiltedAlongItsAxisKeepsTheSeatOnTheCylinder) {
+  // A 4 m tank, axis z through (6.3, 2.0): its face at x = 2.3 in front of
+  // the target. The map's normal is 10 deg off, tilted down along the axis
+  // (the robustness envelope's normal error). Its radial part still points
+  // at the axis, so the model is the tank through the target point and the
+  // level, compressed cage keeps 0.04 m. Built from the tilted normal
+  // itself, the centre sat 4 (1 - cos 10 deg) = 0.06 m nearer: the point
+  // inside its own model and the cage 0.02 m into it.
+  const WorldMap m = room([](const Vector3d& p) {
+    return std::hypot(p.x() - 6.3, p.y() - 2.0) <= 4.0 ? Cell::Occupied : Cell::Free;
+  });
+  Target t;
+  t.id = "tank";
+  t.position = Vector3d(2.3, 2.0, 1.5);
+  const double a = 10.0 * M_PI / 180.0;
+  t.normal = Vector3d(-std::cos(a), 0.0, -std::sin(a));
+  t.surface = SurfaceType::Cylinder;
+  t.radius_m = 4.0;
+  t.axis = Vector3d::UnitZ();
+  const Status s = check(m, t);
+  EXPECT_TRUE(s.ok()) << s.reason();
+}
+
 TEST(Feasibility, SeatBelowTheCrestOfALargePipeFailsOnThePipeItself) {
   // A 0.8 m pipe along y, axis (2.4, *, 1.5), 0.2 m in front of the wall.
   // At the equator the cage keeps 0.04 m; a seat 5 cm below the crest, probe

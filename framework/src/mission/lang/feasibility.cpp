@@ -35,7 +35,17 @@ struct SurfaceModel {
     if (cylinder) {
       radius = t.radius_m;
       axis = t.axis.normalized();
-      centre = p - radius * n;
+      // The axis through the point along the normal's radial part: a normal
+      // tilted toward the axis (a map's normal error) would otherwise put the
+      // centre of a 4 m tank 0.7 m off per 10 deg, and a body along that
+      // normal inside the model (the envelope's normal errors refused every
+      // tank target of some draws before the flight).
+      Vector3d radial = n - n.dot(axis) * axis;
+      if (radial.norm() > 1e-6) {
+        centre = p - radius * radial.normalized();
+      } else {
+        cylinder = false;  // a normal along the axis: only its tangent plane is known
+      }
     }
   }
   /// Signed distance outside the surface (negative: inside the solid).
