@@ -52,6 +52,18 @@ Target wallTarget(double y = 2.0, double z = 1.5) {
   return t;
 }
 
+Target cylinderTarget(const char* id, const Vector3d& position, const Vector3d& normal,
+                      double radius_m, const Vector3d& axis) {
+  Target t;
+  t.id = id;
+  t.position = position;
+  t.normal = normal;
+  t.surface = SurfaceType::Cylinder;
+  t.radius_m = radius_m;
+  t.axis = axis;
+  return t;
+}
+
 Status check(const WorldMap& m, const Target& t, ContactManeuver mv = {},
              FeasibilityOptions o = {}) {
   return checkFeasible(m, t, elios(), mv, o);
@@ -178,14 +190,9 @@ TEST(Feasibility, ACylinderTargetsNormalTiltedAlongItsAxisKeepsTheSeatOnTheCylin
   const WorldMap m = room([](const Vector3d& p) {
     return std::hypot(p.x() - 6.3, p.y() - 2.0) <= 4.0 ? Cell::Occupied : Cell::Free;
   });
-  Target t;
-  t.id = "tank";
-  t.position = Vector3d(2.3, 2.0, 1.5);
   const double a = 10.0 * M_PI / 180.0;
-  t.normal = Vector3d(-std::cos(a), 0.0, -std::sin(a));
-  t.surface = SurfaceType::Cylinder;
-  t.radius_m = 4.0;
-  t.axis = Vector3d::UnitZ();
+  const Target t = cylinderTarget("tank", Vector3d(2.3, 2.0, 1.5),
+                                  Vector3d(-std::cos(a), 0.0, -std::sin(a)), 4.0, Vector3d::UnitZ());
   const Status s = check(m, t);
   EXPECT_TRUE(s.ok()) << s.reason();
 }
@@ -198,13 +205,8 @@ TEST(Feasibility, SeatBelowTheCrestOfALargePipeFailsOnThePipeItself) {
   const WorldMap m = room([](const Vector3d& p) {
     return std::hypot(p.x() - 2.4, p.z() - 1.5) <= 0.4 ? Cell::Occupied : Cell::Free;
   });
-  Target eq;
-  eq.id = "equator";
-  eq.position = Vector3d(2.0, 2.0, 1.5);
-  eq.normal = -Vector3d::UnitX();
-  eq.surface = SurfaceType::Cylinder;
-  eq.radius_m = 0.4;
-  eq.axis = Vector3d::UnitY();
+  const Target eq =
+      cylinderTarget("equator", Vector3d(2.0, 2.0, 1.5), -Vector3d::UnitX(), 0.4, Vector3d::UnitY());
   EXPECT_TRUE(check(m, eq).ok()) << check(m, eq).reason();
 
   const double dx = std::sqrt(0.4 * 0.4 - 0.35 * 0.35);
