@@ -380,7 +380,14 @@ Setpoint ContactController::computeSetpoint(const Telemetry& tel) {
   } else {
     pivot_.reset();
   }
-  Setpoint sp = pdSetpoint(pd_, ref, tel, ff, mass_kg_, i_acc);
+  // Free flight only: not at a surface (the admittance's, or an unload's with
+  // the force no longer cancelled, when the tilt presses on the probe and
+  // gives no acceleration), not while identifying.
+  StateLead lead;
+  if (!state_.admittance_enabled && !identifying_ && !feedback_suspended_) {
+    lead = tiltLead(tel, ref, last_thrust_cmd_.norm(), params_.free_flight_lead_s, ff / mass_kg_);
+  }
+  Setpoint sp = pdSetpoint(pd_, ref, tel, ff, mass_kg_, i_acc, lead);
   last_thrust_cmd_ = sp.thrust_acceleration_world;
   // The collective the inner loop is asked for (along the body z it has):
   // the observer's rotor force when the link reports no rotor speeds.

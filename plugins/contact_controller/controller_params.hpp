@@ -39,6 +39,7 @@ struct ControllerParams {
   Eigen::Vector3d robust_kp = Eigen::Vector3d(6, 6, 12);   ///< setRobustMode gains
   Eigen::Vector3d robust_kv = Eigen::Vector3d(3, 3, 5.5);
   Eigen::Vector3d robust_ki = Eigen::Vector3d(2, 2, 4);
+  double free_flight_lead_s = 0.0;  ///< pdSetpoint's StateLead in free flight; 0 = none
   ScheduleConfig schedule;            ///< gains from the identified inner loop
   bool identify = true;               ///< false: beginIdentification refuses (Table I kept)
   bool transit_robust_gains = false;  ///< fly the robust gains between surfaces    ///< keep compensating the Prepare Contact bias (not in the paper)

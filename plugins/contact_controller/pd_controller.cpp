@@ -5,13 +5,30 @@
 
 namespace aerondt::contact_controller {
 
+StateLead tiltLead(const Telemetry& tel, const ReferenceState& ref, double thrust_accel_mps2,
+                    double lead_s, const Eigen::Vector3d& external_accel) {
+  StateLead out;
+  if (!(lead_s > 0.0) || !std::isfinite(lead_s)) return out;
+  const Eigen::Vector3d b3 = tel.pose.orientation.normalized() * Eigen::Vector3d::UnitZ();
+  if (!b3.allFinite() || !(b3.z() > 0.1)) return out;
+  const double thrust = thrust_accel_mps2 > 0.0 ? thrust_accel_mps2 : kGravity / b3.z();
+  // Horizontal differences, vehicle minus reference.
+  const Eigen::Vector2d da =
+      thrust * b3.head<2>() + external_accel.head<2>() - ref.acceleration.head<2>();
+  const Eigen::Vector2d dv = tel.twist.linear_world.head<2>() - ref.velocity.head<2>();
+  if (!da.allFinite() || !dv.allFinite()) return out;
+  out.velocity.head<2>() = lead_s * da;
+  out.position.head<2>() = lead_s * dv + 0.5 * lead_s * lead_s * da;
+  return out;
+}
+
 Setpoint pdSetpoint(const PdConfig& cfg, const ReferenceState& ref, const Telemetry& tel,
                     const Eigen::Vector3d& f_hat, double mass_kg,
-                    const Eigen::Vector3d& integral_accel) {
+                    const Eigen::Vector3d& integral_accel, const StateLead& lead) {
   Setpoint sp;
   sp.t_s = tel.t_s;
-  const Eigen::Vector3d& p = tel.pose.position;
-  const Eigen::Vector3d& v = tel.twist.linear_world;
+  const Eigen::Vector3d p = tel.pose.position + lead.position;
+  const Eigen::Vector3d v = tel.twist.linear_world + lead.velocity;
   Eigen::Vector3d a = ref.acceleration + cfg.kp.cwiseProduct(ref.position - p) +
                       cfg.kv.cwiseProduct(ref.velocity - v) - f_hat / mass_kg + integral_accel;
   if (!a.allFinite()) a.setZero();  // bad telemetry: hover thrust, no tilt

@@ -25,12 +25,34 @@ struct PdConfig {
   double integral_limit_mps2 = 1.5;              ///< |Ki * integral| per axis
 };
 
+/// The error `lead_s` ahead (not in the paper): the PD compares the state
+/// the vehicle will have, p + v T + a T^2 / 2 and v + a T, with the
+/// reference's then, p_r + v_r T + a_r T^2 / 2 and v_r + a_r T,
+/// horizontally; a is the acceleration the measured tilt gives at the
+/// commanded collective plus the external force's. The inner loop (latency,
+/// motors, attitude loop: ~0.1 s identified over the robustness envelope)
+/// delivers a command that late; feeding back the error it will leave adds
+/// the phase the lag takes (the robust gains on the envelope's identified
+/// loops, linear model: phase margin p50 25 -> 46 deg, p5 12 -> 32 deg at
+/// 0.1 s). Returned as what to add to the odometry's position and velocity.
+struct StateLead {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+};
+/// `thrust_accel_mps2`: the collective (|thrust acceleration|) commanded last;
+/// <= 0 takes the one that holds the weight at this tilt. Zero lead for a
+/// lead <= 0, a tilt beyond the horizon or anything not finite.
+[[nodiscard]] StateLead tiltLead(const Telemetry& tel, const ReferenceState& ref,
+                                 double thrust_accel_mps2, double lead_s,
+                                 const Eigen::Vector3d& external_accel = Eigen::Vector3d::Zero());
+
 /// Pure function of its inputs; no allocation, no throw. `integral_accel`
 /// (Ki times the integrated position error, already limited) is added to the
-/// commanded acceleration.
+/// commanded acceleration; `lead` to the odometry state fed back.
 [[nodiscard]] Setpoint pdSetpoint(const PdConfig& cfg, const ReferenceState& ref,
                                   const Telemetry& tel, const Eigen::Vector3d& force_feedforward_n,
                                   double mass_kg,
-                                  const Eigen::Vector3d& integral_accel = Eigen::Vector3d::Zero());
+                                  const Eigen::Vector3d& integral_accel = Eigen::Vector3d::Zero(),
+                                  const StateLead& lead = {});
 
 }  // namespace aerondt::contact_controller
