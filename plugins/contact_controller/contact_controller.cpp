@@ -1,5 +1,7 @@
 #include "contact_controller.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -180,6 +182,16 @@ InnerLoopIdentification ContactController::endIdentification() {
   pivot_.configure(pc);
   selectGains();
   out.gains = c.label;
+  if (params_.free_flight_lead_s > 0.0 && out.fit.ok()) {
+    const calibration::LoopMargins led = calibration::positionLoopMargins(
+        pd_.kp.x(), pd_.kv.x(), out.fit.model, params_.schedule.feedback_delay_s,
+        params_.free_flight_lead_s);
+    // Worded apart from the unled "phase margin ... gain margin" that follows
+    // in the identification event, which metrics.json reads.
+    out.gains += fmt::format("; in free flight led by {:g} s: margins {:.1f} deg at {:.2f} rad/s and {:.1f} dB",
+                             params_.free_flight_lead_s, led.phase_margin_deg, led.crossover_radps,
+                             led.gain_margin_db);
+  }
   out.margins = c.margins;
   out.pivot_compensation = pc.gain > 0.0;
   out.contact_allowed = c.contact_allowed;

@@ -146,8 +146,8 @@ ParamBindings<C> bindings(Mode mode) {
             "force estimate's bias (~0.6 N) would leave a steady offset of bias / (m Kp), 4 cm",
             0.0, 1e3)
       .real("free_flight_lead", &C::free_flight_lead_s, 0.0, "s",
-            "not in the paper (0: none): in free flight (the admittance off and the force "
-            "feedback on; not while identifying) the PD compares the horizontal state and "
+            "not in the paper (0: none): in free flight (the admittance off, the force feedback "
+            "not suspended, not while identifying) the PD compares the horizontal state and "
             "reference this far ahead, the vehicle's from its measured tilt (tiltLead): phase "
             "lead for the inner loop's lag (robustness campaign at 0.1: re-convergence after the "
             "release p50 / p95 1.33 / 4.26 -> 1.08 / 4.03 s, targets within chance; off by default: "

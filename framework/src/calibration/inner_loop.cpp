@@ -193,18 +193,22 @@ double innerLoopLagDeg(const InnerLoopModel& m, double w) {
 }
 
 LoopMargins positionLoopMargins(double kp, double kv, const InnerLoopModel& inner,
-                                double extra_delay_s) {
+                                double extra_delay_s, double lead_s) {
   LoopMargins out;
   out.gain_margin_db = std::numeric_limits<double>::infinity();
   const double wn = inner.bandwidth_radps;
   const double z = inner.damping;
+  const double T = lead_s > 0.0 && std::isfinite(lead_s) ? lead_s : 0.0;
+  // The PD's frequency response, real and imaginary parts.
+  auto pdRe = [&](double w) { return kp * (1.0 - 0.5 * T * T * w * w) - kv * T * w * w; };
+  auto pdIm = [&](double w) { return kp * T * w + kv * w; };
   auto magnitude = [&](double w) {
-    const double pd = std::hypot(kp, kv * w) / (w * w);
+    const double pd = std::hypot(pdRe(w), pdIm(w)) / (w * w);
     const double il = wn * wn / std::hypot(wn * wn - w * w, 2.0 * z * wn * w);
     return pd * il;
   };
   auto phase = [&](double w) {  // unwrapped, rad
-    return std::atan2(kv * w, kp) - M_PI - innerLoopLagDeg(inner, w) * M_PI / 180.0 -
+    return std::atan2(pdIm(w), pdRe(w)) - M_PI - innerLoopLagDeg(inner, w) * M_PI / 180.0 -
            w * extra_delay_s;
   };
   bool have_gc = false, have_pc = false;

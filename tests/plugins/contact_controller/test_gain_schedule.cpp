@@ -112,6 +112,27 @@ TEST(LoopMargins, PdOnADoubleIntegratorAndADeadTime) {
   EXPECT_FALSE(calibration::positionLoopMargins(14.0, 4.0, {9.0, 0.6, 0.1}).stable());
 }
 
+// Led by T (free_flight_lead) on an ideal inner loop, the PD is
+// kp (1 + T s + T^2 s^2 / 2) + kv s (1 + T s): a dead time of T, which a
+// lead of T cancels to first order, leaves about the margin of no delay.
+TEST(LoopMargins, ALeadGivesBackWhatTheDelayTakes) {
+  const auto none = calibration::positionLoopMargins(6.0, 3.0, {1e4, 0.7, 0.0});
+  const auto late = calibration::positionLoopMargins(6.0, 3.0, {1e4, 0.7, 0.1});
+  const auto led = calibration::positionLoopMargins(6.0, 3.0, {1e4, 0.7, 0.1}, 0.0, 0.1);
+  EXPECT_LT(late.phase_margin_deg, none.phase_margin_deg - 15.0);
+  EXPECT_NEAR(led.phase_margin_deg, none.phase_margin_deg, 8.0);
+  // The envelope's median identified loop (19 rad/s, 0.7, 97 ms).
+  const InnerLoopModel median{19.0, 0.7, 0.097};
+  EXPECT_NEAR(calibration::positionLoopMargins(6.0, 3.0, median, 0.0025).phase_margin_deg, 25.0, 1.5);
+  EXPECT_NEAR(calibration::positionLoopMargins(6.0, 3.0, median, 0.0025, 0.1).phase_margin_deg, 46.0,
+              1.5);
+  // No lead (0, negative or NaN) is the plain PD.
+  for (const double t : {0.0, -0.1, std::nan("")}) {
+    EXPECT_EQ(calibration::positionLoopMargins(6.0, 3.0, median, 0.0025, t).phase_margin_deg,
+              calibration::positionLoopMargins(6.0, 3.0, median, 0.0025).phase_margin_deg);
+  }
+}
+
 TEST(GainSchedule, TableIWhereItHasTheMarginRobustGainsOrRefusalElsewhere) {
   const Gains& table = kTable;
   const Gains& robust = kRobust;

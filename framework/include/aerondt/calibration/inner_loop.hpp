@@ -86,7 +86,10 @@ struct LoopMargins {
   double phase_crossover_radps = 0.0;
   [[nodiscard]] bool stable() const { return phase_margin_deg > 0.0 && gain_margin_db > 0.0; }
 };
+/// `lead_s` > 0: the PD led by that much (the contact controller's
+/// free_flight_lead, tiltLead), kp (1 + T s + T^2 s^2 / 2) + kv s (1 + T s)
+/// in place of kp + kv s.
 [[nodiscard]] LoopMargins positionLoopMargins(double kp, double kv, const InnerLoopModel& inner,
-                                              double extra_delay_s = 0.0);
+                                              double extra_delay_s = 0.0, double lead_s = 0.0);
 
 }  // namespace aerondt::calibration
