@@ -7,6 +7,10 @@
 
 namespace aerondt::contact_controller {
 
+namespace {
+constexpr double kLeadAfterForgetS = 1.0;
+}  // namespace
+
 ContactController::ContactController(const ControllerParams& params) : params_(params) {
   admittance_.configure(params_.admittance);
   setVehicle(VehicleInfo{});
@@ -217,6 +221,7 @@ void ContactController::recordTilt(const Telemetry& tel, const Setpoint& sp) {
 }
 
 void ContactController::forgetForceEstimate() {
+  lead_blocked_ = true;
   observer_.forget();
   report_.forget();
   state_.force_estimate_world = report_.estimate();
@@ -394,9 +399,17 @@ Setpoint ContactController::computeSetpoint(const Telemetry& tel) {
   }
   // Free flight only: not at a surface (the admittance's, or an unload's with
   // the force no longer cancelled, when the tilt presses on the probe and
-  // gives no acceleration), not while identifying.
+  // gives no acceleration), not while identifying, and not for a second
+  // after the force estimate was forgotten (a release, a back-off, an
+  // unload: the probe may still touch while the estimate that would say so
+  // restarts; led, 3 of 20 plant surveys ended rocking in the back-off).
+  if (lead_blocked_) {
+    lead_from_s_ = tel.t_s + kLeadAfterForgetS;
+    lead_blocked_ = false;
+  }
   StateLead lead;
-  if (!state_.admittance_enabled && !identifying_ && !feedback_suspended_) {
+  if (!state_.admittance_enabled && !identifying_ && !feedback_suspended_ &&
+      !(tel.t_s < lead_from_s_)) {
     lead = tiltLead(tel, ref, last_thrust_cmd_.norm(), params_.free_flight_lead_s, ff / mass_kg_);
   }
   Setpoint sp = pdSetpoint(pd_, ref, tel, ff, mass_kg_, i_acc, lead);

@@ -119,6 +119,10 @@ class ContactController final : public InteractionController {
   PdConfig pd_;
   bool robust_ = false;  ///< setRobustMode: robust_kp / robust_kv instead of Table I
   bool feedback_suspended_ = false;  ///< suspendForceFeedback: no f_hat / m in the PD
+  /// forgetForceEstimate: no free-flight lead for kLeadAfterForgetS (the
+  /// probe may still touch, and the estimate that says so restarts).
+  bool lead_blocked_ = false;
+  double lead_from_s_ = -1e300;
   bool transit_ = false;  ///< setTransitMode (with params_.transit_robust_gains: robust gains too)
   double mass_kg_ = 2.3;
 

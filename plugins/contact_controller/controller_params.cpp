@@ -149,9 +149,10 @@ ParamBindings<C> bindings(Mode mode) {
             "not in the paper (0: none): in free flight (the admittance off, the force feedback "
             "not suspended, not while identifying) the PD compares the horizontal state and "
             "reference this far ahead, the vehicle's from its measured tilt (tiltLead): phase "
-            "lead for the inner loop's lag (robustness campaign at 0.1: re-convergence after the "
-            "release p50 / p95 1.33 / 4.26 -> 1.08 / 4.03 s, targets within chance; off by default: "
-            "nominal re-convergence 1.12 -> 1.20 s)",
+            "lead for the inner loop's lag; off for a second after the force estimate is "
+            "forgotten (robustness campaign at 0.1: re-convergence after the release p50 / p95 "
+            "1.33 / 4.26 -> 1.16 / 4.03 s, targets and unsafe runs within chance: off by "
+            "default)",
             0.0, 0.5)
       .flag("identify", &C::identify, true,
             "not in the paper: take part in <Identify/> (record, fit the inner loop, schedule "
