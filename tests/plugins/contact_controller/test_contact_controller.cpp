@@ -119,6 +119,47 @@ TEST(ContactController, PdLawEquationFive) {
   EXPECT_NEAR(sp.yaw_rate_radps, 3.0 * (6.2 - 2 * M_PI), 1e-9);  // short way: decreasing
 }
 
+// free_flight_lead: the PD leads the error in free flight (tiltLead), not
+// with the admittance on, and not for a second after the force estimate is
+// forgotten (the probe may still touch).
+TEST(ContactController, FreeFlightLeadOffAtTheSurfaceAndForASecondAfterAForget) {
+  ParamSet p;
+  p.set("free_flight_lead", 0.1);
+  auto led = make("admittance", p);
+  auto plain = make("admittance");
+  const Eigen::Vector3d p0(1, 2, 3);
+  for (auto* c : {led.get(), plain.get()}) {
+    c->hold(refAt(p0));
+    c->updateReference(0.0);
+  }
+  // On the reference, level, moving +x at 0.2 m/s: led by T = 0.1 s the PD
+  // sees the vehicle T v = 0.02 m on (level: no acceleration to lead the
+  // velocity by) and brakes by Kp (Table I, 14) times that more.
+  auto tel = [&](double t) {
+    Telemetry x = at(p0, 0.0, t);
+    x.twist.linear_world = Eigen::Vector3d(0.2, 0, 0);
+    return x;
+  };
+  const double kp = impl(*plain).params().pd.kp.x();
+  const double ax_plain = plain->computeSetpoint(tel(1.0)).thrust_acceleration_world.x();
+  const double ax_led = led->computeSetpoint(tel(1.0)).thrust_acceleration_world.x();
+  EXPECT_NEAR(ax_led - ax_plain, -kp * 0.1 * 0.2, 1e-9);
+  // Forgotten at t = 2: for a second the two agree, then the lead is back.
+  for (auto* c : {led.get(), plain.get()}) c->forgetForceEstimate();
+  for (const double t : {2.0, 2.5, 2.99}) {
+    EXPECT_NEAR(led->computeSetpoint(tel(t)).thrust_acceleration_world.x(),
+                plain->computeSetpoint(tel(t)).thrust_acceleration_world.x(), 1e-9)
+        << t;
+  }
+  EXPECT_NEAR(led->computeSetpoint(tel(3.01)).thrust_acceleration_world.x() -
+                  plain->computeSetpoint(tel(3.01)).thrust_acceleration_world.x(),
+              -kp * 0.1 * 0.2, 1e-9);
+  // At the surface (admittance on): no lead.
+  for (auto* c : {led.get(), plain.get()}) c->enableAdmittance(true);
+  EXPECT_NEAR(led->computeSetpoint(tel(4.0)).thrust_acceleration_world.x(),
+              plain->computeSetpoint(tel(4.0)).thrust_acceleration_world.x(), 1e-9);
+}
+
 TEST(ContactController, ForceFeedForwardOnlyInAdmittanceMode) {
   for (const char* name : {"admittance", "pd_baseline"}) {
     auto c = make(name);
