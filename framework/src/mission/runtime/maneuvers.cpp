@@ -93,11 +93,21 @@ bool SurfaceWatch::update(const RangeFrame& f, const VehicleInfo& v, double now_
   return count_ >= frames;
 }
 
-std::string surfaceGoneReason(double gap_m, double limit_m) {
+std::optional<std::string> probeSlidOff(MissionContext& ctx, const Target& t, SurfaceWatch& watch,
+                                        double limit_m) {
+  if (t.surface != SurfaceType::Cylinder ||
+      !watch.update(ctx.telemetry().range, ctx.vehicle(), ctx.now_s(), limit_m, kRangeLostFrames)) {
+    return std::nullopt;
+  }
+  const double gap_m = watch.gap_m();
   const std::string seen = std::isfinite(gap_m) ? fmt::format("the nearest surface {:.3f} m ahead of the probe tip", gap_m)
                                                 : std::string("no surface at all");
   return fmt::format("contact_lost: the range sensor sees {} ({} frames in a row more than range_lost_m {:.3f} m: "
                      "the probe slid off)", seen, kRangeLostFrames, limit_m);
+}
+
+ParamDecl rangeLostParam() {
+  return ParamDecl::real("range_lost_m", 0.03, "m", "not in the paper: on a cylinder target (a pipe, a tank), with a range sensor along the probe (VehicleInfo::range_zones), contact_lost when two frames in a row see the nearest surface more than this ahead of the probe tip (or nothing): a tip that slid over a small pipe's crest or lifted off in turbulence ends the press as a contact loss, which a procedure may retry, before it turns into a runaway or a cage strike that ends the flight (plant envelope, ten seed sets 1-901: 2647 instead of 2608 of 4400 targets, 13 unsafe runs either way); a slide over the 200 mm pipe's crest shows only once the pipe leaves the sensor's lower zones, ~0.2 s after the tip left it. Not on a plane: in the paper mission, without retries, it made 17 lift-offs contact losses (seeds 1-200: 136 instead of 146 targets); 0: off", 0.0, 1.0);
 }
 
 Eigen::Vector3d nominalTip(MissionContext& ctx) {

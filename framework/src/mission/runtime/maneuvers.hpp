@@ -72,8 +72,13 @@ class SurfaceWatch {
 
 /// SurfaceWatch frames in a row the steps take for a probe slid off.
 inline constexpr int kRangeLostFrames = 2;
-/// The contact_lost reason of a SurfaceWatch that fired.
-[[nodiscard]] std::string surfaceGoneReason(double gap_m, double limit_m);
+/// MoveForward (after contact) and Measure on a cylinder target: the
+/// contact_lost reason once `watch` has seen the surface gone for
+/// kRangeLostFrames frames (`limit_m`: their range_lost_m), else nothing.
+[[nodiscard]] std::optional<std::string> probeSlidOff(MissionContext& ctx, const Target& t,
+                                                      SurfaceWatch& watch, double limit_m);
+/// The range_lost_m parameter of those two steps.
+[[nodiscard]] ParamDecl rangeLostParam();
 
 /// Pose of the body with the probe tip `standoff_m` off the target along its
 /// normal, facing it.

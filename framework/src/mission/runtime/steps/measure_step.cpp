@@ -109,10 +109,8 @@ class Measure final : public StepBase {
     if (slip > params().real("max_slip_m")) {
       return fail(ctx, slippedReason(slip), false);  // a sliding tip is not held: straight back
     }
-    if (t.surface == SurfaceType::Cylinder &&
-        surface_.update(ctx.telemetry().range, ctx.vehicle(), ctx.now_s(), params().real("range_lost_m"),
-                        kRangeLostFrames)) {
-      return fail(ctx, surfaceGoneReason(surface_.gap_m(), params().real("range_lost_m")), false);
+    if (auto why = probeSlidOff(ctx, t, surface_, params().real("range_lost_m"))) {
+      return fail(ctx, *why, false);
     }
     // Lost: no force and the probe further in than where it touched (a magnet
     // holding the probe at zero push is still contact).
@@ -242,7 +240,7 @@ std::vector<ParamDecl> measureParams() {
       ParamDecl::real("lost_debounce_s", 0.3, "s", "... for this long", 0.0, 5.0),
       ParamDecl::real("lost_travel_m", 0.02, "m", "... with the probe this far beyond the contact point", 0.0, 0.5),
       ParamDecl::real("max_slip_m", 0.04, "m", "slipped when the probe tip (odometry, 0.5 s low-pass) has slid this far along the surface from where it touched", 0.005, 1.0),
-      ParamDecl::real("range_lost_m", 0.03, "m", "not in the paper: on a cylinder target (a pipe, a tank), with a range sensor along the probe (VehicleInfo::range_zones), contact_lost when two frames in a row see the nearest surface more than this ahead of the probe tip (or nothing): a tip that slid over a small pipe's crest or lifted off in turbulence ends the press as a contact loss, which a procedure may retry, before it turns into a runaway or a cage strike that ends the flight (plant envelope, ten seed sets 1-901: 2647 instead of 2608 of 4400 targets, 13 unsafe runs either way); a slide over the 200 mm pipe's crest shows only once the pipe leaves the sensor's lower zones, ~0.2 s after the tip left it. Not on a plane: in the paper mission, without retries, it made 17 lift-offs contact losses (seeds 1-200: 136 instead of 146 targets); 0: off", 0.0, 1.0),
+      rangeLostParam(),
       ParamDecl::real("standoff_m", 0.5, "m", "back-off distance on failure", 0.1, 5.0),
       ParamDecl::real("timeout_s", 20.0, "s", "fails with unstable_measurement after this", 1.0, 600.0),
   };

@@ -134,10 +134,8 @@ class MoveForward final : public StepBase {
       if (slip > params().real("max_slip_m")) {
         return fail(ctx, slippedReason(slip), false);  // a sliding tip is not held: straight back
       }
-      if (t.surface == SurfaceType::Cylinder &&
-          surface_.update(ctx.telemetry().range, ctx.vehicle(), ctx.now_s(), params().real("range_lost_m"),
-                          kRangeLostFrames)) {
-        return fail(ctx, surfaceGoneReason(surface_.gap_m(), params().real("range_lost_m")), false);
+      if (auto why = probeSlidOff(ctx, t, surface_, params().real("range_lost_m"))) {
+        return fail(ctx, *why, false);
       }
       // Contact made, then gone (the wall moved away, the probe slipped off):
       // no force and the probe further in than where it touched. A magnet
@@ -313,7 +311,7 @@ std::vector<ParamDecl> moveForwardParams() {
       ParamDecl::real("threshold_n", 1.0, "N", "contact when the force along the normal exceeds this", 0.1, 20.0),
       ParamDecl::real("debounce_s", 0.1, "s", "... for this long", 0.0, 2.0),
       ParamDecl::real("range_confirm_m", 0.03, "m", "not in the paper: with a range sensor along the probe (VehicleInfo::range_zones), a force over threshold_n is contact only if some zone's return lies within this of the probe tip along the probe (0: the force alone)", 0.0, 1.0),
-      ParamDecl::real("range_lost_m", 0.03, "m", "not in the paper: on a cylinder target (a pipe, a tank), with a range sensor along the probe (VehicleInfo::range_zones), contact_lost when two frames in a row see the nearest surface more than this ahead of the probe tip (or nothing): a tip that slid over a small pipe's crest or lifted off in turbulence ends the press as a contact loss, which a procedure may retry, before it turns into a runaway or a cage strike that ends the flight (plant envelope, ten seed sets 1-901: 2647 instead of 2608 of 4400 targets, 13 unsafe runs either way); a slide over the 200 mm pipe's crest shows only once the pipe leaves the sensor's lower zones, ~0.2 s after the tip left it. Not on a plane: in the paper mission, without retries, it made 17 lift-offs contact losses (seeds 1-200: 136 instead of 146 targets); 0: off", 0.0, 1.0),
+      rangeLostParam(),
       ParamDecl::real("approach_speed_mps", 0.25, "m/s", "speed limit down to slow_distance_m", 0.02, 0.5),
       ParamDecl::real("slow_distance_m", 0.05, "m", "probe distance from the surface where the slow move starts", 0.0, 1.0),
       ParamDecl::real("speed_mps", 0.03, "m/s", "speed limit of the slow move through contact", 0.005, 0.5),
